@@ -1,0 +1,1 @@
+# actor: see issues; filled in by later work

@@ -1,0 +1,240 @@
+#include "common/sim/batch_env.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "common/sim/tilt.h"
+
+namespace truav::sim {
+namespace {
+
+// Uniform in [-1, 1) from 53 random bits (the same on every platform, unlike std distributions).
+double UniformSym(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-52 - 1.0;
+}
+
+template <class T>
+Vec3<T> BodyToWorld(const Rotation<T>& R, const T& x, const T& y, const T& z) {
+  return {R.r00 * x + R.r01 * y + R.r02 * z, R.r10 * x + R.r11 * y + R.r12 * z,
+          R.r20 * x + R.r21 * y + R.r22 * z};
+}
+
+}  // namespace
+
+std::array<double, kObsDim> Observe(const State<double>& x, double tilt_rad) {
+  const Vec3<double> e = EulerFromQuaternion(x[kQw], x[kQx], x[kQy], x[kQz]);
+  return {x[kPy], x[kPz], x[kVx], x[kVy], x[kVz], e.x, e.y, e.z, x[kWx], x[kWy], x[kWz],
+          tilt_rad};
+}
+
+BatchEnv::BatchEnv(const SimParams& params, const Options& options)
+    : p_(params), opt_(options), n_(std::max(1, options.num_envs)) {
+  cap_ = (n_ + kLanes - 1) / kLanes * kLanes;
+  x_.assign(static_cast<size_t>(kStateSize) * cap_, 0.0);
+  prev_action_.assign(static_cast<size_t>(kActDim) * cap_, 0.0);
+  step_.assign(cap_, 0);
+  active_.assign(cap_, 0);
+  episode_id_.assign(cap_, 0);
+  obs_.assign(static_cast<size_t>(n_) * kObsDim, 0.0);
+  const int halves = 2 * p_.substeps;
+  const size_t len = static_cast<size_t>(p_.max_steps) * halves + 1;
+  tilt_.resize(len);
+  tilt_sin_.resize(len);
+  tilt_cos_.resize(len);
+  const double half_h = p_.dt_s / halves;
+  for (size_t k = 0; k < len; ++k) {
+    tilt_[k] = TiltAngle(p_.tilt_schedule, static_cast<double>(k) * half_h, p_.tilt_duration_s);
+    tilt_sin_[k] = std::sin(tilt_[k]);
+    tilt_cos_[k] = std::cos(tilt_[k]);
+  }
+  // Padding lanes hold a level hover state and are never active.
+  for (int i = 0; i < cap_; ++i) {
+    x_[kQw * cap_ + i] = 1.0;
+    x_[kPz * cap_ + i] = p_.episode.target().z_m();
+  }
+  ResetAll();
+}
+
+void BatchEnv::ResetAll() {
+  for (int i = 0; i < n_; ++i) Reset(i, static_cast<uint64_t>(i));
+  next_episode_id_ = static_cast<uint64_t>(n_);
+}
+
+void BatchEnv::Reset(int i, uint64_t episode_id) {
+  const auto& init = p_.episode.initial();
+  const auto& target = p_.episode.target();
+  double roll = 0, pitch = 0, yaw = 0, y = target.y_m(), z = target.z_m();
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();
+  if (opt_.initial == InitialMode::kRandom) {
+    std::seed_seq seq{static_cast<uint32_t>(opt_.seed), static_cast<uint32_t>(opt_.seed >> 32),
+                      static_cast<uint32_t>(episode_id),
+                      static_cast<uint32_t>(episode_id >> 32)};
+    std::mt19937_64 rng(seq);
+    roll = init.euler_max_abs_rad() * UniformSym(rng);
+    pitch = init.euler_max_abs_rad() * UniformSym(rng);
+    yaw = init.euler_max_abs_rad() * UniformSym(rng);
+    for (int k = 0; k < 3; ++k) v_W[k] = init.velocity_max_abs_m_s() * UniformSym(rng);
+    y += init.y_max_abs_m() * UniformSym(rng);
+    z += init.z_max_dev_m() * UniformSym(rng);
+  }
+  const std::array<double, 4> q = QuaternionFromEuler(roll, pitch, yaw);
+  const Rotation<double> R = RotationFromQuaternion(q[0], q[1], q[2], q[3]);
+  // v_B = R^T v_W.
+  const double u = R.r00 * v_W.x() + R.r10 * v_W.y() + R.r20 * v_W.z();
+  const double v = R.r01 * v_W.x() + R.r11 * v_W.y() + R.r21 * v_W.z();
+  const double w = R.r02 * v_W.x() + R.r12 * v_W.y() + R.r22 * v_W.z();
+  const double hover_n = std::min(p_.mass_kg * p_.gravity_m_s2 / 4.0, p_.max_thrust_n);
+  const State<double> s = {0.0, y,    z,    u,    v,    w,       q[0],    q[1],   q[2],
+                           q[3], 0.0, 0.0,  0.0,  hover_n, hover_n, hover_n, hover_n};
+  for (int k = 0; k < kStateSize; ++k) x_[k * cap_ + i] = s[k];
+  for (int m = 0; m < kActDim; ++m) prev_action_[m * cap_ + i] = p_.hover_action();
+  step_[i] = 0;
+  active_[i] = 1;
+  episode_id_[i] = episode_id;
+  WriteObservation(i);
+}
+
+State<double> BatchEnv::state(int i) const {
+  State<double> s;
+  for (int k = 0; k < kStateSize; ++k) s[k] = x_[k * cap_ + i];
+  return s;
+}
+
+void BatchEnv::WriteObservation(int i) {
+  const auto o = Observe(state(i), tilt_[static_cast<size_t>(step_[i]) * 2 * p_.substeps]);
+  std::copy(o.begin(), o.end(), obs_.begin() + static_cast<size_t>(i) * kObsDim);
+}
+
+Snapshot BatchEnv::snapshot(int i) const {
+  const State<double> x = state(i);
+  const Rotation<double> R = RotationFromQuaternion(x[kQw], x[kQx], x[kQy], x[kQz]);
+  const Vec3<double> vw = BodyToWorld(R, x[kVx], x[kVy], x[kVz]);
+  const Vec3<double> e = EulerFromQuaternion(x[kQw], x[kQx], x[kQy], x[kQz]);
+  Snapshot s;
+  s.step = step_[i];
+  s.time_s = step_[i] * p_.dt_s;
+  s.tilt_rad = tilt_[static_cast<size_t>(step_[i]) * 2 * p_.substeps];
+  s.position_W = {x[kPx], x[kPy], x[kPz]};
+  s.velocity_W = {vw.x, vw.y, vw.z};
+  s.velocity_B = {x[kVx], x[kVy], x[kVz]};
+  s.euler_rad = {e.x, e.y, e.z};
+  s.rates_B = {x[kWx], x[kWy], x[kWz]};
+  for (int m = 0; m < 4; ++m) {
+    s.thrust_n[m] = x[(kT1 + m) * cap_ + i];
+    s.action[m] = prev_action_[m * cap_ + i];
+  }
+  return s;
+}
+
+void BatchEnv::Step(const double* actions, StepResult* out) {
+  out->reward.assign(n_, 0.0);
+  out->reward_terms.assign(static_cast<size_t>(n_) * kRewardTerms, 0.0);
+  out->terminated.assign(n_, 0);
+  out->truncated.assign(n_, 0);
+  out->final_obs.resize(static_cast<size_t>(n_) * kObsDim);
+  for (int base = 0; base < cap_; base += kLanes) StepPacket(base, actions, out);
+}
+
+void BatchEnv::StepPacket(int base, const double* actions, StepResult* out) {
+  const int halves = 2 * p_.substeps;
+  const size_t last = tilt_.size() - 1;
+  bool lane_active[kLanes];
+  bool any = false;
+  for (int l = 0; l < kLanes; ++l) {
+    lane_active[l] = base + l < n_ && active_[base + l];
+    any = any || lane_active[l];
+  }
+  if (!any) return;
+
+  State<Packet> x;
+  for (int k = 0; k < kStateSize; ++k) x[k] = Eigen::Map<const Packet>(&x_[k * cap_ + base]);
+  std::array<Packet, 4> a, prev, cmd;
+  for (int m = 0; m < kActDim; ++m) {
+    prev[m] = Eigen::Map<const Packet>(&prev_action_[m * cap_ + base]);
+    for (int l = 0; l < kLanes; ++l) {
+      a[m][l] = lane_active[l] ? std::clamp(actions[(base + l) * kActDim + m], -1.0, 1.0)
+                               : prev[m][l];
+    }
+    cmd[m] = (a[m] + 1.0) * (0.5 * p_.max_thrust_n);
+  }
+
+  const double h = p_.dt_s / p_.substeps;
+  for (int j = 0; j < p_.substeps; ++j) {
+    StageTilt<Packet> tilt;
+    for (int l = 0; l < kLanes; ++l) {
+      const size_t k0 = static_cast<size_t>(step_[base + l]) * halves + 2 * j;
+      for (int st = 0; st < 3; ++st) {
+        const size_t k = std::min(k0 + st, last);
+        tilt.s[st][l] = tilt_sin_[k];
+        tilt.c[st][l] = tilt_cos_[k];
+      }
+    }
+    Rk4Step(p_, x, cmd, h, tilt);
+  }
+
+  // Observation and reward of the new state, vectorised.
+  Packet tilt_now;
+  for (int l = 0; l < kLanes; ++l) {
+    tilt_now[l] = tilt_[std::min(static_cast<size_t>(step_[base + l] + 1) * halves, last)];
+  }
+  const Rotation<Packet> R = RotationFromQuaternion(x[kQw], x[kQx], x[kQy], x[kQz]);
+  const Vec3<Packet> v_W = BodyToWorld(R, x[kVx], x[kVy], x[kVz]);
+  RewardInput<Packet> in;
+  in.y = x[kPy];
+  in.z = x[kPz];
+  in.vx_W = v_W.x;
+  in.vy_W = v_W.y;
+  in.vz_W = v_W.z;
+  in.euler = EulerFromQuaternion(x[kQw], x[kQx], x[kQy], x[kQz]);
+  in.p = x[kWx];
+  in.q = x[kWy];
+  in.r = x[kWz];
+  in.tilt = tilt_now;
+  in.action = a;
+  in.prev_action = prev;
+  const std::array<Packet, kRewardTerms> terms =
+      RewardTerms(p_.reward, p_.episode.target(), in);
+
+  const auto& bounds = p_.episode.bounds();
+  for (int l = 0; l < kLanes; ++l) {
+    if (!lane_active[l]) continue;
+    const int i = base + l;
+    for (int k = 0; k < kStateSize; ++k) x_[k * cap_ + i] = x[k][l];
+    for (int m = 0; m < kActDim; ++m) prev_action_[m * cap_ + i] = a[m][l];
+    ++step_[i];
+    double total = 0;
+    for (int t = 0; t < kRewardTerms; ++t) {
+      out->reward_terms[static_cast<size_t>(i) * kRewardTerms + t] = terms[t][l];
+      total += terms[t][l];
+    }
+    const double obs[kObsDim] = {x[kPy][l],      x[kPz][l],      x[kVx][l],      x[kVy][l],
+                                 x[kVz][l],      in.euler.x[l],  in.euler.y[l],  in.euler.z[l],
+                                 x[kWx][l],      x[kWy][l],      x[kWz][l],      tilt_now[l]};
+    std::copy(obs, obs + kObsDim, obs_.begin() + static_cast<size_t>(i) * kObsDim);
+
+    bool finite = std::isfinite(total);
+    for (int k = 0; k < kStateSize && finite; ++k) finite = std::isfinite(x[k][l]);
+    const double rate_max = bounds.body_rate_max_rad_s();
+    const bool crashed =
+        !finite || x[kPz][l] <= bounds.z_min_m() || x[kPz][l] > bounds.z_max_m() ||
+        std::abs(x[kPy][l]) > bounds.y_max_abs_m() ||
+        std::abs(in.euler.x[l]) > bounds.roll_pitch_max_abs_rad() ||
+        std::abs(in.euler.y[l]) > bounds.roll_pitch_max_abs_rad() ||
+        std::abs(x[kWx][l]) > rate_max || std::abs(x[kWy][l]) > rate_max ||
+        std::abs(x[kWz][l]) > rate_max;
+    out->reward[i] = finite ? total : 0.0;
+    out->terminated[i] = crashed;
+    out->truncated[i] = !crashed && step_[i] >= p_.max_steps;
+    if (crashed || out->truncated[i]) {
+      std::copy(obs, obs + kObsDim, out->final_obs.begin() + static_cast<size_t>(i) * kObsDim);
+      if (opt_.auto_reset) {
+        Reset(i, next_episode_id_++);
+      } else {
+        active_[i] = 0;
+      }
+    }
+  }
+}
+
+}  // namespace truav::sim

@@ -1,0 +1,97 @@
+// Many tilt-rotor environment instances stepped at once over contiguous arrays (struct of arrays,
+// kLanes instances per SIMD packet). The environment of the paper: observation Eq. 10, reward
+// Eq. 11, action in [-1, 1]^4 mapped to thrust commands (a + 1) / 2 * T_max.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "common/sim/dynamics.h"
+#include "common/sim/reward.h"
+
+namespace truav::sim {
+
+inline constexpr int kObsDim = 12;  // (y, z, u, v, w, roll, pitch, yaw, p, q, r, i_t), Eq. 10
+inline constexpr int kActDim = 4;   // throttle of r1..r4
+
+enum class InitialMode {
+  kRandom,  // Table 2's ranges (config episode.initial), uniform
+  kLevel,   // zero attitude and velocity, (y, z) at the target
+};
+
+// The physical state of one instance, for logs, plots and evaluation.
+struct Snapshot {
+  int step = 0;                 // control steps taken in this episode
+  double time_s = 0;
+  double tilt_rad = 0;
+  Eigen::Vector3d position_W, velocity_W, velocity_B, euler_rad, rates_B;
+  std::array<double, 4> thrust_n{}, action{};  // actual thrust; last action taken (clipped)
+};
+
+// Filled by BatchEnv::Step for every instance, sized num_envs (row-major per instance).
+struct StepResult {
+  std::vector<double> reward;        // Eq. 11 total
+  std::vector<double> reward_terms;  // num_envs x kRewardTerms
+  std::vector<uint8_t> terminated;   // crashed / left the bounds / non-finite: no bootstrap
+  std::vector<uint8_t> truncated;    // reached max_steps alive: bootstrap from final_obs
+  std::vector<double> final_obs;     // num_envs x kObsDim; the last observation where done
+};
+
+class BatchEnv {
+ public:
+  struct Options {
+    int num_envs = 1;
+    uint64_t seed = 0;
+    // When an episode ends, start the next one in the same Step (the next observation is the new
+    // episode's first). When false, a finished instance is frozen until Reset.
+    bool auto_reset = true;
+    InitialMode initial = InitialMode::kRandom;
+  };
+
+  BatchEnv(const SimParams& params, const Options& options);
+
+  // Starts episode `episode_id` on instance i. Its initial state is a pure function of
+  // (options.seed, episode_id), so the same id gives the same episode on any instance.
+  void Reset(int i, uint64_t episode_id);
+  // Instance i starts episode i; later auto-resets continue from num_envs upwards.
+  void ResetAll();
+
+  // One control step of every active instance. actions: num_envs x kActDim, row-major; values
+  // outside [-1, 1] are clipped. Frozen instances (auto_reset off, finished) are skipped and
+  // report reward 0 and no flags.
+  void Step(const double* actions, StepResult* out);
+
+  int num_envs() const { return n_; }
+  const SimParams& params() const { return p_; }
+  // num_envs x kObsDim, row-major: the observation each instance's policy acts on next.
+  const double* observations() const { return obs_.data(); }
+  bool active(int i) const { return active_[i] != 0; }
+  uint64_t episode_id(int i) const { return episode_id_[i]; }
+  Snapshot snapshot(int i) const;
+  // Full state of instance i (see StateIndex).
+  State<double> state(int i) const;
+
+ private:
+  int Lanes() const { return cap_; }
+  void StepPacket(int base, const double* actions, StepResult* out);
+  void WriteObservation(int i);
+
+  SimParams p_;
+  Options opt_;
+  int n_, cap_;                       // instances, rounded up to whole packets
+  std::vector<double> x_;             // kStateSize x cap_, x_[s * cap_ + i]
+  std::vector<double> prev_action_;   // kActDim x cap_
+  std::vector<int> step_;             // control steps taken, per instance
+  std::vector<uint8_t> active_;
+  std::vector<uint64_t> episode_id_;
+  uint64_t next_episode_id_ = 0;
+  std::vector<double> obs_;           // n_ x kObsDim
+  // sin, cos and angle of the tilt at every half substep of an episode, index
+  // step * 2 * substeps + 2 * j + stage.
+  std::vector<double> tilt_sin_, tilt_cos_, tilt_;
+};
+
+// The observation (Eq. 10) of a state at tilt i_t.
+std::array<double, kObsDim> Observe(const State<double>& x, double tilt_rad);
+
+}  // namespace truav::sim

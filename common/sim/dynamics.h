@@ -1,0 +1,236 @@
+// The tilt-rotor's equations of motion (paper Eq. 1-5), written once as templates over T = double
+// (one instance) or T = Packet (kLanes instances in SIMD registers).
+//
+// Frames (../shared/MODEL.md): world W is x forward, y left, z up; body B is FLU. The attitude is
+// the unit quaternion q_WB (body to world). Positive pitch (rotation about +y_B) is nose DOWN.
+// Aerodynamic coefficients use the usual FRD convention; AeroWrench converts at its boundary.
+#pragma once
+
+#include <array>
+
+#include "common/sim/params.h"
+#include "common/sim/simd.h"
+
+namespace truav::sim {
+
+// Indices into the state vector x = (p_W, v_B, q_WB, w_B, thrust).
+enum StateIndex : int {
+  kPx = 0, kPy, kPz,          // position in W (m)
+  kVx, kVy, kVz,              // velocity of the body in W, expressed in B: (u, v, w) (m/s)
+  kQw, kQx, kQy, kQz,         // attitude quaternion q_WB (unit)
+  kWx, kWy, kWz,              // body rates (p, q, r) (rad/s)
+  kT1, kT2, kT3, kT4,         // actual thrust of each motor (N), first-order lag of the command
+  kStateSize
+};
+inline constexpr int kNumMotors = 4;
+
+template <class T>
+using State = std::array<T, kStateSize>;
+
+template <class T>
+struct Vec3 {
+  T x, y, z;
+};
+
+// Force and moment about the centre of mass, both in B (N, N m).
+template <class T>
+struct Wrench {
+  Vec3<T> force_B, moment_B;
+};
+
+// Columns of the rotation matrix R_WB (body to world) from a unit quaternion.
+template <class T>
+struct Rotation {
+  T r00, r01, r02, r10, r11, r12, r20, r21, r22;
+};
+
+template <class T>
+Rotation<T> RotationFromQuaternion(const T& w, const T& x, const T& y, const T& z) {
+  Rotation<T> R;
+  R.r00 = 1.0 - 2.0 * (y * y + z * z);
+  R.r01 = 2.0 * (x * y - w * z);
+  R.r02 = 2.0 * (x * z + w * y);
+  R.r10 = 2.0 * (x * y + w * z);
+  R.r11 = 1.0 - 2.0 * (x * x + z * z);
+  R.r12 = 2.0 * (y * z - w * x);
+  R.r20 = 2.0 * (x * z - w * y);
+  R.r21 = 2.0 * (y * z + w * x);
+  R.r22 = 1.0 - 2.0 * (x * x + y * y);
+  return R;
+}
+
+// Eq. 3-4: rotor force and moment F_T^B, M_T^B = A(i_t) T, with sin/cos of the tilt angle.
+template <class T>
+Wrench<T> RotorWrench(const SimParams& p, const T& s, const T& c, const T& t1, const T& t2,
+                      const T& t3, const T& t4) {
+  const T front = t1 + t2, front_diff = t1 - t2;
+  Wrench<T> w;
+  w.force_B.x = s * front;                                     // row 1
+  w.force_B.y = 0.0 * front;                                   // row 2
+  w.force_B.z = c * front + t3 + t4;                           // row 3
+  w.moment_B.x = (p.ly_m * c - p.k_m * s) * front_diff - p.ly_m * (t3 - t4);   // row 4
+  w.moment_B.y = -p.lx_m * c * front + p.lx_m * (t3 + t4);                     // row 5
+  w.moment_B.z = -(p.ly_m * s + p.k_m * c) * front_diff - p.k_m * (t3 - t4);   // row 6
+  return w;
+}
+
+// Eq. 5: aerodynamic force and moment in B for the air-relative velocity (u, v, w)_B and body
+// rates (p, q, r)_B, FLU. Stall blend of Beard & McLain (Eq. 4.10), wing alpha = body alpha +
+// incidence. Rate damping is written as (0.25 rho V S) * chord * rate, i.e. Q S c / (2V) * rate,
+// so it stays finite (and vanishes) as V -> 0.
+template <class T>
+Wrench<T> AeroWrench(const SimParams& p, const T& u, const T& v_flu, const T& w_flu,
+                     const T& p_rate, const T& q_flu, const T& r_flu) {
+  const config::Aero& a = p.aero;
+  // FRD components.
+  const T v = -v_flu, w = -w_flu, q = -q_flu, r = -r_flu;
+  const T vxz2 = u * u + w * w;
+  const T vxz = Sqrt(vxz2);
+  const T V2 = vxz2 + v * v;
+  const T V = Sqrt(V2);
+  const T alpha = Atan2(w, u);                   // body angle of attack
+  const T beta = Atan2(v, vxz);                  // sideslip, = asin(v / V)
+  const auto has_xz = vxz > 1e-12;
+  const T sa = Select(has_xz, w / Select(has_xz, vxz, Broadcast(1.0, vxz)), Broadcast(0.0, u));
+  const T ca = Select(has_xz, u / Select(has_xz, vxz, Broadcast(1.0, vxz)), Broadcast(1.0, u));
+  // Wing angle of attack and its sine/cosine.
+  const T aw = alpha + a.wing_incidence_rad();
+  const T saw = sa * p.cos_incidence + ca * p.sin_incidence;
+  const T caw = ca * p.cos_incidence - sa * p.sin_incidence;
+  // Stall blend sigma(aw) (B&M 4.10).
+  const double M = a.stall_blend_rate(), a0 = a.stall_alpha0_rad();
+  const T e1 = Exp(-M * (aw - a0)), e2 = Exp(M * (aw + a0));
+  const T sigma = (1.0 + e1 + e2) / ((1.0 + e1) * (1.0 + e2));
+  const T cl_lin = a.cl0() + a.cl_alpha_per_rad() * aw;
+  const T cl_plate = 2.0 * Sign(aw) * saw * saw * caw;
+  const T cl = (1.0 - sigma) * cl_lin + sigma * cl_plate;
+  const T cd = a.cd0() + cl_lin * cl_lin / (kPi * a.oswald_efficiency() * p.aspect_ratio);
+  const T cm = a.cm0() + a.cm_alpha_per_rad() * aw;
+
+  const T qs = 0.5 * a.air_density_kg_m3() * V2 * a.wing_area_m2();   // Q S
+  const T damp = 0.25 * a.air_density_kg_m3() * V * a.wing_area_m2(); // Q S / (2 V)
+  const double b = a.wing_span_m(), c = a.wing_chord_m();
+  const T lift = qs * cl + damp * c * a.cl_q() * q;
+  const T drag = qs * cd;
+  // Stability axes to body (FRD): R_A^B of Eq. 5.
+  const T fx = -drag * ca + lift * sa;
+  const T fz = -drag * sa - lift * ca;
+  const T fy = qs * a.cy_beta_per_rad() * beta;
+  const T l = qs * b * a.cl_beta_per_rad() * beta + damp * b * b * a.cl_p() * p_rate;
+  const T m = qs * c * cm + damp * c * c * a.cm_q() * q;
+  const T n = qs * b * a.cn_beta_per_rad() * beta + damp * b * b * a.cn_r() * r;
+  Wrench<T> out;
+  out.force_B = {fx, -fy, -fz};     // back to FLU
+  out.moment_B = {l, -m, -n};
+  return out;
+}
+
+// Total force and moment in B (Eq. 2): gravity + rotors + aerodynamics; sin/cos of the tilt.
+template <class T>
+Wrench<T> TotalWrench(const SimParams& p, const State<T>& x, const T& sin_tilt,
+                      const T& cos_tilt) {
+  const Rotation<T> R = RotationFromQuaternion(x[kQw], x[kQx], x[kQy], x[kQz]);
+  // Wind in B: R^T wind_W. Air-relative velocity v_air_B = v_B - wind_B.
+  const Eigen::Vector3d& wind = p.wind_W_m_s;
+  const T wind_u = R.r00 * wind.x() + R.r10 * wind.y() + R.r20 * wind.z();
+  const T wind_v = R.r01 * wind.x() + R.r11 * wind.y() + R.r21 * wind.z();
+  const T wind_w = R.r02 * wind.x() + R.r12 * wind.y() + R.r22 * wind.z();
+  Wrench<T> total = RotorWrench(p, sin_tilt, cos_tilt, x[kT1], x[kT2], x[kT3], x[kT4]);
+  const Wrench<T> aero = AeroWrench(p, T(x[kVx] - wind_u), T(x[kVy] - wind_v),
+                                    T(x[kVz] - wind_w), x[kWx], x[kWy], x[kWz]);
+  // Gravity in B: R^T (0, 0, -m g).
+  const double mg = p.mass_kg * p.gravity_m_s2;
+  total.force_B.x = total.force_B.x + aero.force_B.x - mg * R.r20;
+  total.force_B.y = total.force_B.y + aero.force_B.y - mg * R.r21;
+  total.force_B.z = total.force_B.z + aero.force_B.z - mg * R.r22;
+  total.moment_B.x = total.moment_B.x + aero.moment_B.x;
+  total.moment_B.y = total.moment_B.y + aero.moment_B.y;
+  total.moment_B.z = total.moment_B.z + aero.moment_B.z;
+  return total;
+}
+
+// dx/dt for thrust commands cmd (N) (Eq. 1 solved for the accelerations):
+//   v_B' = F_B / m - w_B x v_B,   w_B' = J^-1 (M_B - w_B x J w_B),   p_W' = R_WB v_B,
+//   q' = 0.5 q (0, w_B),          T' = (cmd - T) / tau  (0 when tau = 0: T follows cmd at once).
+template <class T>
+State<T> Derivative(const SimParams& p, const State<T>& x, const std::array<T, 4>& cmd,
+                    const T& sin_tilt, const T& cos_tilt) {
+  const Wrench<T> f = TotalWrench(p, x, sin_tilt, cos_tilt);
+  const Rotation<T> R = RotationFromQuaternion(x[kQw], x[kQx], x[kQy], x[kQz]);
+  const T &u = x[kVx], &v = x[kVy], &w = x[kVz];
+  const T &wx = x[kWx], &wy = x[kWy], &wz = x[kWz];
+  State<T> d;
+  d[kPx] = R.r00 * u + R.r01 * v + R.r02 * w;
+  d[kPy] = R.r10 * u + R.r11 * v + R.r12 * w;
+  d[kPz] = R.r20 * u + R.r21 * v + R.r22 * w;
+  const double inv_m = 1.0 / p.mass_kg;
+  d[kVx] = f.force_B.x * inv_m - (wy * w - wz * v);
+  d[kVy] = f.force_B.y * inv_m - (wz * u - wx * w);
+  d[kVz] = f.force_B.z * inv_m - (wx * v - wy * u);
+  const Eigen::Matrix3d& J = p.inertia_kg_m2;
+  const Eigen::Matrix3d& Ji = p.inertia_inv;
+  const T hx = J(0, 0) * wx + J(0, 1) * wy + J(0, 2) * wz;
+  const T hy = J(1, 0) * wx + J(1, 1) * wy + J(1, 2) * wz;
+  const T hz = J(2, 0) * wx + J(2, 1) * wy + J(2, 2) * wz;
+  const T mx = f.moment_B.x - (wy * hz - wz * hy);
+  const T my = f.moment_B.y - (wz * hx - wx * hz);
+  const T mz = f.moment_B.z - (wx * hy - wy * hx);
+  d[kWx] = Ji(0, 0) * mx + Ji(0, 1) * my + Ji(0, 2) * mz;
+  d[kWy] = Ji(1, 0) * mx + Ji(1, 1) * my + Ji(1, 2) * mz;
+  d[kWz] = Ji(2, 0) * mx + Ji(2, 1) * my + Ji(2, 2) * mz;
+  const T &qw = x[kQw], &qx = x[kQx], &qy = x[kQy], &qz = x[kQz];
+  d[kQw] = -0.5 * (qx * wx + qy * wy + qz * wz);
+  d[kQx] = 0.5 * (qw * wx + qy * wz - qz * wy);
+  d[kQy] = 0.5 * (qw * wy - qx * wz + qz * wx);
+  d[kQz] = 0.5 * (qw * wz + qx * wy - qy * wx);
+  const double inv_tau = p.motor_tau_s > 0 ? 1.0 / p.motor_tau_s : 0.0;
+  for (int i = 0; i < kNumMotors; ++i) d[kT1 + i] = (cmd[i] - x[kT1 + i]) * inv_tau;
+  return d;
+}
+
+// Tilt sine and cosine at the three RK4 stage times t, t + h/2, t + h of one substep.
+template <class T>
+struct StageTilt {
+  T s[3], c[3];
+};
+
+// One classical RK4 step of length h with the commands held; normalises the quaternion after.
+// With tau = 0 the motors are set to the command first and stay there.
+template <class T>
+void Rk4Step(const SimParams& p, State<T>& x, const std::array<T, 4>& cmd, double h,
+             const StageTilt<T>& tilt) {
+  if (p.motor_tau_s <= 0) {
+    for (int i = 0; i < kNumMotors; ++i) x[kT1 + i] = cmd[i];
+  }
+  auto axpy = [](const State<T>& a, const State<T>& k, double s) {
+    State<T> r;
+    for (int i = 0; i < kStateSize; ++i) r[i] = a[i] + s * k[i];
+    return r;
+  };
+  const State<T> k1 = Derivative(p, x, cmd, tilt.s[0], tilt.c[0]);
+  const State<T> k2 = Derivative(p, axpy(x, k1, h / 2), cmd, tilt.s[1], tilt.c[1]);
+  const State<T> k3 = Derivative(p, axpy(x, k2, h / 2), cmd, tilt.s[1], tilt.c[1]);
+  const State<T> k4 = Derivative(p, axpy(x, k3, h), cmd, tilt.s[2], tilt.c[2]);
+  for (int i = 0; i < kStateSize; ++i) {
+    x[i] = x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  }
+  const T n = Sqrt(x[kQw] * x[kQw] + x[kQx] * x[kQx] + x[kQy] * x[kQy] + x[kQz] * x[kQz]);
+  const T inv_n = 1.0 / n;
+  for (int i = kQw; i <= kQz; ++i) x[i] = x[i] * inv_n;
+}
+
+// ZYX Euler angles (roll, pitch, yaw) of q_WB: R_WB = Rz(yaw) Ry(pitch) Rx(roll).
+template <class T>
+Vec3<T> EulerFromQuaternion(const T& w, const T& x, const T& y, const T& z) {
+  const Rotation<T> R = RotationFromQuaternion(w, x, y, z);
+  Vec3<T> e;
+  e.x = Atan2(R.r21, R.r22);
+  e.y = Atan2(T(-R.r20), Sqrt(R.r21 * R.r21 + R.r22 * R.r22));
+  e.z = Atan2(R.r10, R.r00);
+  return e;
+}
+
+// Unit quaternion q_WB of ZYX Euler angles (scalar only; used at reset).
+std::array<double, 4> QuaternionFromEuler(double roll, double pitch, double yaw);
+
+}  // namespace truav::sim

@@ -1,0 +1,1 @@
+# idl: see issues; filled in by later work

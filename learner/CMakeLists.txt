@@ -1,0 +1,1 @@
+# learner: see issues; filled in by later work
