@@ -1,1 +1,0 @@
-# actor: see issues; filled in by later work

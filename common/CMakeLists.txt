@@ -1,8 +1,9 @@
 add_subdirectory(proto)
 
-# truav_common: configuration, the simulator, the classical controller, evaluation.
+# truav_common: configuration and the simulator.
 add_library(truav_common STATIC
   config/load.cc
+  config/sim_rules.cc
   sim/params.cc
   sim/tilt.cc
   sim/dynamics.cc
@@ -10,3 +11,7 @@ add_library(truav_common STATIC
 )
 target_include_directories(truav_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(truav_common PUBLIC truav_proto Eigen3::Eigen spdlog::spdlog)
+
+add_subdirectory(control)  # classical baseline controller
+add_subdirectory(eval)     # evaluation of controllers, truav-eval
+add_subdirectory(dds)      # DDS transport shared by actor and learner

@@ -1,1 +1,0 @@
-# idl: see issues; filled in by later work

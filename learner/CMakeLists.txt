@@ -1,1 +1,0 @@
-# learner: see issues; filled in by later work

@@ -1,11 +1,22 @@
 include(GoogleTest)
 
 # One test binary per area; gtest_discover_tests registers every TEST with ctest.
+# Usage: truav_test(<name> LIBS <libs...> SOURCES <files...>)
 function(truav_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE GTest::gtest_main ${TRUAV_TEST_LIBS})
+  cmake_parse_arguments(T "" "" "LIBS;SOURCES" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock ${T_LIBS})
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# Google Benchmark binaries: built with the tests, run by hand or by deploy/bench.sh.
+function(truav_bench name)
+  cmake_parse_arguments(B "" "" "LIBS;SOURCES" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark ${B_LIBS})
+endfunction()
+
 add_subdirectory(common)
-add_subdirectory(bench)
+add_subdirectory(control)
+add_subdirectory(learner)
+add_subdirectory(dds)

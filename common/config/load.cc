@@ -1,5 +1,7 @@
 #include "common/config/load.h"
 
+#include "common/config/rules.h"
+
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
@@ -137,87 +139,9 @@ Status CheckComplete(const pb::Message& m, FieldPath& path, const Locator& where
   return Status::Ok();
 }
 
-// Range checks of physically meaningful values. Each rule names a field by its path from sim.
-struct Rule {
-  std::string field;  // dotted path below SimConfig
-  std::function<bool(const SimConfig&)> ok;
-  std::string requirement;
-  std::function<double(const SimConfig&)> value;
-};
-
-std::vector<Rule> Rules() {
-  auto gt0 = [](auto get) { return [get](const SimConfig& s) { return get(s) > 0; }; };
-  auto ge0 = [](auto get) { return [get](const SimConfig& s) { return get(s) >= 0; }; };
-  std::vector<Rule> rules;
-  auto add = [&](std::string field, auto get, std::function<bool(const SimConfig&)> ok,
-                 std::string req) {
-    rules.push_back({std::move(field), std::move(ok), std::move(req),
-                     [get](const SimConfig& s) { return static_cast<double>(get(s)); }});
-  };
-#define TRUAV_GET(expr) [](const SimConfig& s) { return (expr); }
-  auto positive = [&](std::string field, auto get) { add(field, get, gt0(get), "must be > 0"); };
-  auto nonneg = [&](std::string field, auto get) { add(field, get, ge0(get), "must be >= 0"); };
-  positive("airframe.mass_kg", TRUAV_GET(s.airframe().mass_kg()));
-  positive("airframe.lx_m", TRUAV_GET(s.airframe().lx_m()));
-  positive("airframe.ly_m", TRUAV_GET(s.airframe().ly_m()));
-  nonneg("airframe.k_m", TRUAV_GET(s.airframe().k_m()));
-  positive("airframe.gravity_m_s2", TRUAV_GET(s.airframe().gravity_m_s2()));
-  nonneg("aero.air_density_kg_m3", TRUAV_GET(s.aero().air_density_kg_m3()));
-  positive("aero.wing_area_m2", TRUAV_GET(s.aero().wing_area_m2()));
-  positive("aero.wing_span_m", TRUAV_GET(s.aero().wing_span_m()));
-  positive("aero.wing_chord_m", TRUAV_GET(s.aero().wing_chord_m()));
-  positive("aero.oswald_efficiency", TRUAV_GET(s.aero().oswald_efficiency()));
-  positive("aero.stall_alpha0_rad", TRUAV_GET(s.aero().stall_alpha0_rad()));
-  positive("aero.stall_blend_rate", TRUAV_GET(s.aero().stall_blend_rate()));
-  add("aero.wing_incidence_rad", TRUAV_GET(s.aero().wing_incidence_rad()),
-      TRUAV_GET(std::abs(s.aero().wing_incidence_rad()) < 0.5), "must be within +-0.5 rad");
-  positive("motors.max_thrust_fraction_of_weight",
-           TRUAV_GET(s.motors().max_thrust_fraction_of_weight()));
-  nonneg("motors.time_constant_s", TRUAV_GET(s.motors().time_constant_s()));
-  positive("integration.control_step_s", TRUAV_GET(s.integration().control_step_s()));
-  add("integration.substeps", TRUAV_GET(s.integration().substeps()),
-      TRUAV_GET(s.integration().substeps() >= 1 && s.integration().substeps() <= 1000),
-      "must be in [1, 1000]");
-  add("episode.max_steps", TRUAV_GET(s.episode().max_steps()),
-      TRUAV_GET(s.episode().max_steps() >= 1 && s.episode().max_steps() <= 100000),
-      "must be in [1, 100000]");
-  positive("episode.tilt_duration_s", TRUAV_GET(s.episode().tilt_duration_s()));
-  nonneg("episode.initial.euler_max_abs_rad", TRUAV_GET(s.episode().initial().euler_max_abs_rad()));
-  add("episode.initial.euler_max_abs_rad", TRUAV_GET(s.episode().initial().euler_max_abs_rad()),
-      TRUAV_GET(s.episode().initial().euler_max_abs_rad() < 1.5),
-      "must be < 1.5 rad (pitch must stay away from the Euler singularity)");
-  nonneg("episode.initial.velocity_max_abs_m_s",
-         TRUAV_GET(s.episode().initial().velocity_max_abs_m_s()));
-  nonneg("episode.initial.y_max_abs_m", TRUAV_GET(s.episode().initial().y_max_abs_m()));
-  nonneg("episode.initial.z_max_dev_m", TRUAV_GET(s.episode().initial().z_max_dev_m()));
-  positive("episode.target.speed_m_s", TRUAV_GET(s.episode().target().speed_m_s()));
-  add("episode.bounds.z_max_m", TRUAV_GET(s.episode().bounds().z_max_m()),
-      TRUAV_GET(s.episode().bounds().z_max_m() > s.episode().bounds().z_min_m()),
-      "must be above episode.bounds.z_min_m");
-  add("episode.initial.z_max_dev_m", TRUAV_GET(s.episode().initial().z_max_dev_m()),
-      TRUAV_GET(s.episode().target().z_m() - s.episode().initial().z_max_dev_m() >
-                    s.episode().bounds().z_min_m() &&
-                s.episode().target().z_m() + s.episode().initial().z_max_dev_m() <
-                    s.episode().bounds().z_max_m()),
-      "initial altitudes (target.z_m +- this) must lie inside the episode bounds");
-  add("episode.initial.y_max_abs_m", TRUAV_GET(s.episode().initial().y_max_abs_m()),
-      TRUAV_GET(std::abs(s.episode().target().y_m()) + s.episode().initial().y_max_abs_m() <
-                s.episode().bounds().y_max_abs_m()),
-      "initial y (target.y_m +- this) must lie inside episode.bounds.y_max_abs_m");
-  positive("episode.bounds.roll_pitch_max_abs_rad",
-           TRUAV_GET(s.episode().bounds().roll_pitch_max_abs_rad()));
-  positive("episode.bounds.body_rate_max_rad_s",
-           TRUAV_GET(s.episode().bounds().body_rate_max_rad_s()));
-  nonneg("success.euler_max_abs_rad", TRUAV_GET(s.success().euler_max_abs_rad()));
-  nonneg("success.z_max_dev_m", TRUAV_GET(s.success().z_max_dev_m()));
-  nonneg("success.y_max_abs_m", TRUAV_GET(s.success().y_max_abs_m()));
-#undef TRUAV_GET
-  return rules;
-}
-
 FieldPath Resolve(const std::string& dotted) {
-  FieldPath path{RunConfig::descriptor()->FindFieldByName("sim")};
-  const pb::Descriptor* d = SimConfig::descriptor();
+  FieldPath path;
+  const pb::Descriptor* d = RunConfig::descriptor();
   std::stringstream ss(dotted);
   std::string part;
   while (std::getline(ss, part, '.')) {
@@ -235,26 +159,23 @@ std::string Num(double v) {
   return os.str();
 }
 
-Status ValidateWith(const SimConfig& sim, const Locator& where) {
-  RunConfig wrapper;
-  *wrapper.mutable_sim() = sim;
-  FieldPath path;
-  Status s = CheckComplete(wrapper, path, where);
-  if (!s.ok()) return s;
-  for (const Rule& rule : Rules()) {
-    if (!rule.ok(sim)) {
-      FieldPath p = Resolve(rule.field);
-      return Status::Error(where.Where(p) + ": " + PathName(p) + ": " + rule.requirement +
-                           " (got " + Num(rule.value(sim)) + ")");
-    }
-  }
-  const auto& a = sim.airframe();
+// The rule set of each top-level section of RunConfig.
+struct Section {
+  const char* name;
+  RuleSet (*rules)();
+};
+const Section kSections[] = {
+    {"sim", SimRules},
+};
+
+Status CheckInertia(const RunConfig& c, const Locator& where) {
+  const auto& a = c.sim().airframe();
   Eigen::Matrix3d J;
   J << a.ixx_kg_m2(), a.ixy_kg_m2(), a.ixz_kg_m2(), a.ixy_kg_m2(), a.iyy_kg_m2(), a.iyz_kg_m2(),
       a.ixz_kg_m2(), a.iyz_kg_m2(), a.izz_kg_m2();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(J);
   if (eig.eigenvalues().minCoeff() <= 0) {
-    FieldPath p = Resolve("airframe.ixx_kg_m2");
+    FieldPath p = Resolve("sim.airframe.ixx_kg_m2");
     return Status::Error(where.Where(p) + ": sim.airframe.i*_kg_m2: inertia tensor must be " +
                          "positive definite (smallest eigenvalue " +
                          Num(eig.eigenvalues().minCoeff()) + ")");
@@ -262,16 +183,51 @@ Status ValidateWith(const SimConfig& sim, const Locator& where) {
   return Status::Ok();
 }
 
-}  // namespace
-
-Status ValidateSimConfig(const SimConfig& sim, const std::string& where) {
-  std::vector<ParsedFile> chain(1);
-  chain[0].name = where;
-  *chain[0].message.mutable_sim() = sim;
-  return ValidateWith(sim, Locator(&chain));
+Status ValidateWith(const RunConfig& config, const std::vector<std::string>& required,
+                    const Locator& where) {
+  const pb::Descriptor* d = RunConfig::descriptor();
+  const pb::Reflection* r = config.GetReflection();
+  for (const std::string& name : required) {
+    const pb::FieldDescriptor* f = d->FindFieldByName(name);
+    if (f == nullptr || !r->HasField(config, f)) {
+      return Status::Error(where.Where({}) + ": missing section '" + name + "' (this program " +
+                           "needs it; see common/proto/truav/config.proto)");
+    }
+  }
+  // Every field of a present section must be given.
+  for (int i = 0; i < d->field_count(); ++i) {
+    const pb::FieldDescriptor* f = d->field(i);
+    if (f->cpp_type() != pb::FieldDescriptor::CPPTYPE_MESSAGE || !r->HasField(config, f)) continue;
+    FieldPath path{f};
+    Status s = CheckComplete(r->GetMessage(config, f), path, where);
+    if (!s.ok()) return s;
+  }
+  for (const Section& section : kSections) {
+    if (!r->HasField(config, d->FindFieldByName(section.name))) continue;
+    for (const Rule& rule : section.rules().rules()) {
+      if (!rule.ok(config)) {
+        FieldPath p = Resolve(rule.field);
+        return Status::Error(where.Where(p) + ": " + PathName(p) + ": " + rule.requirement +
+                             " (got " + Num(rule.value(config)) + ")");
+      }
+    }
+  }
+  if (config.has_sim()) return CheckInertia(config, where);
+  return Status::Ok();
 }
 
-StatusOr<RunConfig> ParseRunConfig(const std::string& text, const std::string& name) {
+}  // namespace
+
+Status ValidateRunConfig(const RunConfig& config, const std::vector<std::string>& required,
+                         const std::string& where) {
+  std::vector<ParsedFile> chain(1);
+  chain[0].name = where;
+  chain[0].message = config;
+  return ValidateWith(config, required, Locator(&chain));
+}
+
+StatusOr<RunConfig> ParseRunConfig(const std::string& text, const std::string& name,
+                                   const std::vector<std::string>& required) {
   std::vector<ParsedFile> chain(1);
   chain[0].name = name;
   Status s = ParseOne(text, chain[0]);
@@ -279,12 +235,13 @@ StatusOr<RunConfig> ParseRunConfig(const std::string& text, const std::string& n
   if (chain[0].message.has_base()) {
     return Status::Error(name + ": base: not allowed in a config given as text");
   }
-  s = ValidateWith(chain[0].message.sim(), Locator(&chain));
+  s = ValidateWith(chain[0].message, required, Locator(&chain));
   if (!s.ok()) return s;
   return chain[0].message;
 }
 
-StatusOr<RunConfig> LoadRunConfig(const std::string& path) {
+StatusOr<RunConfig> LoadRunConfig(const std::string& path,
+                                  const std::vector<std::string>& required) {
   // Parse the chain from the named file down to its root base.
   std::vector<ParsedFile> chain;  // most-derived first while collecting
   std::set<std::string> seen;
@@ -314,7 +271,7 @@ StatusOr<RunConfig> LoadRunConfig(const std::string& path) {
   RunConfig merged;
   for (const ParsedFile& f : chain) merged.MergeFrom(f.message);
   merged.clear_base();
-  Status s = ValidateWith(merged.sim(), Locator(&chain));
+  Status s = ValidateWith(merged, required, Locator(&chain));
   if (!s.ok()) return s;
   return merged;
 }

@@ -1,5 +1,4 @@
-set(TRUAV_TEST_LIBS truav_common)
-truav_test(truav_common_tests
+truav_test(truav_common_tests LIBS truav_common SOURCES
   config_test.cc
   dynamics_test.cc
 )
