@@ -1,0 +1,44 @@
+#include "common/dds/config.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+#ifndef TRUAV_DEFAULT_DDS_CONFIG
+#error "TRUAV_DEFAULT_DDS_CONFIG must be defined by common/dds/CMakeLists.txt"
+#endif
+
+namespace truav::dds {
+
+std::string DefaultLocalConfigPath() { return TRUAV_DEFAULT_DDS_CONFIG; }
+
+StatusOr<std::string> UseDefaultConfigIfUnset(const std::string& path) {
+  if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && uri[0] != '\0') {
+    spdlog::info("dds: using CYCLONEDDS_URI={}", uri);
+    return std::string(uri);
+  }
+  const std::string file = path.empty() ? DefaultLocalConfigPath() : path;
+  std::error_code ec;
+  const auto abs = std::filesystem::absolute(file, ec);
+  if (ec || !std::filesystem::is_regular_file(abs, ec))
+    return Status::Error("DDS configuration " + file +
+                         " not found; set CYCLONEDDS_URI=file:///path/to/cyclonedds.xml");
+  const std::string uri = "file://" + abs.string();
+  if (setenv("CYCLONEDDS_URI", uri.c_str(), 1) != 0)
+    return Status::Error("setting CYCLONEDDS_URI failed");
+  spdlog::info("dds: CYCLONEDDS_URI unset, using {}", uri);
+  return uri;
+}
+
+StatusOr<std::string> ReadConfigFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return Status::Error("cannot read DDS configuration " + path);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace truav::dds

@@ -1,0 +1,113 @@
+// The C++ view of truav's DDS wire contract (idl/truav_msgs.idl). These plain structs are what the
+// actor, learner and monitor code handle; common/dds converts them to and from the idlc-generated
+// C types, stamps the schema version, sizes and run tag on the way out, and validates all of it on
+// the way in (common/dds/validate.h). Fields mirror the IDL; see there for their meaning.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/sim/batch_env.h"
+#include "common/status.h"
+
+namespace truav::dds {
+
+inline constexpr uint32_t kSchemaVersion = 1;  // == truav_msg_SCHEMA_VERSION
+inline constexpr int kObsDim = sim::kObsDim;   // == truav_msg_OBS_DIM (static_assert in wire.cc)
+inline constexpr int kActDim = sim::kActDim;   // == truav_msg_ACT_DIM
+
+// Segment::step_flags values (at most one per step).
+inline constexpr uint8_t kStepTerminated = 1;  // terminal state: no bootstrap
+inline constexpr uint8_t kStepTruncated = 2;   // cut at max_steps alive: bootstrap from final_obs
+
+// Limits a receiver enforces beyond the IDL (a sample over them is rejected as kSizes).
+inline constexpr uint32_t kMaxSegmentSteps = 65536;
+inline constexpr size_t kMaxPolicyBytes = 64u << 20;  // 64 MiB
+inline constexpr size_t kMaxRunTagLength = 64;        // == truav_msg_RUN_TAG_MAX
+inline constexpr size_t kMaxHostLength = 255;         // == truav_msg_HOST_MAX
+
+// Actor -> learner. num_steps = T; arrays are row-major per step.
+struct Segment {
+  uint32_t actor_id = 0;
+  uint32_t env_instance = 0;
+  uint64_t policy_version = 0;
+  uint64_t seq = 0;                     // per (actor_id, env_instance), consecutive from 0
+  uint32_t num_steps = 0;               // T
+  std::vector<float> obs;               // T x kObsDim: what the policy acted on
+  std::vector<float> actions;           // T x kActDim: as sampled (before clipping)
+  std::vector<float> log_probs;         // T: behaviour log-probabilities
+  std::vector<float> rewards;           // T
+  std::vector<uint8_t> step_flags;      // T: 0, kStepTerminated or kStepTruncated
+  std::vector<float> final_obs;         // (#truncated steps) x kObsDim, in step order
+  std::vector<float> next_obs;          // kObsDim: observation after the last step
+  std::vector<float> episode_returns;   // per episode ended in this segment
+  std::vector<uint32_t> episode_lengths;
+  std::vector<uint8_t> episode_success;  // 0 or 1
+  int64_t timestamp_ns = 0;             // Unix ns; 0 = filled in by Publisher
+};
+
+// Learner -> actors. policy is opaque bytes (a serialised Protobuf policy); checksum is
+// Checksum64(policy); 0 = filled in by Publisher.
+struct PolicyWeights {
+  uint64_t version = 0;
+  uint64_t iteration = 0;
+  std::string policy;
+  uint64_t checksum = 0;
+  int64_t timestamp_ns = 0;
+};
+
+// Actor -> monitor (and learner), keyed by actor_id.
+struct ActorStatus {
+  uint32_t actor_id = 0;
+  std::string host;
+  int32_t pid = 0;
+  uint32_t num_envs = 0;
+  double env_steps_per_s = 0;
+  uint64_t env_steps = 0;
+  uint64_t episodes = 0;
+  uint64_t segments_sent = 0;
+  uint64_t policy_version = 0;
+  uint32_t return_count = 0;  // episodes in the return window; 0 = no statistics yet
+  double return_mean = 0, return_std = 0, return_min = 0, return_max = 0;
+  double episode_length_mean = 0;
+  double success_rate = 0;
+  uint64_t messages_rejected = 0;
+  int64_t timestamp_ns = 0;
+};
+
+// Learner -> monitor, one per iteration, keyed by run tag. All values must be finite.
+struct LearnerMetrics {
+  uint64_t iteration = 0;
+  uint64_t env_steps = 0;
+  uint64_t policy_version = 0;
+  uint64_t episodes = 0;
+  double return_mean = 0, return_std = 0, return_min = 0, return_max = 0;
+  double episode_length_mean = 0;
+  double success_rate = 0;
+  double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
+  double explained_variance = 0;
+  double learning_rate = 0;
+  double env_steps_per_s = 0;
+  double time_wait_s = 0, time_update_s = 0, time_dds_s = 0;
+  double wall_time_s = 0;
+  uint32_t actors_alive = 0;
+  uint64_t segments_used = 0;
+  uint64_t segments_dropped = 0;
+  int64_t timestamp_ns = 0;
+};
+
+// FNV-1a 64 of bytes: PolicyWeights.checksum.
+uint64_t Checksum64(std::string_view bytes);
+
+// A run tag is [A-Za-z0-9_]{1,64}; it becomes part of every topic name.
+Status CheckRunTag(std::string_view run_tag);
+
+// The four topics of a run.
+enum class TopicKind { kSegments, kWeights, kActorStatus, kLearnerMetrics };
+// "truav/<run_tag>/segments", ".../weights", ".../actor_status", ".../learner_metrics".
+std::string TopicName(std::string_view run_tag, TopicKind kind);
+const char* TopicKindName(TopicKind kind);
+
+}  // namespace truav::dds

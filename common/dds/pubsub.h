@@ -1,0 +1,151 @@
+// Typed DDS writers and readers for truav's four topics, with the QoS of issue 4 on both sides:
+//
+//   topic                      reliability  durability       history           resources
+//   truav/<tag>/weights        reliable     transient-local  keep-last 1       -
+//   truav/<tag>/segments       reliable     volatile         keep-all          bounded (options)
+//   truav/<tag>/actor_status   reliable     transient-local  keep-last 1/key   - (key actor_id)
+//   truav/<tag>/learner_metrics reliable    transient-local  keep-last 1/key   - (key run_tag)
+//
+// Weights: a late-joining actor receives the current policy at once. Segments: nothing is lost
+// while the learner keeps up; when its reader cache (SubscriberOptions::max_samples) is full the
+// writers block (flow control) for at most PublisherOptions::max_blocking and Publish then fails
+// with a timeout, so memory stays bounded on both sides. Status/metrics: a monitor started at any
+// time sees the latest sample of every actor and the learner's latest metrics.
+//
+// Subscriber::Take waits on a DDS waitset (never sleep-polls), skips samples without valid data,
+// validates every sample (wire.h) and drops, counts and logs bad ones. Publisher::Publish
+// validates before writing, so a local bug is reported to the caller instead of being dropped
+// silently at the reader.
+//
+// Thread safety: Publish may be called from several threads; Take from one thread at a time;
+// Interrupt, stats and counters from any thread.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <dds/dds.h>
+
+#include "common/dds/messages.h"
+#include "common/dds/participant.h"
+#include "common/dds/transport.h"
+#include "common/dds/wire.h"
+
+namespace truav::dds {
+
+struct PublisherOptions {
+  // A reliable write blocks at most this long when the writer's history or a reader's cache is
+  // full, then fails (Publisher::stats().timeouts counts these).
+  Duration max_blocking = std::chrono::seconds(1);
+  // Segments only: at most this many samples in the writer's history (unacknowledged).
+  int32_t max_samples = 256;
+  // Stamps timestamp_ns when a message leaves it 0. nullptr = SystemClock.
+  const Clock* clock = nullptr;
+};
+
+struct SubscriberOptions {
+  // Segments only: at most this many received samples buffered in the reader (~20 KB each for
+  // T = 200) before writers are held back.
+  int32_t max_samples = 1024;
+  // Status/metrics only: samples kept per key until taken (1 = the latest only). Weights are
+  // always keep-last 1.
+  int32_t history_depth = 1;
+};
+
+struct PublisherStats {
+  uint64_t published = 0;
+  uint64_t invalid = 0;   // refused by local validation
+  uint64_t timeouts = 0;  // write blocked past max_blocking
+  uint64_t errors = 0;    // other DDS errors
+  int64_t busy_ns = 0;    // time spent in Publish (convert, validate, serialise, send)
+};
+
+struct SubscriberStats {
+  uint64_t received = 0;  // valid samples returned by Take
+  std::array<uint64_t, kNumRejectReasons> rejected{};  // by RejectReason
+  uint64_t rejected_total = 0;
+  int64_t busy_ns = 0;    // time spent taking, validating and converting (not waiting)
+};
+
+template <class Msg>
+class Publisher final : public Sink<Msg> {
+ public:
+  static StatusOr<std::unique_ptr<Publisher>> Create(std::shared_ptr<Participant> participant,
+                                                     const PublisherOptions& options = {});
+  ~Publisher() override;
+
+  Status Publish(const Msg& msg) override;
+  // Subscribers currently matched (e.g. is a learner listening?).
+  uint32_t matched_subscribers() const;
+  // Waits (on a waitset, at most timeout) until at least n subscribers are matched.
+  Status WaitForSubscribers(uint32_t n, Duration timeout);
+  PublisherStats stats() const;
+  const std::string& topic_name() const { return topic_name_; }
+  dds_entity_t writer_handle() const { return writer_; }
+
+ private:
+  Publisher() = default;
+  std::shared_ptr<Participant> participant_;
+  const Clock* clock_ = nullptr;
+  std::string topic_name_;
+  dds_entity_t topic_ = 0, writer_ = 0, match_ws_ = 0;
+  std::atomic<uint64_t> published_{0}, invalid_{0}, timeouts_{0}, errors_{0};
+  std::atomic<int64_t> busy_ns_{0};
+};
+
+template <class Msg>
+class Subscriber final : public Source<Msg> {
+ public:
+  static StatusOr<std::unique_ptr<Subscriber>> Create(std::shared_ptr<Participant> participant,
+                                                      const SubscriberOptions& options = {});
+  ~Subscriber() override;
+
+  StatusOr<size_t> Take(std::vector<Msg>* out, size_t max, Duration timeout) override;
+  void Interrupt() override;
+  // Publishers currently matched (e.g. how many actors have a segment writer).
+  uint32_t matched_publishers() const;
+  // Waits (on a waitset, at most timeout) until at least n publishers are matched.
+  Status WaitForPublishers(uint32_t n, Duration timeout);
+  uint64_t rejected(RejectReason reason) const {
+    return rejected_[static_cast<int>(reason)].load(std::memory_order_relaxed);
+  }
+  uint64_t rejected_total() const;
+  uint64_t received() const { return received_.load(std::memory_order_relaxed); }
+  SubscriberStats stats() const;
+  const std::string& topic_name() const { return topic_name_; }
+  dds_entity_t reader_handle() const { return reader_; }
+
+ private:
+  Subscriber() = default;
+  // Takes what is available without waiting; *taken counts all samples taken (valid or not).
+  StatusOr<size_t> TakeAvailable(std::vector<Msg>* out, size_t max, size_t* taken);
+  void CountRejection(const Rejection& r);
+
+  std::shared_ptr<Participant> participant_;
+  std::string topic_name_;
+  dds_entity_t topic_ = 0, reader_ = 0, readcond_ = 0, guard_ = 0, ws_ = 0, match_ws_ = 0;
+  std::atomic<uint64_t> received_{0};
+  std::array<std::atomic<uint64_t>, kNumRejectReasons> rejected_{};
+  std::atomic<int64_t> busy_ns_{0};
+};
+
+using SegmentPublisher = Publisher<Segment>;
+using SegmentSubscriber = Subscriber<Segment>;
+using WeightsPublisher = Publisher<PolicyWeights>;
+using WeightsSubscriber = Subscriber<PolicyWeights>;
+using ActorStatusPublisher = Publisher<ActorStatus>;
+using ActorStatusSubscriber = Subscriber<ActorStatus>;
+using MetricsPublisher = Publisher<LearnerMetrics>;
+using MetricsSubscriber = Subscriber<LearnerMetrics>;
+
+// The QoS a truav writer (writer = true) or reader of the topic uses (caller deletes it with
+// dds_delete_qos). Exposed for tools that create raw DDS entities (tests, foreign writers).
+dds_qos_t* MakeQos(TopicKind kind, bool writer, const PublisherOptions& pub,
+                   const SubscriberOptions& sub);
+
+}  // namespace truav::dds
