@@ -204,7 +204,8 @@ Status ValidateWith(const RunConfig& config, const std::vector<std::string>& req
   }
   for (const Section& section : kSections) {
     if (!r->HasField(config, d->FindFieldByName(section.name))) continue;
-    for (const Rule& rule : section.rules().rules()) {
+    const RuleSet rules = section.rules();
+    for (const Rule& rule : rules.rules()) {
       if (!rule.ok(config)) {
         FieldPath p = Resolve(rule.field);
         return Status::Error(where.Where(p) + ": " + PathName(p) + ": " + rule.requirement +

@@ -2,17 +2,33 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 
 #include "common/sim/tilt.h"
 
 namespace truav::sim {
 namespace {
 
-// Uniform in [-1, 1) from 53 random bits (the same on every platform, unlike std distributions).
-double UniformSym(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-52 - 1.0;
-}
+// SplitMix64 (Steele, Lea, Flood 2014): a counter-based generator, so that an episode's initial
+// state is a pure function of (seed, episode id) and costs a few nanoseconds to draw.
+class EpisodeRng {
+ public:
+  EpisodeRng(uint64_t seed, uint64_t episode_id)
+      : state_(seed * 0x9E3779B97F4A7C15ull ^ (episode_id + 0x632BE59BD9B4E019ull)) {
+    Next();
+  }
+  uint64_t Next() {
+    uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  // Uniform in [-1, 1) from 53 random bits (the same on every platform, unlike std
+  // distributions).
+  double UniformSym() { return static_cast<double>(Next() >> 11) * 0x1.0p-52 - 1.0; }
+
+ private:
+  uint64_t state_;
+};
 
 template <class T>
 Vec3<T> BodyToWorld(const Rotation<T>& R, const T& x, const T& y, const T& z) {
@@ -67,16 +83,13 @@ void BatchEnv::Reset(int i, uint64_t episode_id) {
   double roll = 0, pitch = 0, yaw = 0, y = target.y_m(), z = target.z_m();
   Eigen::Vector3d v_W = Eigen::Vector3d::Zero();
   if (opt_.initial == InitialMode::kRandom) {
-    std::seed_seq seq{static_cast<uint32_t>(opt_.seed), static_cast<uint32_t>(opt_.seed >> 32),
-                      static_cast<uint32_t>(episode_id),
-                      static_cast<uint32_t>(episode_id >> 32)};
-    std::mt19937_64 rng(seq);
-    roll = init.euler_max_abs_rad() * UniformSym(rng);
-    pitch = init.euler_max_abs_rad() * UniformSym(rng);
-    yaw = init.euler_max_abs_rad() * UniformSym(rng);
-    for (int k = 0; k < 3; ++k) v_W[k] = init.velocity_max_abs_m_s() * UniformSym(rng);
-    y += init.y_max_abs_m() * UniformSym(rng);
-    z += init.z_max_dev_m() * UniformSym(rng);
+    EpisodeRng rng(opt_.seed, episode_id);
+    roll = init.euler_max_abs_rad() * rng.UniformSym();
+    pitch = init.euler_max_abs_rad() * rng.UniformSym();
+    yaw = init.euler_max_abs_rad() * rng.UniformSym();
+    for (int k = 0; k < 3; ++k) v_W[k] = init.velocity_max_abs_m_s() * rng.UniformSym();
+    y += init.y_max_abs_m() * rng.UniformSym();
+    z += init.z_max_dev_m() * rng.UniformSym();
   }
   const std::array<double, 4> q = QuaternionFromEuler(roll, pitch, yaw);
   const Rotation<double> R = RotationFromQuaternion(q[0], q[1], q[2], q[3]);

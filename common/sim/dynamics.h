@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 
 #include "common/sim/params.h"
 #include "common/sim/simd.h"
@@ -75,8 +76,8 @@ Wrench<T> RotorWrench(const SimParams& p, const T& s, const T& c, const T& t1, c
 }
 
 // Eq. 5: aerodynamic force and moment in B for the air-relative velocity (u, v, w)_B and body
-// rates (p, q, r)_B, FLU. Stall blend of Beard & McLain (Eq. 4.10), wing alpha = body alpha +
-// incidence. Rate damping is written as (0.25 rho V S) * chord * rate, i.e. Q S c / (2V) * rate,
+// rates (p, q, r)_B, FLU. Stall blend sigma of Beard & McLain (Eq. 4.10) applied to lift, drag
+// and pitching moment; wing alpha = body alpha + incidence. Rate damping is written as (0.25 rho V S) * chord * rate, i.e. Q S c / (2V) * rate,
 // so it stays finite (and vanishes) as V -> 0.
 template <class T>
 Wrench<T> AeroWrench(const SimParams& p, const T& u, const T& v_flu, const T& w_flu,
@@ -88,36 +89,54 @@ Wrench<T> AeroWrench(const SimParams& p, const T& u, const T& v_flu, const T& w_
   const T vxz = Sqrt(vxz2);
   const T V2 = vxz2 + v * v;
   const T V = Sqrt(V2);
-  const T alpha = Atan2(w, u);                   // body angle of attack
   const T beta = Atan2(v, vxz);                  // sideslip, = asin(v / V)
   const auto has_xz = vxz > 1e-12;
-  const T sa = Select(has_xz, w / Select(has_xz, vxz, Broadcast(1.0, vxz)), Broadcast(0.0, u));
-  const T ca = Select(has_xz, u / Select(has_xz, vxz, Broadcast(1.0, vxz)), Broadcast(1.0, u));
-  // Wing angle of attack and its sine/cosine.
-  const T aw = alpha + a.wing_incidence_rad();
+  const T inv_vxz = 1.0 / Select(has_xz, vxz, Broadcast(1.0, vxz));
+  const T sa = Select(has_xz, T(w * inv_vxz), Broadcast(0.0, u));
+  const T ca = Select(has_xz, T(u * inv_vxz), Broadcast(1.0, u));
+  // Wing angle of attack aw = body alpha + incidence, wrapped to (-pi, pi] so that every
+  // coefficient below is continuous when the vehicle flies backwards.
   const T saw = sa * p.cos_incidence + ca * p.sin_incidence;
   const T caw = ca * p.cos_incidence - sa * p.sin_incidence;
+  const T aw = Atan2(saw, caw);
   // Stall blend sigma(aw) (B&M 4.10).
   const double M = a.stall_blend_rate(), a0 = a.stall_alpha0_rad();
+  // (1 + e1)(1 + e2) = 1 + e1 + e2 + e1 e2 with e1 e2 = exp(2 M a0), a constant.
   const T e1 = Exp(-M * (aw - a0)), e2 = Exp(M * (aw + a0));
-  const T sigma = (1.0 + e1 + e2) / ((1.0 + e1) * (1.0 + e2));
+  const T num = 1.0 + e1 + e2;
+  const T sigma = num / (num + std::exp(2.0 * M * a0));
+  // Attached flow: linear lift, parabolic drag polar, linear moment. Separated flow (sigma -> 1):
+  // flat plate with normal-force coefficient 2 sin^2(aw), i.e. lift 2 sign sin^2 cos (B&M 4.10)
+  // and drag 2 |sin|^3, and a restoring moment cm_alpha sin(aw). The blend makes every
+  // coefficient continuous at any angle, including aw = +-pi when flying backwards.
   const T cl_lin = a.cl0() + a.cl_alpha_per_rad() * aw;
-  const T cl_plate = 2.0 * Sign(aw) * saw * saw * caw;
+  const T cl_plate = 2.0 * saw * Abs(saw) * caw;
   const T cl = (1.0 - sigma) * cl_lin + sigma * cl_plate;
-  const T cd = a.cd0() + cl_lin * cl_lin / (kPi * a.oswald_efficiency() * p.aspect_ratio);
-  const T cm = a.cm0() + a.cm_alpha_per_rad() * aw;
+  const T cd_att = a.cd0() + cl_lin * cl_lin / (kPi * a.oswald_efficiency() * p.aspect_ratio);
+  const T cd_plate = a.cd0() + 2.0 * Abs(T(saw * saw * saw));
+  const T cd = (1.0 - sigma) * cd_att + sigma * cd_plate;
+  const T cm = (1.0 - sigma) * (a.cm0() + a.cm_alpha_per_rad() * aw) +
+               sigma * (a.cm_alpha_per_rad() * saw);
 
-  const T qs = 0.5 * a.air_density_kg_m3() * V2 * a.wing_area_m2();   // Q S
-  const T damp = 0.25 * a.air_density_kg_m3() * V * a.wing_area_m2(); // Q S / (2 V)
+  // Longitudinal forces and the pitching moment see the flow normal to the span (simple sweep
+  // theory: a yawed wing's section forces follow V cos(beta) = |(u, w)|); lateral ones see V.
+  // Without this the forces would jump as the air passes through the span direction
+  // (|(u, w)| -> 0 with v != 0, where alpha is undefined), a common state when hovering with
+  // lateral drift.
+  const double rho_s = a.air_density_kg_m3() * a.wing_area_m2();
+  const T qs_lon = 0.5 * rho_s * vxz2;   // Q S with V cos(beta)
+  const T damp_lon = 0.25 * rho_s * vxz; // Q S / (2 V cos(beta))
+  const T qs = 0.5 * rho_s * V2;         // Q S
+  const T damp = 0.25 * rho_s * V;       // Q S / (2 V)
   const double b = a.wing_span_m(), c = a.wing_chord_m();
-  const T lift = qs * cl + damp * c * a.cl_q() * q;
-  const T drag = qs * cd;
-  // Stability axes to body (FRD): R_A^B of Eq. 5.
+  const T lift = qs_lon * cl + damp_lon * c * a.cl_q() * q;
+  const T drag = qs_lon * cd;
+  // Stability axes to body (FRD): R_A^B of Eq. 5, rotation by the body alpha (sa, ca).
   const T fx = -drag * ca + lift * sa;
   const T fz = -drag * sa - lift * ca;
   const T fy = qs * a.cy_beta_per_rad() * beta;
   const T l = qs * b * a.cl_beta_per_rad() * beta + damp * b * b * a.cl_p() * p_rate;
-  const T m = qs * c * cm + damp * c * c * a.cm_q() * q;
+  const T m = qs_lon * c * cm + damp_lon * c * c * a.cm_q() * q;
   const T n = qs * b * a.cn_beta_per_rad() * beta + damp * b * b * a.cn_r() * r;
   Wrench<T> out;
   out.force_B = {fx, -fy, -fz};     // back to FLU
