@@ -27,9 +27,11 @@ class FirstErrorCollector : public pb::io::ErrorCollector {
   void AddError(int line, pb::io::ColumnNumber column, const std::string& message) override {
     if (error.empty()) {
       error = std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
+      this->line = line;
     }
   }
   std::string error;
+  int line = -1;  // 0-based line of the first error
 };
 
 // One parsed file of a base chain, with where each of its fields was written.
@@ -100,7 +102,18 @@ Status ParseOne(const std::string& text, ParsedFile& out) {
   parser.AllowUnknownField(false);
   parser.AllowUnknownExtension(false);
   if (!parser.ParseFromString(text, &out.message)) {
-    return Status::Error(out.name + ":" + (errors.error.empty() ? "parse error" : errors.error));
+    std::string message = out.name + ":" + (errors.error.empty() ? "parse error" : errors.error);
+    // Quote the offending line, so the field is named even when the parser's message is
+    // only about a token ("Expected double, got: ...").
+    if (errors.line >= 0) {
+      std::istringstream lines(text);
+      std::string line;
+      for (int i = 0; i <= errors.line && std::getline(lines, line); ++i) {
+      }
+      const size_t first = line.find_first_not_of(" \t");
+      if (first != std::string::npos) message += "  [in: " + line.substr(first) + "]";
+    }
+    return Status::Error(message);
   }
   return Status::Ok();
 }

@@ -134,7 +134,7 @@ Snapshot BatchEnv::snapshot(int i) const {
   s.euler_rad = {e.x, e.y, e.z};
   s.rates_B = {x[kWx], x[kWy], x[kWz]};
   for (int m = 0; m < 4; ++m) {
-    s.thrust_n[m] = x[(kT1 + m) * cap_ + i];
+    s.thrust_n[m] = x[kT1 + m];
     s.action[m] = prev_action_[m * cap_ + i];
   }
   return s;

@@ -2,6 +2,9 @@ truav_test(truav_common_tests LIBS truav_common SOURCES
   config_test.cc
   dynamics_test.cc
   integrator_test.cc
+  tilt_test.cc
+  reward_test.cc
+  batch_env_test.cc
 )
 
 truav_bench(truav_env_bench LIBS truav_common SOURCES env_bench.cc)

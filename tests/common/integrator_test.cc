@@ -30,11 +30,6 @@ State<double> Integrate(const SimParams& p, double t_end, int steps) {
   return x;
 }
 
-double PositionError(const State<double>& a, const State<double>& b) {
-  return std::sqrt(std::pow(a[kPx] - b[kPx], 2) + std::pow(a[kPy] - b[kPy], 2) +
-                   std::pow(a[kPz] - b[kPz], 2));
-}
-
 double StateError(const State<double>& a, const State<double>& b) {
   double e = 0;
   for (int k = 0; k < kStateSize; ++k) e = std::max(e, std::abs(a[k] - b[k]));

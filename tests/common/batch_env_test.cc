@@ -1,0 +1,205 @@
+// The batched environment: observation, termination vs truncation, determinism, batching.
+#include "common/sim/batch_env.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "tests/common/test_util.h"
+
+namespace truav::sim {
+namespace {
+
+using testing::PaperConfig;
+using testing::PaperParams;
+
+std::vector<double> Actions(int n, double value) {
+  return std::vector<double>(static_cast<size_t>(n) * kActDim, value);
+}
+
+TEST(BatchEnv, ResetDrawsFromTable2Ranges) {
+  const SimParams p = PaperParams();
+  BatchEnv env(p, {.num_envs = 500, .seed = 3});
+  double max_angle = 0, max_y = 0, max_dz = 0;
+  for (int i = 0; i < env.num_envs(); ++i) {
+    const Snapshot s = env.snapshot(i);
+    for (int k = 0; k < 3; ++k) {
+      max_angle = std::max(max_angle, std::abs(s.euler_rad[k]));
+      EXPECT_LE(std::abs(s.velocity_W[k]), 1.0 + 1e-12);
+    }
+    max_y = std::max(max_y, std::abs(s.position_W.y()));
+    max_dz = std::max(max_dz, std::abs(s.position_W.z() - 5.0));
+    EXPECT_EQ(s.position_W.x(), 0.0);
+    EXPECT_EQ(s.rates_B.norm(), 0.0);
+  }
+  const double deg30 = 30 * kPi / 180;
+  EXPECT_LE(max_angle, deg30 + 1e-12);
+  EXPECT_GT(max_angle, 0.95 * deg30);  // the range is used, not a corner of it
+  EXPECT_LE(max_y, 1.0);
+  EXPECT_GT(max_y, 0.95);
+  EXPECT_LE(max_dz, 1.0);
+  EXPECT_GT(max_dz, 0.95);
+}
+
+TEST(BatchEnv, ObservationIsEq10) {
+  const SimParams p = PaperParams();
+  BatchEnv env(p, {.num_envs = 2, .seed = 5});
+  StepResult r;
+  const auto a = Actions(2, 0.2);
+  for (int t = 0; t < 25; ++t) env.Step(a.data(), &r);
+  const Snapshot s = env.snapshot(1);
+  const double* o = env.observations() + kObsDim;
+  const double expected[kObsDim] = {s.position_W.y(), s.position_W.z(), s.velocity_B.x(),
+                                    s.velocity_B.y(), s.velocity_B.z(), s.euler_rad.x(),
+                                    s.euler_rad.y(),  s.euler_rad.z(),  s.rates_B.x(),
+                                    s.rates_B.y(),    s.rates_B.z(),    s.tilt_rad};
+  for (int k = 0; k < kObsDim; ++k) EXPECT_DOUBLE_EQ(o[k], expected[k]) << k;
+  EXPECT_NEAR(s.tilt_rad, 0.125 * kPi * 25 * 0.02, 1e-12);
+}
+
+TEST(BatchEnv, FreeFallEndsInGroundContactOnTime) {
+  config::SimConfig sim = PaperConfig().sim();
+  sim.mutable_aero()->set_air_density_kg_m3(0);     // no aerodynamics: a point falling
+  sim.mutable_motors()->set_time_constant_s(0);      // motors off at once
+  const SimParams p = MakeParams(sim);
+  BatchEnv env(p, {.num_envs = 1, .seed = 1, .auto_reset = false,
+                   .initial = InitialMode::kLevel});
+  StepResult r;
+  const auto a = Actions(1, -1.0);
+  int steps = 0;
+  while (env.active(0) && steps < 300) {
+    env.Step(a.data(), &r);
+    ++steps;
+  }
+  EXPECT_TRUE(r.terminated[0]);
+  EXPECT_FALSE(r.truncated[0]);
+  // z = 5 - g t^2 / 2 reaches 0 at t = 1.0096 s: the step that ends at 1.02 s.
+  EXPECT_EQ(steps, 51);
+  EXPECT_LE(r.final_obs[1], 0.0);
+  EXPECT_NEAR(r.final_obs[1], 5.0 - 0.5 * 9.81 * 1.02 * 1.02, 1e-9);
+}
+
+TEST(BatchEnv, LeavingTheAttitudeBoundsTerminates) {
+  const SimParams p = PaperParams();
+  BatchEnv env(p, {.num_envs = 1, .seed = 1, .auto_reset = false,
+                   .initial = InitialMode::kLevel});
+  StepResult r;
+  const double a[4] = {1.0, -1.0, -1.0, 1.0};  // full roll moment
+  int steps = 0;
+  while (env.active(0) && steps < 300) {
+    env.Step(a, &r);
+    ++steps;
+  }
+  EXPECT_TRUE(r.terminated[0]);
+  EXPECT_FALSE(r.truncated[0]);
+  EXPECT_LT(steps, 100);
+  EXPECT_GT(r.final_obs[1], 0.0);  // still in the air: the attitude bound ended it
+}
+
+TEST(BatchEnv, SurvivingMaxStepsIsTruncationNotTermination) {
+  config::SimConfig sim = PaperConfig().sim();
+  sim.mutable_episode()->set_max_steps(20);  // hover actions stay in bounds for 0.4 s
+  const SimParams p = MakeParams(sim);
+  BatchEnv env(p, {.num_envs = 3, .seed = 1, .initial = InitialMode::kLevel});
+  StepResult r;
+  const auto a = Actions(3, p.hover_action());
+  for (int t = 0; t < 19; ++t) {
+    env.Step(a.data(), &r);
+    for (int i = 0; i < 3; ++i) ASSERT_FALSE(r.terminated[i] || r.truncated[i]) << t;
+  }
+  env.Step(a.data(), &r);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_TRUE(r.truncated[i]);
+    EXPECT_FALSE(r.terminated[i]);
+    EXPECT_NEAR(r.final_obs[i * kObsDim + kObsDim - 1], 0.125 * kPi * 0.4, 1e-12);
+  }
+  // Auto-reset: the next observation is the new episode's first (tilt 0, level start).
+  EXPECT_EQ(env.observations()[kObsDim - 1], 0.0);
+  EXPECT_EQ(env.snapshot(0).step, 0);
+  EXPECT_EQ(env.episode_id(0), 3u);
+}
+
+TEST(BatchEnv, SameSeedGivesBitIdenticalEpisodes) {
+  const SimParams p = PaperParams();
+  auto run = [&](uint64_t seed) {
+    BatchEnv env(p, {.num_envs = 40, .seed = seed});
+    StepResult r;
+    std::vector<double> trace;
+    std::vector<double> a(40 * kActDim);
+    for (int t = 0; t < 300; ++t) {
+      for (size_t k = 0; k < a.size(); ++k) a[k] = std::sin(0.1 * t + static_cast<double>(k));
+      env.Step(a.data(), &r);
+      trace.insert(trace.end(), r.reward.begin(), r.reward.end());
+      trace.insert(trace.end(), env.observations(), env.observations() + 40 * kObsDim);
+    }
+    return trace;
+  };
+  const auto a = run(11), b = run(11), c = run(12);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
+  EXPECT_NE(std::memcmp(a.data(), c.data(), a.size() * sizeof(double)), 0);
+}
+
+TEST(BatchEnv, InstancesAreIndependentOfBatchSizeAndLane) {
+  // Episode 5 run alone (as instance 0 of a batch of 1, via Reset) equals episode 5 run as
+  // instance 5 of a batch of 37.
+  const SimParams p = PaperParams();
+  BatchEnv big(p, {.num_envs = 37, .seed = 9, .auto_reset = false});
+  BatchEnv one(p, {.num_envs = 1, .seed = 9, .auto_reset = false});
+  one.Reset(0, 5);
+  StepResult rb, r1;
+  auto ab = Actions(37, 0.3);
+  auto a1 = Actions(1, 0.3);
+  for (int t = 0; t < 100; ++t) {
+    big.Step(ab.data(), &rb);
+    one.Step(a1.data(), &r1);
+    ASSERT_EQ(rb.reward[5], r1.reward[0]) << t;
+  }
+  EXPECT_EQ(big.state(5), one.state(0));
+}
+
+TEST(BatchEnv, ActionsAreClippedAndMappedToThrust) {
+  const SimParams p = PaperParams();
+  config::SimConfig sim = PaperConfig().sim();
+  sim.mutable_motors()->set_time_constant_s(0);  // thrust follows the command at once
+  const SimParams instant = MakeParams(sim);
+  BatchEnv env(instant, {.num_envs = 1, .seed = 1, .initial = InitialMode::kLevel});
+  StepResult r;
+  const double a[4] = {5.0, -7.0, 0.0, 0.5};
+  env.Step(a, &r);
+  const Snapshot s = env.snapshot(0);
+  EXPECT_DOUBLE_EQ(s.thrust_n[0], p.max_thrust_n);
+  EXPECT_DOUBLE_EQ(s.thrust_n[1], 0.0);
+  EXPECT_DOUBLE_EQ(s.thrust_n[2], 0.5 * p.max_thrust_n);
+  EXPECT_DOUBLE_EQ(s.thrust_n[3], 0.75 * p.max_thrust_n);
+  EXPECT_DOUBLE_EQ(s.action[0], 1.0);
+  EXPECT_DOUBLE_EQ(s.action[1], -1.0);
+  EXPECT_NEAR(p.max_thrust_n, 0.3 * 2.0 * 9.81, 1e-12);
+}
+
+TEST(BatchEnv, NonFiniteActionTerminatesInsteadOfPoisoningTheBatch) {
+  const SimParams p = PaperParams();
+  BatchEnv env(p, {.num_envs = 2, .seed = 1, .auto_reset = false});
+  StepResult r;
+  double a[8] = {NAN, 0, 0, 0, 0.5, 0.5, 0.5, 0.5};
+  env.Step(a, &r);
+  EXPECT_TRUE(r.terminated[0]);
+  EXPECT_EQ(r.reward[0], 0.0);
+  EXPECT_FALSE(r.terminated[1]);
+  EXPECT_TRUE(std::isfinite(r.reward[1]));
+}
+
+TEST(BatchEnv, ScenarioKnobsScaleMassAndWheelbaseButNotMotors) {
+  const SimParams base = PaperParams();
+  const SimParams s = PaperParams({.mass_scale = 1.2, .wheelbase_scale = 0.8});
+  EXPECT_DOUBLE_EQ(s.mass_kg, 2.4);
+  EXPECT_DOUBLE_EQ(s.lx_m, 0.2);
+  EXPECT_DOUBLE_EQ(s.ly_m, 0.24);
+  EXPECT_DOUBLE_EQ(s.max_thrust_n, base.max_thrust_n);
+  const SimParams q = PaperParams({.tilt_schedule = config::TILT_QUADRATIC});
+  EXPECT_EQ(q.tilt_schedule, config::TILT_QUADRATIC);
+}
+
+}  // namespace
+}  // namespace truav::sim
