@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages listed in deploy/packages.txt that are missing, then configures
 # and builds truav (Release, out of source in build/). Fast when nothing changed.
-# Sourced by deploy/run.sh and deploy/test.sh; not meant to be run on its own (but it can be).
+# Sourced by deploy/run.sh and deploy/test.sh (it can also be run on its own).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
