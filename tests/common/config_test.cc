@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -155,7 +156,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadValue{"variant: REWARD_PROPOSED", "variant: 0", "sim.reward.variant"},
         BadValue{"wing_area_m2: 0.50", "wing_area_m2: -0.5", "sim.aero.wing_area_m2: must be > 0"},
         BadValue{"z_max_m: 15", "z_max_m: -1", "sim.episode.bounds.z_max_m"},
-        BadValue{"max_steps: 200", "max_steps: 0", "sim.episode.max_steps"}));
+        BadValue{"max_steps: 200", "max_steps: 0", "sim.episode.max_steps"}),
+    [](const ::testing::TestParamInfo<BadValue>& info) {
+      std::string name;
+      for (const char* c = info.param.to; *c; ++c) {
+        if (std::isalnum(static_cast<unsigned char>(*c))) name += *c;
+      }
+      return name + "_" + std::to_string(info.index);
+    });
 
 TEST_F(ConfigFiles, UnknownEnumNameIsASyntaxError) {
   const std::string text = PaperWith("tilt_schedule: TILT_LINEAR", "tilt_schedule: TILT_CUBIC");
