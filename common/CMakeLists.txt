@@ -15,3 +15,4 @@ target_link_libraries(truav_common PUBLIC truav_proto Eigen3::Eigen spdlog::spdl
 add_subdirectory(control)  # classical baseline controller
 add_subdirectory(eval)     # evaluation of controllers, truav-eval
 add_subdirectory(dds)      # DDS transport shared by actor and learner
+add_subdirectory(proc)     # child-process supervision (truav-launch)

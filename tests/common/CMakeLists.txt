@@ -8,3 +8,5 @@ truav_test(truav_common_tests LIBS truav_common SOURCES
 )
 
 truav_bench(truav_env_bench LIBS truav_common SOURCES env_bench.cc)
+
+truav_test(truav_proc_tests LIBS truav_proc Threads::Threads SOURCES supervisor_test.cc)

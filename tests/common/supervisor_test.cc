@@ -1,0 +1,124 @@
+// Child-process supervision: logs, exit codes, restarts, stopping.
+#include "common/proc/supervisor.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+namespace truav::proc {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+class SupervisorTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("truav_sup_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Log(const std::string& name) { return (dir_ / (name + ".log")).string(); }
+  static std::string Read(const std::string& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  // Polls until `n` events arrived or 5 s passed.
+  static std::vector<ChildEvent> WaitEvents(Supervisor& s, size_t n) {
+    std::vector<ChildEvent> all;
+    for (int i = 0; i < 500 && all.size() < n; ++i) {
+      auto e = s.Poll();
+      all.insert(all.end(), e.begin(), e.end());
+      std::this_thread::sleep_for(10ms);
+    }
+    return all;
+  }
+  fs::path dir_;
+};
+
+TEST_F(SupervisorTest, ChildOutputGoesToItsLogAndExitCodeIsReported) {
+  Supervisor s;
+  ASSERT_TRUE(s.Start({"a", {"/bin/sh", "-c", "echo hello; echo oops >&2; exit 3"}, Log("a")}).ok());
+  const auto events = WaitEvents(s, 1);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].name, "a");
+  EXPECT_EQ(events[0].exit_code, 3);
+  EXPECT_FALSE(events[0].restarted);
+  EXPECT_EQ(Read(Log("a")), "hello\noops\n");
+  EXPECT_FALSE(s.running("a"));
+}
+
+TEST_F(SupervisorTest, KilledChildMarkedRestartIsStartedAgain) {
+  Supervisor s;
+  auto pid = s.Start({"w", {"/bin/sleep", "30"}, Log("w"), /*restart=*/true});
+  ASSERT_TRUE(pid.ok());
+  ASSERT_EQ(::kill(pid.value(), SIGKILL), 0);
+  const auto events = WaitEvents(s, 1);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_TRUE(events[0].signaled);
+  EXPECT_EQ(events[0].signal, SIGKILL);
+  EXPECT_TRUE(events[0].restarted);
+  EXPECT_NE(events[0].new_pid, pid.value());
+  EXPECT_TRUE(s.running("w"));
+  EXPECT_EQ(s.restarts("w"), 1);
+}
+
+TEST_F(SupervisorTest, RestartsStopAtTheLimit) {
+  Supervisor s(/*max_restarts=*/2, std::chrono::seconds(60));
+  ASSERT_TRUE(s.Start({"f", {"/bin/false"}, Log("f"), true}).ok());
+  const auto events = WaitEvents(s, 3);
+  ASSERT_EQ(events.size(), 3u);
+  EXPECT_TRUE(events[0].restarted);
+  EXPECT_TRUE(events[1].restarted);
+  EXPECT_FALSE(events[2].restarted);
+  EXPECT_FALSE(s.running("f"));
+}
+
+TEST_F(SupervisorTest, StopSendsTheSignalAndDoesNotRestart) {
+  Supervisor s;
+  // Traps TERM and exits 7, as a learner writing its final checkpoint would exit cleanly.
+  ASSERT_TRUE(s.Start({"l", {"/bin/sh", "-c", "trap 'exit 7' TERM; while true; do sleep 0.05; done"},
+                       Log("l"), true})
+                  .ok());
+  std::this_thread::sleep_for(200ms);  // let the shell install its trap
+  const auto events = s.Stop({"l"}, SIGTERM, 5s);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].exit_code, 7);
+  EXPECT_FALSE(s.running("l"));
+  EXPECT_TRUE(s.Poll().empty());
+}
+
+TEST_F(SupervisorTest, StopEscalatesToSigkillAfterTheTimeout) {
+  Supervisor s;
+  ASSERT_TRUE(s.Start({"stubborn", {"/bin/sh", "-c", "trap '' TERM; sleep 30"}, Log("s")}).ok());
+  std::this_thread::sleep_for(200ms);
+  const auto events = s.Stop({}, SIGTERM, 300ms);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_TRUE(events[0].signaled);
+  EXPECT_EQ(events[0].signal, SIGKILL);
+}
+
+TEST_F(SupervisorTest, UnopenableLogIsAnErrorBeforeForking) {
+  Supervisor s;
+  auto r = s.Start({"x", {"/bin/true"}, (dir_ / "no" / "such" / "dir.log").string()});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("cannot open log file"), std::string::npos) << r.message();
+  EXPECT_EQ(s.num_running(), 0u);
+}
+
+TEST_F(SupervisorTest, ExecFailureExits127) {
+  Supervisor s;
+  ASSERT_TRUE(s.Start({"bad", {"/nonexistent/program"}, Log("bad")}).ok());
+  const auto events = WaitEvents(s, 1);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].exit_code, 127);
+  EXPECT_NE(Read(Log("bad")).find("exec failed"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace truav::proc
