@@ -1,0 +1,110 @@
+#include "common/eval/episode_stats.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace truav::eval {
+namespace {
+constexpr double kDeg = 180.0 / 3.14159265358979323846;
+}
+
+bool IsSuccess(const config::Success& c, const config::Target& target, int max_steps,
+               bool terminated, const sim::Snapshot& last) {
+  if (terminated || last.step < max_steps) return false;
+  for (int k = 0; k < 3; ++k) {
+    if (!(std::abs(last.euler_rad[k]) <= c.euler_max_abs_rad())) return false;
+  }
+  return std::abs(last.position_W.z() - target.z_m()) <= c.z_max_dev_m() &&
+         std::abs(last.position_W.y() - target.y_m()) <= c.y_max_abs_m() &&
+         last.velocity_W.x() >= c.speed_min_m_s();
+}
+
+void EpisodeAccumulator::Clear() { *this = EpisodeAccumulator(); }
+
+void EpisodeAccumulator::Add(const sim::Snapshot& s) {
+  sum_euler2_ += s.euler_rad.squaredNorm();
+  double abs_a = 0, jitter = 0;
+  for (int m = 0; m < sim::kActDim; ++m) {
+    abs_a += std::abs(s.action[m]);
+    jitter += std::abs(s.action[m] - prev_a_[m]);
+  }
+  sum_abs_a_ += abs_a / sim::kActDim;
+  if (steps_ > 0) sum_jitter_ += jitter / sim::kActDim;
+  prev_a_ = s.action;
+  last_ = s;
+  ++steps_;
+}
+
+EpisodeRecord EpisodeAccumulator::Finish(uint64_t episode_id, bool terminated,
+                                         const sim::SimParams& p) const {
+  EpisodeRecord r;
+  r.episode_id = episode_id;
+  r.terminated = terminated;
+  r.length_steps = steps_;
+  r.success = IsSuccess(p.success, p.episode.target(), p.max_steps, terminated, last_);
+  for (int k = 0; k < 3; ++k) r.final_euler_rad[k] = last_.euler_rad[k];
+  r.final_speed_m_s = last_.velocity_W.x();
+  r.final_altitude_error_m = last_.position_W.z() - p.episode.target().z_m();
+  r.final_lateral_error_m = last_.position_W.y() - p.episode.target().y_m();
+  const int n = std::max(steps_, 1);
+  r.rms_attitude_error_rad = std::sqrt(sum_euler2_ / n);
+  r.mean_abs_action = sum_abs_a_ / n;
+  r.mean_action_jitter = steps_ > 1 ? sum_jitter_ / (steps_ - 1) : 0.0;
+  return r;
+}
+
+Stat MakeStat(const std::vector<double>& xs) {
+  Stat s;
+  if (xs.empty()) return s;
+  double sum = 0, max_abs = 0;
+  for (double x : xs) {
+    sum += x;
+    max_abs = std::max(max_abs, std::abs(x));
+  }
+  const double mean = sum / xs.size();
+  double var = 0;
+  for (double x : xs) var += (x - mean) * (x - mean);
+  s.set_mean(mean);
+  s.set_std(std::sqrt(var / xs.size()));
+  s.set_max_abs(max_abs);
+  return s;
+}
+
+Summary Summarize(const std::vector<EpisodeRecord>& records) {
+  Summary out;
+  const size_t n = records.size();
+  int successes = 0, terminated = 0;
+  std::vector<std::vector<double>> v(10, std::vector<double>(n));
+  for (size_t i = 0; i < n; ++i) {
+    const EpisodeRecord& r = records[i];
+    successes += r.success;
+    terminated += r.terminated;
+    v[0][i] = r.final_euler_rad[0] * kDeg;
+    v[1][i] = r.final_euler_rad[1] * kDeg;
+    v[2][i] = r.final_euler_rad[2] * kDeg;
+    v[3][i] = r.final_speed_m_s;
+    v[4][i] = r.final_altitude_error_m;
+    v[5][i] = r.final_lateral_error_m;
+    v[6][i] = r.rms_attitude_error_rad * kDeg;
+    v[7][i] = r.mean_abs_action;
+    v[8][i] = r.mean_action_jitter;
+    v[9][i] = r.length_steps;
+  }
+  out.set_episodes(static_cast<int>(n));
+  out.set_successes(successes);
+  out.set_terminated(terminated);
+  out.set_success_rate(n > 0 ? static_cast<double>(successes) / n : 0.0);
+  *out.mutable_final_roll_deg() = MakeStat(v[0]);
+  *out.mutable_final_pitch_deg() = MakeStat(v[1]);
+  *out.mutable_final_yaw_deg() = MakeStat(v[2]);
+  *out.mutable_final_speed_m_s() = MakeStat(v[3]);
+  *out.mutable_final_altitude_error_m() = MakeStat(v[4]);
+  *out.mutable_final_lateral_error_m() = MakeStat(v[5]);
+  *out.mutable_rms_attitude_error_deg() = MakeStat(v[6]);
+  *out.mutable_mean_abs_action() = MakeStat(v[7]);
+  *out.mutable_mean_action_jitter() = MakeStat(v[8]);
+  *out.mutable_episode_length_steps() = MakeStat(v[9]);
+  return out;
+}
+
+}  // namespace truav::eval

@@ -1,0 +1,316 @@
+#include <google/protobuf/util/json_util.h>
+#include <google/protobuf/util/message_differencer.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/config/load.h"
+#include "common/control/pid_controller.h"
+#include "common/eval/cli.h"
+#include "common/eval/episode_stats.h"
+#include "common/eval/evaluate.h"
+#include "common/eval/step_csv.h"
+
+namespace truav::eval {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+sim::SimParams PaperParams() {
+  auto cfg = config::LoadRunConfig("configs/paper.pbtxt");
+  EXPECT_TRUE(cfg.ok()) << cfg.message();
+  return sim::MakeParams(cfg.value().sim());
+}
+
+// A fresh empty directory under the test temp dir.
+fs::path TempDir(const std::string& name) {
+  const fs::path d = fs::path(testing::TempDir()) / ("truav_eval_test_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+TEST(StatTest, MeanPopulationStdMaxAbs) {
+  const Stat s = MakeStat({1.0, -3.0, 2.0, 4.0});
+  EXPECT_DOUBLE_EQ(s.mean(), 1.0);
+  EXPECT_DOUBLE_EQ(s.std(), std::sqrt((0.0 + 16.0 + 1.0 + 9.0) / 4.0));
+  EXPECT_DOUBLE_EQ(s.max_abs(), 4.0);
+  const Stat empty = MakeStat({});
+  EXPECT_EQ(empty.mean(), 0.0);
+  EXPECT_EQ(empty.max_abs(), 0.0);
+}
+
+std::vector<EpisodeRecord> HandMadeRecords() {
+  EpisodeRecord a, b, c;
+  a.episode_id = 0;
+  a.success = true;
+  a.length_steps = 200;
+  a.final_euler_rad = {1.0 * kDeg, -2.0 * kDeg, 0.0};
+  a.final_speed_m_s = 10.0;
+  a.final_altitude_error_m = 0.5;
+  a.rms_attitude_error_rad = 3.0 * kDeg;
+  a.mean_abs_action = 0.6;
+  a.mean_action_jitter = 0.02;
+  b = a;
+  b.episode_id = 1;
+  b.final_euler_rad = {3.0 * kDeg, 2.0 * kDeg, -6.0 * kDeg};
+  b.final_speed_m_s = 8.0;
+  b.final_altitude_error_m = -0.5;
+  b.success = false;
+  c.episode_id = 2;
+  c.terminated = true;
+  c.length_steps = 50;
+  c.final_speed_m_s = 3.0;
+  return {a, b, c};
+}
+
+TEST(SummarizeTest, HandMadeEpisodes) {
+  const Summary s = Summarize(HandMadeRecords());
+  EXPECT_EQ(s.episodes(), 3);
+  EXPECT_EQ(s.successes(), 1);
+  EXPECT_EQ(s.terminated(), 1);
+  EXPECT_DOUBLE_EQ(s.success_rate(), 1.0 / 3.0);
+  EXPECT_NEAR(s.final_roll_deg().mean(), 4.0 / 3.0, 1e-12);
+  EXPECT_NEAR(s.final_roll_deg().max_abs(), 3.0, 1e-12);
+  EXPECT_NEAR(s.final_pitch_deg().mean(), 0.0, 1e-12);
+  EXPECT_NEAR(s.final_pitch_deg().std(), std::sqrt(8.0 / 3.0), 1e-12);
+  EXPECT_NEAR(s.final_yaw_deg().max_abs(), 6.0, 1e-12);
+  EXPECT_NEAR(s.final_speed_m_s().mean(), 7.0, 1e-12);
+  EXPECT_NEAR(s.final_speed_m_s().max_abs(), 10.0, 1e-12);
+  EXPECT_NEAR(s.final_altitude_error_m().mean(), 0.0, 1e-12);
+  EXPECT_NEAR(s.rms_attitude_error_deg().mean(), 2.0, 1e-12);
+  EXPECT_NEAR(s.mean_abs_action().mean(), 0.4, 1e-12);
+  EXPECT_NEAR(s.episode_length_steps().mean(), 150.0, 1e-12);
+  EXPECT_NEAR(s.episode_length_steps().std(), std::sqrt((2500.0 + 2500.0 + 10000.0) / 3.0), 1e-9);
+}
+
+TEST(SummarizeTest, JsonRoundTripsThroughProtobufParser) {
+  Summary s = Summarize(HandMadeRecords());
+  s.set_controller("pid");
+  s.set_seed(0xFFFFFFFFFFFFull);
+  google::protobuf::util::JsonPrintOptions opt;
+  opt.always_print_primitive_fields = true;
+  opt.preserve_proto_field_names = true;
+  std::string json;
+  ASSERT_TRUE(google::protobuf::util::MessageToJsonString(s, &json, opt).ok());
+  EXPECT_NE(json.find("\"success_rate\""), std::string::npos);
+  Summary back;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json, &back).ok());
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(s, back));
+}
+
+sim::Snapshot SnapshotWith(int step, std::array<double, 4> action, Eigen::Vector3d euler) {
+  sim::Snapshot s;
+  s.step = step;
+  s.action = action;
+  s.euler_rad = euler;
+  s.position_W = {0, 0, 5};
+  s.velocity_W = {9, 0, 0};
+  return s;
+}
+
+TEST(EpisodeAccumulatorTest, EnergyJitterAndRmsByHand) {
+  const sim::SimParams p = PaperParams();
+  EpisodeAccumulator acc;
+  acc.Add(SnapshotWith(1, {0.5, 0.5, -0.5, -0.5}, {0.3, 0, 0}));
+  acc.Add(SnapshotWith(2, {0.7, 0.5, -0.5, -0.1}, {0, 0.4, 0}));
+  const EpisodeRecord r = acc.Finish(7, true, p);
+  EXPECT_EQ(r.episode_id, 7u);
+  EXPECT_EQ(r.length_steps, 2);
+  EXPECT_TRUE(r.terminated);
+  EXPECT_FALSE(r.success);
+  EXPECT_NEAR(r.mean_abs_action, (0.5 + 0.45) / 2, 1e-12);
+  EXPECT_NEAR(r.mean_action_jitter, (0.2 + 0.4) / 4, 1e-12);
+  EXPECT_NEAR(r.rms_attitude_error_rad, std::sqrt((0.09 + 0.16) / 2), 1e-12);
+  EXPECT_NEAR(r.final_euler_rad[1], 0.4, 1e-12);
+}
+
+TEST(IsSuccessTest, EachBoundOfTheCriterion) {
+  const sim::SimParams p = PaperParams();
+  const auto& c = p.success;
+  const auto& t = p.episode.target();
+  sim::Snapshot ok = SnapshotWith(200, {}, {0.08, -0.08, 0.08});
+  EXPECT_TRUE(IsSuccess(c, t, 200, false, ok));
+  EXPECT_FALSE(IsSuccess(c, t, 200, true, ok));   // terminated
+  sim::Snapshot s = ok;
+  s.step = 199;
+  EXPECT_FALSE(IsSuccess(c, t, 200, false, s));   // did not survive 200 steps
+  s = ok;
+  s.euler_rad.y() = 0.09;
+  EXPECT_FALSE(IsSuccess(c, t, 200, false, s));   // pitch beyond 5 deg
+  s = ok;
+  s.position_W.z() = 3.9;
+  EXPECT_FALSE(IsSuccess(c, t, 200, false, s));
+  s = ok;
+  s.position_W.y() = -1.1;
+  EXPECT_FALSE(IsSuccess(c, t, 200, false, s));
+  s = ok;
+  s.velocity_W.x() = 7.9;
+  EXPECT_FALSE(IsSuccess(c, t, 200, false, s));
+}
+
+TEST(RunEpisodesTest, CsvHasOneRowPerStepOfTheCappedEpisodes) {
+  const sim::SimParams p = PaperParams();
+  EvalOptions o;
+  o.episodes = 5;
+  o.batch = 3;
+  o.seed = 11;
+  o.csv_episodes = 2;
+  control::PidController pid(p, control::PidGains{}, BatchSize(o));
+  std::stringstream csv;
+  const auto records = RunEpisodes(p, pid, o, &csv);
+  ASSERT_EQ(records.size(), 5u);
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  EXPECT_EQ(line, StepCsvHeader());
+  std::map<int, int> rows_per_episode;
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ',') + 1, kStepCsvColumns) << line;
+    ++rows_per_episode[std::stoi(line.substr(0, line.find(',')))];
+  }
+  ASSERT_EQ(rows_per_episode.size(), 2u);
+  EXPECT_EQ(rows_per_episode[0], records[0].length_steps);
+  EXPECT_EQ(rows_per_episode[1], records[1].length_steps);
+  EXPECT_EQ(rows, records[0].length_steps + records[1].length_steps);
+}
+
+TEST(RunEpisodesTest, ResultsDoNotDependOnBatchSize) {
+  const sim::SimParams p = PaperParams();
+  EvalOptions o;
+  o.episodes = 10;
+  o.seed = 5;
+  std::vector<std::vector<EpisodeRecord>> runs;
+  for (int batch : {1, 4, 16}) {
+    o.batch = batch;
+    control::PidController pid(p, control::PidGains{}, BatchSize(o));
+    runs.push_back(RunEpisodes(p, pid, o, nullptr));
+  }
+  for (size_t k = 1; k < runs.size(); ++k) {
+    for (size_t i = 0; i < runs[0].size(); ++i) {
+      EXPECT_EQ(runs[k][i].episode_id, i);
+      EXPECT_EQ(runs[k][i].length_steps, runs[0][i].length_steps);
+      EXPECT_EQ(runs[k][i].final_speed_m_s, runs[0][i].final_speed_m_s);
+      EXPECT_EQ(runs[k][i].success, runs[0][i].success);
+    }
+  }
+}
+
+// Validation of each flag: the error names the flag.
+TEST(ValidateEvalArgsTest, NamesTheBadFlag) {
+  EvalArgs good;
+  good.out_dir = TempDir("validate").string();
+  ASSERT_TRUE(ValidateEvalArgs(good).ok()) << ValidateEvalArgs(good).message();
+  struct Case {
+    std::function<void(EvalArgs&)> mutate;
+    std::string flag;
+  };
+  const std::vector<Case> cases = {
+      {[](EvalArgs& a) { a.controller = "lqr"; }, "--controller"},
+      {[](EvalArgs& a) { a.episodes = 0; }, "--episodes"},
+      {[](EvalArgs& a) { a.initial = "upside-down"; }, "--initial"},
+      {[](EvalArgs& a) { a.mass_scale = 0.0; }, "--mass-scale"},
+      {[](EvalArgs& a) { a.mass_scale = std::nan(""); }, "--mass-scale"},
+      {[](EvalArgs& a) { a.wheelbase_scale = -1.0; }, "--wheelbase-scale"},
+      {[](EvalArgs& a) { a.tilt_schedule = "cubic"; }, "--tilt-schedule"},
+      {[](EvalArgs& a) { a.csv_episodes = -1; }, "--csv-episodes"},
+      {[](EvalArgs& a) { a.batch = 0; }, "--batch"},
+      {[](EvalArgs& a) { a.log_level = "loud"; }, "--log-level"},
+      {[](EvalArgs& a) { a.out_dir = ""; }, "--out"},
+      {[](EvalArgs& a) { a.plot = true; a.plot_script = "/nonexistent/plot.py"; }, "--plot-script"},
+  };
+  for (const Case& c : cases) {
+    EvalArgs a = good;
+    c.mutate(a);
+    const Status s = ValidateEvalArgs(a);
+    EXPECT_FALSE(s.ok()) << c.flag;
+    EXPECT_EQ(s.message().rfind(c.flag + ":", 0), 0u) << s.message();
+  }
+}
+
+TEST(ValidateEvalArgsTest, RefusesNonEmptyOutUnlessForced) {
+  const fs::path d = TempDir("nonempty");
+  fs::create_directories(d);
+  std::ofstream(d / "summary.json") << "{}";
+  EvalArgs a;
+  a.out_dir = d.string();
+  const Status s = ValidateEvalArgs(a);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("not empty"), std::string::npos) << s.message();
+  a.force = true;
+  EXPECT_TRUE(ValidateEvalArgs(a).ok());
+  std::ofstream(d.parent_path() / "truav_eval_test_file") << "x";
+  a.out_dir = (d.parent_path() / "truav_eval_test_file").string();
+  EXPECT_FALSE(ValidateEvalArgs(a).ok());  // a file, not a directory
+}
+
+TEST(EvalCliTest, ParsesFlagsAndRejectsBadTypes) {
+  {
+    CLI::App app;
+    EvalArgs a;
+    AddEvalFlags(app, &a);
+    std::vector<std::string> argv = {"--out", "x", "--episodes", "12", "--mass-scale", "1.3",
+                                     "--tilt-schedule", "sine", "--initial", "level"};
+    std::reverse(argv.begin(), argv.end());  // CLI11 parses a reversed vector
+    ASSERT_NO_THROW(app.parse(argv));
+    EXPECT_EQ(a.episodes, 12);
+    EXPECT_DOUBLE_EQ(a.mass_scale, 1.3);
+    EXPECT_EQ(ScenarioFromArgs(a).tilt_schedule, config::TILT_SINE);
+    EXPECT_EQ(a.initial, "level");
+  }
+  {
+    CLI::App app;
+    EvalArgs a;
+    AddEvalFlags(app, &a);
+    std::vector<std::string> argv = {"--out", "x", "--episodes", "many"};
+    std::reverse(argv.begin(), argv.end());
+    EXPECT_THROW(app.parse(argv), CLI::ParseError);
+  }
+  {
+    CLI::App app;
+    EvalArgs a;
+    AddEvalFlags(app, &a);
+    std::vector<std::string> argv = {"--episodes", "3"};  // --out is required
+    std::reverse(argv.begin(), argv.end());
+    EXPECT_THROW(app.parse(argv), CLI::ParseError);
+  }
+}
+
+TEST(RunEvalTest, WritesResultsAndRefusesToOverwrite) {
+  EvalArgs a;
+  a.out_dir = TempDir("run").string();
+  a.episodes = 3;
+  a.csv_episodes = 1;
+  a.initial = "level";
+  a.log_level = "warn";
+  ASSERT_TRUE(RunEval(a).ok());
+  std::ifstream f(fs::path(a.out_dir) / "summary.json");
+  std::stringstream json;
+  json << f.rdbuf();
+  Summary s;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json.str(), &s).ok());
+  EXPECT_EQ(s.episodes(), 3);
+  EXPECT_EQ(s.successes(), 3);  // the level start is the same episode three times
+  EXPECT_EQ(s.initial(), "level");
+  EXPECT_TRUE(fs::exists(fs::path(a.out_dir) / "config.pbtxt"));
+  EXPECT_TRUE(fs::exists(fs::path(a.out_dir) / "steps.csv"));
+  const Status again = RunEval(a);
+  EXPECT_FALSE(again.ok());
+  EXPECT_EQ(again.message().rfind("--out:", 0), 0u);
+}
+
+TEST(RunEvalTest, BadConfigIsAnErrorNotACrash) {
+  EvalArgs a;
+  a.out_dir = TempDir("badcfg").string();
+  a.config_path = "/nonexistent/config.pbtxt";
+  const Status s = RunEval(a);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("/nonexistent/config.pbtxt"), std::string::npos) << s.message();
+}
+
+}  // namespace
+}  // namespace truav::eval

@@ -1,0 +1,77 @@
+#include "common/control/pid_controller.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/config/load.h"
+#include "common/eval/evaluate.h"
+
+namespace truav::control {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+TEST(PidControllerTest, CompletesTransitionFromLevelState) {
+  auto cfg = config::LoadRunConfig("configs/paper.pbtxt");
+  ASSERT_TRUE(cfg.ok()) << cfg.message();
+  const sim::SimParams p = sim::MakeParams(cfg.value().sim());
+  sim::BatchEnv::Options o;
+  o.num_envs = 1;
+  o.auto_reset = false;
+  o.initial = sim::InitialMode::kLevel;
+  sim::BatchEnv env(p, o);
+  PidController pid(p, PidGains{}, 1);
+  pid.Reset(0);
+  sim::StepResult r;
+  double a[sim::kActDim];
+  int steps = 0;
+  while (env.active(0)) {
+    pid.Act(env, a);
+    env.Step(a, &r);
+    ++steps;
+    ASSERT_FALSE(r.terminated[0]) << "crashed at step " << steps;
+  }
+  EXPECT_EQ(steps, 200);
+  EXPECT_TRUE(r.truncated[0]);
+  const sim::Snapshot s = env.snapshot(0);
+  EXPECT_NEAR(s.tilt_rad, 90.0 * kDeg, 1e-9);
+  // The default success criterion, value by value (configs/paper.pbtxt, sim.success).
+  EXPECT_LE(std::abs(s.euler_rad.x()), 5.0 * kDeg);
+  EXPECT_LE(std::abs(s.euler_rad.y()), 5.0 * kDeg);
+  EXPECT_LE(std::abs(s.euler_rad.z()), 5.0 * kDeg);
+  EXPECT_LE(std::abs(s.position_W.z() - 5.0), 1.0);
+  EXPECT_LE(std::abs(s.position_W.y()), 1.0);
+  EXPECT_GE(s.velocity_W.x(), 8.0);
+}
+
+TEST(PidControllerTest, ResetClearsIntegrators) {
+  auto cfg = config::LoadRunConfig("configs/paper.pbtxt");
+  ASSERT_TRUE(cfg.ok()) << cfg.message();
+  const sim::SimParams p = sim::MakeParams(cfg.value().sim());
+  sim::BatchEnv::Options o;
+  o.initial = sim::InitialMode::kRandom;
+  o.auto_reset = false;
+  sim::BatchEnv env(p, o);
+  PidController pid(p, PidGains{}, 1);
+  const auto first = pid.ActOne(0, env.state(0), 0.0);
+  for (int k = 0; k < 20; ++k) pid.ActOne(0, env.state(0), 0.0);  // integrators move
+  const auto wound = pid.ActOne(0, env.state(0), 0.0);
+  pid.Reset(0);
+  const auto again = pid.ActOne(0, env.state(0), 0.0);
+  EXPECT_NE(first, wound);
+  EXPECT_EQ(first, again);
+}
+
+TEST(ScheduledTest, PiecewiseLinearInTilt) {
+  const Scheduled s{{1.0, 2.0, 4.0, 8.0}};
+  EXPECT_DOUBLE_EQ(s.At(0.0), 1.0);
+  EXPECT_DOUBLE_EQ(s.At(15.0 * kDeg), 1.5);
+  EXPECT_DOUBLE_EQ(s.At(60.0 * kDeg), 4.0);
+  EXPECT_DOUBLE_EQ(s.At(75.0 * kDeg), 6.0);
+  EXPECT_DOUBLE_EQ(s.At(90.0 * kDeg), 8.0);
+  EXPECT_DOUBLE_EQ(s.At(2.0), 8.0);  // clamped beyond pi/2
+}
+
+}  // namespace
+}  // namespace truav::control
