@@ -130,6 +130,13 @@ Status Publisher<Msg>::WaitForSubscribers(uint32_t n, Duration timeout) {
 }
 
 template <class Msg>
+Status Publisher<Msg>::WaitForAcknowledgements(Duration timeout) {
+  const dds_return_t rc = dds_wait_for_acks(writer_, ToDds(timeout));
+  if (rc < 0) return DdsError("waiting for acknowledgements on " + topic_name_, rc);
+  return Status::Ok();
+}
+
+template <class Msg>
 PublisherStats Publisher<Msg>::stats() const {
   PublisherStats s;
   s.published = published_.load(std::memory_order_relaxed);

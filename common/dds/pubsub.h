@@ -84,6 +84,9 @@ class Publisher final : public Sink<Msg> {
   uint32_t matched_subscribers() const;
   // Waits (on a waitset, at most timeout) until at least n subscribers are matched.
   Status WaitForSubscribers(uint32_t n, Duration timeout);
+  // Waits until every matched reliable reader has acknowledged everything written (e.g. before
+  // an actor exits, so its last segments are not lost with the process).
+  Status WaitForAcknowledgements(Duration timeout);
   PublisherStats stats() const;
   const std::string& topic_name() const { return topic_name_; }
   dds_entity_t writer_handle() const { return writer_; }

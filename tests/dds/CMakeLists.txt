@@ -1,0 +1,18 @@
+# DDS transport tests: real Cyclone DDS on loopback (deploy/cyclonedds-local.xml), each test with
+# its own domain id (160-199; 180-183 with a peer process) and run tag.
+add_executable(truav_dds_test_peer peer.cc)
+target_link_libraries(truav_dds_test_peer PRIVATE truav_dds)
+
+truav_test(truav_dds_tests LIBS truav_dds SOURCES
+  wire_test.cc
+  pubsub_test.cc
+  crossproc_test.cc
+)
+target_compile_definitions(truav_dds_tests PRIVATE
+  TRUAV_DDS_TEST_PEER="$<TARGET_FILE:truav_dds_test_peer>")
+add_dependencies(truav_dds_tests truav_dds_test_peer)
+
+truav_bench(truav_dds_bench LIBS truav_dds SOURCES dds_bench.cc)
+target_compile_definitions(truav_dds_bench PRIVATE
+  TRUAV_DDS_TEST_PEER="$<TARGET_FILE:truav_dds_test_peer>")
+add_dependencies(truav_dds_bench truav_dds_test_peer)

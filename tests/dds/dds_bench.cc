@@ -1,0 +1,140 @@
+// Segment and weights throughput of truav_dds, to budget the learner's DDS time (issue 4: DDS
+// under 5 % of learner wall time).
+//   BM_SegmentLoopback/T: a peer process streams T-step segments over loopback
+//     (deploy/cyclonedds-local.xml) as fast as flow control allows; each iteration takes one.
+//     learner_us_per_seg = time the learner thread spends in Subscriber::Take excluding waiting
+//     (dds_take, validation, conversion), i.e. what a learner pays per segment.
+//   BM_SegmentInProcess/T: publish + take in one process (serialisation, validation, conversion
+//     on both sides without the network).
+//   BM_WeightsInProcess: publish + take of a 100 KB policy.
+// Run: build-dds/tests/dds/truav_dds_bench
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "child_process.h"
+#include "common/dds/config.h"
+#include "common/dds/pubsub.h"
+
+#ifndef TRUAV_DDS_TEST_PEER
+#error "TRUAV_DDS_TEST_PEER must be defined"
+#endif
+
+namespace truav::dds {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::shared_ptr<Participant> MakeParticipant(uint32_t domain, const std::string& tag) {
+  ParticipantOptions o;
+  o.domain_id = domain;
+  o.run_tag = tag;
+  o.config = "file://" + DefaultLocalConfigPath();
+  auto p = Participant::Create(o);
+  if (!p.ok()) {
+    std::fprintf(stderr, "%s\n", p.message().c_str());
+    std::abort();
+  }
+  return p.value();
+}
+
+Segment MakeSegment(uint32_t T) {
+  Segment s;
+  s.num_steps = T;
+  s.obs.assign(T * kObsDim, 0.25f);
+  s.actions.assign(T * kActDim, 0.5f);
+  s.log_probs.assign(T, -1.0f);
+  s.rewards.assign(T, 1.0f);
+  s.step_flags.assign(T, 0);
+  s.step_flags[T - 1] = kStepTruncated;
+  s.final_obs.assign(kObsDim, 0.125f);
+  s.next_obs.assign(kObsDim, 0.0f);
+  s.episode_returns = {float(T)};
+  s.episode_lengths = {T};
+  s.episode_success = {1};
+  return s;
+}
+
+double SegmentBytes(uint32_t T) { return T * (kObsDim + kActDim + 2) * 4.0 + T + 200; }
+
+void BM_SegmentLoopback(benchmark::State& state) {
+  const uint32_t T = static_cast<uint32_t>(state.range(0));
+  const std::string tag = "bench_loop_" + std::to_string(getpid()) + "_" + std::to_string(T);
+  auto p = MakeParticipant(190, tag);
+  auto sub = std::move(SegmentSubscriber::Create(p)).value();
+  testing::Child peer({TRUAV_DDS_TEST_PEER, "segments", "190", tag, "0", std::to_string(T)});
+  if (peer.ReadLine(20s) != "matched") {
+    state.SkipWithError("peer did not match");
+    return;
+  }
+  std::vector<Segment> got;
+  // Warm up: the stream is flowing.
+  while (got.size() < 100) (void)sub->Take(&got, 100 - got.size(), 5s);
+  const int64_t busy0 = sub->stats().busy_ns;
+  size_t n = 0;
+  for (auto _ : state) {
+    got.clear();
+    auto r = sub->Take(&got, 1, 5s);
+    if (!r.ok() || r.value() != 1) {
+      state.SkipWithError("no segment within 5 s");
+      break;
+    }
+    ++n;
+  }
+  const double busy_us = (sub->stats().busy_ns - busy0) / 1e3;
+  state.SetItemsProcessed(state.iterations());
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * SegmentBytes(T)));
+  state.counters["learner_us_per_seg"] = n ? busy_us / n : 0;
+  state.counters["learner_ns_per_step"] = n ? busy_us * 1e3 / (double(n) * T) : 0;
+  state.counters["rejected"] = static_cast<double>(sub->rejected_total());
+  peer.Finish(5s);
+}
+BENCHMARK(BM_SegmentLoopback)->Arg(200)->Arg(1000)->UseRealTime()->MinTime(2.0);
+
+void BM_SegmentInProcess(benchmark::State& state) {
+  const uint32_t T = static_cast<uint32_t>(state.range(0));
+  const std::string tag = "bench_inproc_" + std::to_string(getpid()) + "_" + std::to_string(T);
+  auto pa = MakeParticipant(191, tag), pb = MakeParticipant(191, tag);
+  auto sub = std::move(SegmentSubscriber::Create(pb)).value();
+  auto pub = std::move(SegmentPublisher::Create(pa)).value();
+  (void)pub->WaitForSubscribers(1, 5s);
+  Segment seg = MakeSegment(T);
+  std::vector<Segment> got;
+  for (auto _ : state) {
+    ++seg.seq;
+    if (!pub->Publish(seg).ok()) state.SkipWithError("publish failed");
+    got.clear();
+    if (sub->Take(&got, 1, 5s).value() != 1) state.SkipWithError("take failed");
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * SegmentBytes(T)));
+  state.counters["pub_us"] = pub->stats().busy_ns / 1e3 / state.iterations();
+  state.counters["take_us"] = sub->stats().busy_ns / 1e3 / state.iterations();
+}
+BENCHMARK(BM_SegmentInProcess)->Arg(200)->Arg(1000)->UseRealTime();
+
+void BM_WeightsInProcess(benchmark::State& state) {
+  const std::string tag = "bench_w_" + std::to_string(getpid());
+  auto pa = MakeParticipant(192, tag), pb = MakeParticipant(192, tag);
+  auto sub = std::move(WeightsSubscriber::Create(pb)).value();
+  auto pub = std::move(WeightsPublisher::Create(pa)).value();
+  PolicyWeights w;
+  w.policy.assign(static_cast<size_t>(state.range(0)), 'x');
+  std::vector<PolicyWeights> got;
+  for (auto _ : state) {
+    ++w.version;
+    if (!pub->Publish(w).ok()) state.SkipWithError("publish failed");
+    got.clear();
+    if (sub->Take(&got, 1, 5s).value() != 1) state.SkipWithError("take failed");
+  }
+  state.SetBytesProcessed(state.iterations() * state.range(0));
+  state.counters["pub_us"] = pub->stats().busy_ns / 1e3 / state.iterations();
+  state.counters["take_us"] = sub->stats().busy_ns / 1e3 / state.iterations();
+}
+BENCHMARK(BM_WeightsInProcess)->Arg(100000)->UseRealTime();
+
+}  // namespace
+}  // namespace truav::dds
+
+BENCHMARK_MAIN();

@@ -1,0 +1,147 @@
+// The validator and conversions of common/dds/wire.h, without DDS traffic.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "common/dds/wire.h"
+#include "test_util.h"
+
+namespace truav::dds {
+namespace {
+
+using testing::MakeSegment;
+using testing::MakeWeights;
+
+constexpr char kTag[] = "wire_run";
+
+TEST(WireTest, SizesMatchSimulator) {
+  EXPECT_EQ(truav_msg_OBS_DIM, sim::kObsDim);
+  EXPECT_EQ(truav_msg_ACT_DIM, sim::kActDim);
+}
+
+TEST(WireTest, SegmentRoundTripAndValid) {
+  const Segment in = MakeSegment(200, 5);
+  Wire<Segment>::C c;
+  Wire<Segment>::ToWire(in, kTag, 1, &c);
+  EXPECT_EQ(c.schema_version, kSchemaVersion);
+  EXPECT_EQ(c.obs_dim, 12u);
+  EXPECT_STREQ(c.run_tag, kTag);
+  EXPECT_FALSE(Wire<Segment>::Validate(c, kTag).has_value());
+  Segment out;
+  Wire<Segment>::FromWire(c, &out);
+  EXPECT_EQ(out.obs, in.obs);
+  EXPECT_EQ(out.step_flags, in.step_flags);
+  EXPECT_EQ(out.final_obs, in.final_obs);
+  EXPECT_EQ(out.episode_lengths, in.episode_lengths);
+}
+
+RejectReason SegmentReason(const Segment& s, const char* tag = kTag,
+                           void (*tweak)(truav_msg_Segment*) = nullptr) {
+  Wire<Segment>::C c;
+  Wire<Segment>::ToWire(s, kTag, 1, &c);
+  if (tweak) tweak(&c);
+  auto r = Wire<Segment>::Validate(c, tag);
+  EXPECT_TRUE(r.has_value());
+  return r ? r->reason : RejectReason::kInvalidValue;
+}
+
+TEST(WireTest, SegmentRejections) {
+  const Segment good = MakeSegment(20, 0);
+  EXPECT_EQ(SegmentReason(good, "other_run"), RejectReason::kRunTag);
+  EXPECT_EQ(SegmentReason(good, kTag, [](truav_msg_Segment* c) { c->schema_version = 2; }),
+            RejectReason::kSchemaVersion);
+  EXPECT_EQ(SegmentReason(good, kTag, [](truav_msg_Segment* c) { c->obs_dim = 13; }),
+            RejectReason::kSizes);
+  EXPECT_EQ(SegmentReason(good, kTag, [](truav_msg_Segment* c) { c->num_steps = 0; }),
+            RejectReason::kSizes);
+  EXPECT_EQ(SegmentReason(good, kTag, [](truav_msg_Segment* c) { c->num_steps = 1u << 30; }),
+            RejectReason::kSizes);
+  Segment s = good;
+  s.obs.pop_back();
+  EXPECT_EQ(SegmentReason(s), RejectReason::kSizes);
+  s = good;
+  s.final_obs.clear();  // truncated step without its bootstrap observation
+  EXPECT_EQ(SegmentReason(s), RejectReason::kSizes);
+  s = good;
+  s.episode_returns.pop_back();
+  EXPECT_EQ(SegmentReason(s), RejectReason::kSizes);
+  s = good;
+  s.rewards[3] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(SegmentReason(s), RejectReason::kNonFinite);
+  s = good;
+  s.next_obs[0] = std::numeric_limits<float>::infinity();
+  EXPECT_EQ(SegmentReason(s), RejectReason::kNonFinite);
+  s = good;
+  s.step_flags[5] = 3;
+  EXPECT_EQ(SegmentReason(s), RejectReason::kInvalidValue);
+  s = good;
+  s.episode_success[0] = 2;
+  EXPECT_EQ(SegmentReason(s), RejectReason::kInvalidValue);
+  // An unterminated run tag from a hostile writer.
+  EXPECT_EQ(SegmentReason(good, kTag,
+                          [](truav_msg_Segment* c) { memset(c->run_tag, 'a', sizeof c->run_tag); }),
+            RejectReason::kRunTag);
+}
+
+TEST(WireTest, WeightsChecksum) {
+  PolicyWeights w = MakeWeights(3, 1000);
+  Wire<PolicyWeights>::C c;
+  Wire<PolicyWeights>::ToWire(w, kTag, 1, &c);
+  EXPECT_EQ(c.checksum, Checksum64(w.policy));
+  EXPECT_FALSE(Wire<PolicyWeights>::Validate(c, kTag).has_value());
+  c.policy._buffer[10] ^= 1;
+  auto r = Wire<PolicyWeights>::Validate(c, kTag);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->reason, RejectReason::kChecksum);
+  c.policy._buffer[10] ^= 1;
+  c.policy._length = 0;
+  r = Wire<PolicyWeights>::Validate(c, kTag);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->reason, RejectReason::kSizes);
+}
+
+TEST(WireTest, StatusAndMetricsNonFinite) {
+  ActorStatus st;
+  st.host = "h";
+  st.return_mean = std::nan("");
+  Wire<ActorStatus>::C c;
+  Wire<ActorStatus>::ToWire(st, kTag, 1, &c);
+  auto r = Wire<ActorStatus>::Validate(c, kTag);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->reason, RejectReason::kNonFinite);
+  LearnerMetrics m;
+  m.approx_kl = -std::numeric_limits<double>::infinity();
+  Wire<LearnerMetrics>::C cm;
+  Wire<LearnerMetrics>::ToWire(m, kTag, 1, &cm);
+  r = Wire<LearnerMetrics>::Validate(cm, kTag);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->reason, RejectReason::kNonFinite);
+}
+
+TEST(WireTest, RunTagsAndTopicNames) {
+  EXPECT_TRUE(CheckRunTag("run_01").ok());
+  EXPECT_FALSE(CheckRunTag("").ok());
+  EXPECT_FALSE(CheckRunTag("a/b").ok());
+  EXPECT_FALSE(CheckRunTag("a-b").ok());
+  EXPECT_FALSE(CheckRunTag(std::string(65, 'a')).ok());
+  EXPECT_EQ(TopicName("r1", TopicKind::kWeights), "truav/r1/weights");
+  EXPECT_EQ(TopicName("r1", TopicKind::kSegments), "truav/r1/segments");
+}
+
+TEST(WireTest, InMemoryChannelTimesOutAndDelivers) {
+  InMemoryChannel<Segment> ch(4);
+  std::vector<Segment> got;
+  auto t0 = std::chrono::steady_clock::now();
+  auto n = ch.Take(&got, 8, std::chrono::milliseconds(50));
+  EXPECT_EQ(n.value(), 0u);
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(45));
+  ASSERT_TRUE(ch.Publish(MakeSegment(5, 1)).ok());
+  n = ch.Take(&got, 8, std::chrono::seconds(1));
+  EXPECT_EQ(n.value(), 1u);
+  EXPECT_EQ(got[0].seq, 1u);
+}
+
+}  // namespace
+}  // namespace truav::dds
