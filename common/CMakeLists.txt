@@ -4,6 +4,7 @@ add_subdirectory(proto)
 add_library(truav_common STATIC
   config/load.cc
   config/sim_rules.cc
+  config/learn_rules.cc
   sim/params.cc
   sim/tilt.cc
   sim/dynamics.cc

@@ -1,0 +1,21 @@
+# truav_learner: networks, PPO and A2C, the training loop and checkpoints.
+add_library(truav_learner STATIC
+  rng.cc
+  mlp.cc
+  init.cc
+  normalizer.cc
+  adam.cc
+  actor_critic.cc
+  loss.cc
+  policy.cc
+  segment.cc
+  gae.cc
+  reward_scaler.cc
+  learner.cc
+  env_source.cc
+  train.cc
+  checkpoint.cc
+)
+target_link_libraries(truav_learner PUBLIC truav_common)
+# The numbers quoted in the issue are single-core; keep Eigen's products on one thread.
+target_compile_definitions(truav_learner PUBLIC EIGEN_DONT_PARALLELIZE)

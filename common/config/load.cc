@@ -179,6 +179,7 @@ struct Section {
 };
 const Section kSections[] = {
     {"sim", SimRules},
+    {"learn", LearnRules},
 };
 
 Status CheckInertia(const RunConfig& c, const Locator& where) {

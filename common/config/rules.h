@@ -50,5 +50,7 @@ class RuleSet {
 
 // Rules of the sim section (sim_rules.cc).
 RuleSet SimRules();
+// Rules of the learn section (learn_rules.cc).
+RuleSet LearnRules();
 
 }  // namespace truav::config

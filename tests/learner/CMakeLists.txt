@@ -1,0 +1,12 @@
+truav_test(truav_learner_tests LIBS truav_learner SOURCES
+  adam_test.cc
+  checkpoint_test.cc
+  gae_test.cc
+  gradient_test.cc
+  learning_test.cc
+  loss_test.cc
+  policy_test.cc
+)
+truav_bench(truav_learner_bench LIBS truav_learner SOURCES
+  learner_bench.cc
+)

@@ -1,0 +1,25 @@
+// Where the policy network, the log-std and the value network sit in the learner's one flat
+// parameter vector: [policy MLP | log_std (kActDim) | value MLP]. Adam, gradient clipping and
+// the gradient checks all work on this vector.
+#pragma once
+
+#include "learner/dims.h"
+#include "learner/mlp.h"
+#include "truav/learn.pb.h"
+
+namespace truav::learner {
+
+struct ActorCriticLayout {
+  MlpShape policy;  // kObsDim -> ... -> kActDim (action means)
+  MlpShape value;   // kObsDim -> ... -> 1
+  int log_std_offset = 0;
+  int value_offset = 0;
+  int num_params = 0;
+
+  ActorCriticLayout() = default;
+  ActorCriticLayout(MlpShape policy_shape, MlpShape value_shape);
+  // The shapes a LearnConfig asks for.
+  static ActorCriticLayout FromConfig(const config::LearnConfig& c);
+};
+
+}  // namespace truav::learner

@@ -1,0 +1,34 @@
+// ExperienceSource over an in-process sim::BatchEnv: num_envs environments, each a segment of
+// `steps` consecutive steps per Collect (segment s continues environment s across calls, as the
+// reward scaler expects). Episodes auto-reset inside segments.
+#pragma once
+
+#include <vector>
+
+#include "common/sim/batch_env.h"
+#include "learner/experience_source.h"
+#include "learner/rng.h"
+
+namespace truav::learner {
+
+class EnvSource : public ExperienceSource {
+ public:
+  // Environments seeded with env_seed (initial states), actions sampled with action_seed.
+  EnvSource(const sim::SimParams& params, int num_envs, int steps, uint64_t env_seed,
+            uint64_t action_seed);
+
+  // Always ok.
+  Status Collect(const Policy& policy, SegmentBatch* out) override;
+
+ private:
+  sim::BatchEnv env_;
+  int steps_;
+  Rng rng_;
+  Policy acting_;
+  sim::StepResult result_;
+  std::vector<double> actions_, log_prob_;
+  std::vector<double> episode_return_;  // per environment, so far
+  std::vector<int> episode_length_;
+};
+
+}  // namespace truav::learner

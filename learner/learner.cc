@@ -1,0 +1,268 @@
+#include "learner/learner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "common/config/load.h"
+#include "learner/gae.h"
+#include "learner/init.h"
+
+namespace truav::learner {
+
+Learner::Learner(const config::LearnConfig& config)
+    : config_(config), layout_(ActorCriticLayout::FromConfig(config)),
+      params_(layout_.num_params, 0.0f), grad_(layout_.num_params, 0.0f),
+      adam_(layout_.num_params, config.adam_beta1(), config.adam_beta2(), config.adam_epsilon()),
+      rng_(config.seed()),
+      normalizer_(kObsDim, config.normalize_observations(), config.observation_clip()),
+      reward_scaler_(config.scale_rewards(), config.gamma()) {
+  OrthogonalInit(layout_.policy, std::sqrt(2.0), 0.01, rng_, params_.data());
+  std::fill_n(params_.begin() + layout_.log_std_offset, kActDim,
+              static_cast<float>(config.initial_log_std()));
+  OrthogonalInit(layout_.value, std::sqrt(2.0), 1.0, rng_, params_.data() + layout_.value_offset);
+  SyncPolicy();
+}
+
+void Learner::SyncPolicy() {
+  std::vector<float> net(params_.begin(), params_.begin() + layout_.policy.num_params());
+  std::vector<float> log_std(params_.begin() + layout_.log_std_offset,
+                             params_.begin() + layout_.log_std_offset + kActDim);
+  policy_ = Policy(layout_.policy, std::move(net), std::move(log_std), normalizer_,
+                   static_cast<uint64_t>(iteration_));
+}
+
+double Learner::CurrentLearningRate() const {
+  const double lr = config_.learning_rate();
+  if (!config_.anneal_learning_rate()) return lr;
+  const double frac = static_cast<double>(iteration_) / config_.total_iterations();
+  return lr * std::max(0.0, 1.0 - frac);
+}
+
+LossOptions Learner::MakeLossOptions() const {
+  LossOptions o;
+  o.kind = config_.algorithm() == config::ALGORITHM_A2C ? LossKind::kA2c : LossKind::kPpo;
+  o.clip_range = config_.clip_range();
+  o.value_clip_range = config_.value_clip_range();
+  o.entropy_coef = config_.entropy_coef();
+  o.value_coef = config_.value_coef();
+  return o;
+}
+
+void Learner::Values(const double* obs, int n, double* values) {
+  Mat<float> x(kObsDim, n);
+  normalizer_.Apply(obs, n, &x);
+  MlpWorkspace<float> ws;
+  ws.Resize(layout_.value, n);
+  MlpForward(layout_.value, params_.data() + layout_.value_offset, x, &ws);
+  for (int i = 0; i < n; ++i) values[i] = ws.output()(0, i);
+}
+
+void Learner::Prepare(const SegmentBatch& b, UpdateStats* stats) {
+  const int N = b.rows(), S = b.num_segments, T = b.steps;
+  const float* vp = params_.data() + layout_.value_offset;
+  x_.resize(kObsDim, N);
+  normalizer_.Apply(b.obs.data(), N, &x_);
+  eval_ws_.Resize(layout_.value, N);
+  MlpForward(layout_.value, vp, x_, &eval_ws_);
+  values_.resize(N);
+  for (int k = 0; k < N; ++k) values_[k] = eval_ws_.output()(0, k);
+
+  // Bootstrap values: the observation after each segment, then each truncated step's final one.
+  boot_obs_.assign(b.last_obs.begin(), b.last_obs.end());
+  for (int k = 0; k < N; ++k) {
+    if (b.truncated[k] && !b.terminated[k]) {
+      boot_obs_.insert(boot_obs_.end(), b.final_obs.begin() + static_cast<size_t>(k) * kObsDim,
+                       b.final_obs.begin() + static_cast<size_t>(k + 1) * kObsDim);
+    }
+  }
+  const int M = static_cast<int>(boot_obs_.size() / kObsDim);
+  x_boot_.resize(kObsDim, M);
+  normalizer_.Apply(boot_obs_.data(), M, &x_boot_);
+  MlpWorkspace<float>& ws = loss_ws_.value;  // scratch; resized again by the loss
+  ws.Resize(layout_.value, M);
+  MlpForward(layout_.value, vp, x_boot_, &ws);
+  boot_values_.assign(N, 0.0);
+  int j = S;
+  for (int k = 0; k < N; ++k) {
+    if (b.truncated[k] && !b.terminated[k]) boot_values_[k] = ws.output()(0, j++);
+  }
+
+  reward_scaler_.Apply(b, &rewards_);
+  adv_.resize(N);
+  ret_.resize(N);
+  for (int s = 0; s < S; ++s) {
+    const int o = s * T;
+    Gae(T, config_.gamma(), config_.gae_lambda(), rewards_.data() + o, values_.data() + o,
+        b.terminated.data() + o, b.truncated.data() + o, boot_values_.data() + o,
+        ws.output()(0, s), adv_.data() + o, ret_.data() + o);
+  }
+
+  // Explained variance of the values before the update.
+  double mr = 0, mv = 0, me = 0;
+  for (int k = 0; k < N; ++k) {
+    mr += ret_[k];
+    mv += values_[k];
+    me += ret_[k] - values_[k];
+  }
+  mr /= N;
+  mv /= N;
+  me /= N;
+  double var_r = 0, var_e = 0;
+  for (int k = 0; k < N; ++k) {
+    var_r += (ret_[k] - mr) * (ret_[k] - mr);
+    const double e = ret_[k] - values_[k] - me;
+    var_e += e * e;
+  }
+  stats->explained_variance = var_r > 0 ? 1.0 - var_e / var_r : 0.0;
+  stats->value_mean = mv;
+}
+
+bool Learner::Step(const SegmentBatch& b, const int* idx, int n, double lr, UpdateStats* stats) {
+  mb_.Resize(n);
+  for (int i = 0; i < n; ++i) {
+    const int k = idx[i];
+    for (int j = 0; j < kActDim; ++j) {
+      mb_.actions(j, i) = static_cast<float>(b.actions[static_cast<size_t>(k) * kActDim + j]);
+    }
+    mb_.old_log_prob[i] = static_cast<float>(b.log_prob[k]);
+    mb_.obs.col(i) = x_.col(k);
+    mb_.old_values[i] = static_cast<float>(values_[k]);
+    mb_.returns[i] = static_cast<float>(ret_[k]);
+    mb_.advantages[i] = static_cast<float>(adv_[k]);
+  }
+  if (config_.normalize_advantage() && n > 1) {
+    const float mean = mb_.advantages.mean();
+    const float sd = std::sqrt((mb_.advantages.array() - mean).square().sum() / (n - 1));
+    mb_.advantages = ((mb_.advantages.array() - mean) / (sd + 1e-8f)).matrix();
+  }
+  const LossStats ls =
+      LossAndGradient(layout_, MakeLossOptions(), params_.data(), mb_, &loss_ws_, grad_.data());
+  if (config_.target_kl() > 0 && ls.approx_kl > config_.target_kl()) {
+    stats->stopped_early = true;
+    return false;
+  }
+  stats->grad_norm += ClipGradNorm(grad_.data(), layout_.num_params, config_.max_grad_norm());
+  adam_.Step(params_.data(), grad_.data(), lr);
+  LossStats& acc = stats->loss;
+  acc.loss += ls.loss;
+  acc.policy_loss += ls.policy_loss;
+  acc.value_loss += ls.value_loss;
+  acc.entropy += ls.entropy;
+  acc.approx_kl += ls.approx_kl;
+  acc.clip_fraction += ls.clip_fraction;
+  ++stats->gradient_steps;
+  return true;
+}
+
+StatusOr<UpdateStats> Learner::Update(const SegmentBatch& b) {
+  Status valid = b.Validate();
+  if (!valid.ok()) return valid;
+  UpdateStats stats;
+  stats.learning_rate = CurrentLearningRate();
+  const int N = b.rows();
+  const bool ppo = config_.algorithm() == config::ALGORITHM_PPO;
+  const int epochs = ppo ? config_.epochs() : 1;
+  const int mbs = ppo ? config_.num_minibatches() : 1;
+  const int n = N / mbs;  // minibatch size; N % mbs rows (different each epoch) are left out
+  if (n < 1) {
+    return Status::Error("learner: batch of " + std::to_string(N) + " rows is smaller than " +
+                         "learn.num_minibatches (" + std::to_string(mbs) + ")");
+  }
+  Prepare(b, &stats);
+  index_.resize(N);
+  std::iota(index_.begin(), index_.end(), 0);
+  for (int e = 0; e < epochs && !stats.stopped_early; ++e) {
+    ++stats.epochs;
+    if (ppo) rng_.Shuffle(index_);
+    for (int m = 0; m < mbs; ++m) {
+      const int* idx = index_.data() + static_cast<size_t>(m) * n;
+      if (!Step(b, idx, n, stats.learning_rate, &stats)) break;
+    }
+  }
+  if (stats.gradient_steps > 0) {
+    const double g = stats.gradient_steps;
+    LossStats& l = stats.loss;
+    l.loss /= g;
+    l.policy_loss /= g;
+    l.value_loss /= g;
+    l.entropy /= g;
+    l.approx_kl /= g;
+    l.clip_fraction /= g;
+    stats.grad_norm /= g;
+  }
+  normalizer_.Update(b.obs.data(), N);
+  ++iteration_;
+  SyncPolicy();
+  return stats;
+}
+
+learn::LearnerState Learner::ToProto() const {
+  learn::LearnerState p;
+  *p.mutable_config() = config_;
+  *p.mutable_policy() = policy_.ToProto();
+  *p.mutable_value_net() = MlpToProto(layout_.value, params_.data() + layout_.value_offset);
+  p.mutable_adam_m()->Add(adam_.m().data(), adam_.m().data() + adam_.m().size());
+  p.mutable_adam_v()->Add(adam_.v().data(), adam_.v().data() + adam_.v().size());
+  p.set_adam_steps(adam_.steps());
+  p.set_iteration(iteration_);
+  for (uint64_t w : rng_.state()) p.add_rng_state(w);
+  *p.mutable_reward_scaler() = reward_scaler_.ToProto();
+  return p;
+}
+
+StatusOr<Learner> Learner::FromProto(const learn::LearnerState& p) {
+  config::RunConfig run;
+  *run.mutable_learn() = p.config();
+  Status s = config::ValidateRunConfig(run, {"learn"}, "learner.config");
+  if (!s.ok()) return s;
+  Learner l(p.config());
+  StatusOr<Policy> policy = Policy::FromProto(p.policy());
+  if (!policy.ok()) return Status::Error("learner." + policy.message());
+  if (!(policy.value().shape() == l.layout_.policy)) {
+    return Status::Error("learner.policy: network shape does not match learner.config.policy_net");
+  }
+  MlpShape value_shape;
+  StatusOr<std::vector<float>> value = MlpFromProto(p.value_net(), kObsDim, 1, "learner.value_net",
+                                                    &value_shape);
+  if (!value.ok()) return value.status();
+  if (!(value_shape == l.layout_.value)) {
+    return Status::Error("learner.value_net: network shape does not match learner.config.value_net");
+  }
+  const int np = l.layout_.num_params;
+  if (p.adam_m_size() != np || p.adam_v_size() != np) {
+    return Status::Error("learner.adam: " + std::to_string(p.adam_m_size()) + " and " +
+                         std::to_string(p.adam_v_size()) + " moments, expected " +
+                         std::to_string(np) + " (the parameter count)");
+  }
+  Eigen::VectorXf m(np), v(np);
+  for (int i = 0; i < np; ++i) {
+    m[i] = p.adam_m(i);
+    v[i] = p.adam_v(i);
+    if (!std::isfinite(m[i]) || !std::isfinite(v[i]) || v[i] < 0) {
+      return Status::Error("learner.adam: moments must be finite, second moments >= 0");
+    }
+  }
+  if (p.adam_steps() < 0 || p.iteration() < 0) {
+    return Status::Error("learner: adam_steps and iteration must be >= 0");
+  }
+  if (p.rng_state_size() != 4 || (p.rng_state(0) | p.rng_state(1) | p.rng_state(2) |
+                                  p.rng_state(3)) == 0) {
+    return Status::Error("learner.rng_state: must be 4 words, not all zero");
+  }
+  s = l.reward_scaler_.FromProto(p.reward_scaler());
+  if (!s.ok()) return s;
+  const Policy& pol = policy.value();
+  std::copy(pol.params().begin(), pol.params().end(), l.params_.begin());
+  std::copy(pol.log_std().begin(), pol.log_std().end(), l.params_.begin() + l.layout_.log_std_offset);
+  std::copy(value.value().begin(), value.value().end(), l.params_.begin() + l.layout_.value_offset);
+  l.normalizer_ = pol.normalizer();
+  l.adam_.Set(p.adam_steps(), m, v);
+  l.iteration_ = p.iteration();
+  l.rng_.set_state({p.rng_state(0), p.rng_state(1), p.rng_state(2), p.rng_state(3)});
+  l.SyncPolicy();
+  return l;
+}
+
+}  // namespace truav::learner

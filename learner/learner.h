@@ -1,0 +1,103 @@
+// The learner: both networks and the log-std in one flat parameter vector, Adam, the observation
+// normaliser, reward scaling and its own RNG; Update() turns one SegmentBatch into parameter
+// updates by PPO (Eq. 9, epochs of shuffled minibatches) or A2C (one step on the whole batch).
+// All buffers are sized on the first Update and reused while the batch shape stays the same.
+// Not thread-safe.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "common/status.h"
+#include "learner/actor_critic.h"
+#include "learner/adam.h"
+#include "learner/loss.h"
+#include "learner/normalizer.h"
+#include "learner/policy.h"
+#include "learner/reward_scaler.h"
+#include "learner/rng.h"
+#include "learner/segment.h"
+#include "truav/checkpoint.pb.h"
+#include "truav/learn.pb.h"
+
+namespace truav::learner {
+
+// Diagnostics of one update; losses and KL are means over the gradient steps taken.
+struct UpdateStats {
+  LossStats loss;
+  double explained_variance = 0;  // 1 - Var(R - V) / Var(R), V before the update
+  double grad_norm = 0;           // mean global gradient norm before clipping
+  double learning_rate = 0;       // used in this update
+  double value_mean = 0;          // mean V over the batch before the update
+  int epochs = 0;                 // epochs started
+  int gradient_steps = 0;
+  bool stopped_early = false;     // target_kl reached
+};
+
+// Parameters and gradients aligned alike in every learner, so that Eigen's vectorised reductions
+// (e.g. the gradient norm) sum in the same order and a resumed learner continues bit for bit.
+using ParamVector = std::vector<float, Eigen::aligned_allocator<float>>;
+
+class Learner {
+ public:
+  // `config` must have passed config::ValidateRunConfig (the loader does this). Initialises the
+  // networks orthogonally (gains sqrt(2), 0.01 for the policy output, 1 for the value output)
+  // from config.seed().
+  explicit Learner(const config::LearnConfig& config);
+
+  // One update on experience gathered by policy() (or a recent version of it). The behaviour
+  // log-probs in the batch are the ratio's denominator. After the gradient steps the normaliser
+  // absorbs the batch's raw observations and the iteration count advances. Refuses a batch that
+  // fails SegmentBatch::Validate.
+  StatusOr<UpdateStats> Update(const SegmentBatch& batch);
+
+  // The current policy (version = iteration), kept in sync by Update.
+  const Policy& policy() const { return policy_; }
+  int64_t iteration() const { return iteration_; }
+  const config::LearnConfig& config() const { return config_; }
+  const ActorCriticLayout& layout() const { return layout_; }
+  const ParamVector& params() const { return params_; }
+  const Adam& adam() const { return adam_; }
+  const Rng& rng() const { return rng_; }
+  const ObsNormalizer& normalizer() const { return normalizer_; }
+  // The learning rate the next Update uses (annealed linearly to 0 at total_iterations when
+  // anneal_learning_rate).
+  double CurrentLearningRate() const;
+  // V(s) for n observations (row-major n x kObsDim) with the current normaliser.
+  void Values(const double* obs, int n, double* values);
+
+  learn::LearnerState ToProto() const;
+  // Refuses an invalid config, networks that do not match it, wrong sizes and non-finite values,
+  // naming the field.
+  static StatusOr<Learner> FromProto(const learn::LearnerState& proto);
+
+ private:
+  void SyncPolicy();
+  LossOptions MakeLossOptions() const;
+  // Normalised observations, values, rewards, GAE of the batch into the per-row buffers.
+  void Prepare(const SegmentBatch& b, UpdateStats* stats);
+  // One gradient step on rows idx[0, n); returns false (no step) when the KL target is exceeded.
+  bool Step(const SegmentBatch& b, const int* idx, int n, double lr, UpdateStats* stats);
+
+  config::LearnConfig config_;
+  ActorCriticLayout layout_;
+  ParamVector params_, grad_;
+  Adam adam_;
+  Rng rng_;
+  ObsNormalizer normalizer_;
+  RewardScaler reward_scaler_;
+  int64_t iteration_ = 0;
+  Policy policy_;
+
+  // Per-row buffers of the current batch.
+  Mat<float> x_;                      // kObsDim x rows, normalised
+  std::vector<double> values_, boot_values_, rewards_, adv_, ret_;
+  std::vector<double> boot_obs_;      // bootstrap observations, gathered
+  Mat<float> x_boot_;
+  MlpWorkspace<float> eval_ws_;
+  std::vector<int> index_;
+  LossBatch<float> mb_;
+  LossWorkspace<float> loss_ws_;
+};
+
+}  // namespace truav::learner

@@ -1,0 +1,159 @@
+#include "learner/policy.h"
+
+#include <cassert>
+#include <cmath>
+#include <string>
+
+#include "learner/gaussian.h"
+
+namespace truav::learner {
+
+Policy::Policy(MlpShape shape, std::vector<float> params, std::vector<float> log_std,
+               ObsNormalizer normalizer, uint64_t version)
+    : shape_(std::move(shape)), params_(std::move(params)), log_std_(std::move(log_std)),
+      normalizer_(std::move(normalizer)), version_(version) {
+  assert(shape_.in() == kObsDim && shape_.out() == kActDim);
+  assert(static_cast<int>(params_.size()) == shape_.num_params());
+  assert(static_cast<int>(log_std_.size()) == kActDim && normalizer_.dim() == kObsDim);
+}
+
+void Policy::CopyFrom(const Policy& other) {
+  assert(other.shape_ == shape_ || shape_.layers() == 0);
+  shape_ = other.shape_;
+  params_ = other.params_;
+  log_std_ = other.log_std_;
+  normalizer_ = other.normalizer_;
+  version_ = other.version_;
+}
+
+void Policy::Forward(const double* obs, int n) {
+  x_.resize(kObsDim, n);
+  ws_.Resize(shape_, n);
+  normalizer_.Apply(obs, n, &x_);
+  MlpForward(shape_, params_.data(), x_, &ws_);
+}
+
+void Policy::Act(const double* obs, int n, Rng& rng, double* actions, double* log_prob) {
+  Forward(obs, n);
+  eps_.resize(kActDim, n);
+  rng.FillNormal(eps_.data(), kActDim * n);
+  Eigen::Map<const Eigen::Array<float, kActDim, 1>> log_std(log_std_.data());
+  const Eigen::Array<float, kActDim, 1> sigma = log_std.exp();
+  // Row-major n x kActDim is column-major kActDim x n.
+  Eigen::Map<Eigen::Matrix<double, kActDim, Eigen::Dynamic>> a(actions, kActDim, n);
+  a = (ws_.output().array() + eps_.array().colwise() * sigma).cast<double>();
+  // log pi(a|s) with (a - mu) / sigma = eps.
+  const double constant = -log_std.cast<double>().sum() - kActDim * kHalfLog2Pi;
+  Eigen::Map<Eigen::VectorXd> lp(log_prob, n);
+  lp = (-0.5f * eps_.array().square().colwise().sum()).cast<double>().transpose() + constant;
+}
+
+void Policy::Mean(const double* obs, int n, double* actions) {
+  Forward(obs, n);
+  Eigen::Map<Eigen::Matrix<double, kActDim, Eigen::Dynamic>> a(actions, kActDim, n);
+  a = ws_.output().cast<double>().cwiseMax(-1.0).cwiseMin(1.0);
+}
+
+learn::Normalizer NormalizerToProto(const ObsNormalizer& n) {
+  learn::Normalizer p;
+  p.set_enabled(n.enabled());
+  p.set_count(n.count());
+  p.set_clip(n.clip());
+  for (int i = 0; i < n.dim(); ++i) {
+    p.add_mean(n.mean()[i]);
+    p.add_var(n.var()[i]);
+  }
+  return p;
+}
+
+StatusOr<ObsNormalizer> NormalizerFromProto(const learn::Normalizer& p, int dim,
+                                            const std::string& where) {
+  if (p.mean_size() != dim || p.var_size() != dim) {
+    return Status::Error(where + ".normalizer: " + std::to_string(p.mean_size()) + " means and " +
+                         std::to_string(p.var_size()) + " variances, expected " +
+                         std::to_string(dim) + " (observation size)");
+  }
+  if (!std::isfinite(p.count()) || p.count() < 0 || !std::isfinite(p.clip()) ||
+      (p.enabled() && p.clip() <= 0)) {
+    return Status::Error(where + ".normalizer: count must be finite and >= 0, clip > 0");
+  }
+  Eigen::VectorXd mean(dim), var(dim);
+  for (int i = 0; i < dim; ++i) {
+    mean[i] = p.mean(i);
+    var[i] = p.var(i);
+    if (!std::isfinite(mean[i]) || !std::isfinite(var[i]) || var[i] < 0) {
+      return Status::Error(where + ".normalizer: component " + std::to_string(i) +
+                           ": mean must be finite and variance finite and >= 0");
+    }
+  }
+  ObsNormalizer n(dim, p.enabled(), p.clip());
+  n.Set(p.count(), mean, var);
+  return n;
+}
+
+learn::Mlp MlpToProto(const MlpShape& shape, const float* params) {
+  learn::Mlp p;
+  for (int s : shape.sizes()) p.add_sizes(s);
+  p.mutable_params()->Add(params, params + shape.num_params());
+  return p;
+}
+
+StatusOr<std::vector<float>> MlpFromProto(const learn::Mlp& p, int in, int out,
+                                          const std::string& where, MlpShape* shape) {
+  if (p.sizes_size() < 2 || p.sizes(0) != in || p.sizes(p.sizes_size() - 1) != out) {
+    std::string got;
+    for (int s : p.sizes()) got += (got.empty() ? "" : ",") + std::to_string(s);
+    return Status::Error(where + ": network sizes [" + got + "] do not go from " +
+                         std::to_string(in) + " inputs to " + std::to_string(out) + " outputs");
+  }
+  for (int s : p.sizes()) {
+    if (s < 1 || s > 65536) return Status::Error(where + ": layer size out of range");
+  }
+  *shape = MlpShape(std::vector<int>(p.sizes().begin(), p.sizes().end()));
+  if (p.params_size() != shape->num_params()) {
+    return Status::Error(where + ": " + std::to_string(p.params_size()) +
+                         " parameters, the layer sizes need " +
+                         std::to_string(shape->num_params()));
+  }
+  std::vector<float> params(p.params().begin(), p.params().end());
+  for (float v : params) {
+    if (!std::isfinite(v)) return Status::Error(where + ": non-finite parameter");
+  }
+  return params;
+}
+
+learn::PolicyState Policy::ToProto() const {
+  learn::PolicyState p;
+  p.set_obs_dim(kObsDim);
+  p.set_act_dim(kActDim);
+  *p.mutable_net() = MlpToProto(shape_, params_.data());
+  p.mutable_log_std()->Add(log_std_.begin(), log_std_.end());
+  *p.mutable_normalizer() = NormalizerToProto(normalizer_);
+  p.set_version(version_);
+  return p;
+}
+
+StatusOr<Policy> Policy::FromProto(const learn::PolicyState& p) {
+  if (p.obs_dim() != kObsDim || p.act_dim() != kActDim) {
+    return Status::Error("policy: made for " + std::to_string(p.obs_dim()) + " observations and " +
+                         std::to_string(p.act_dim()) + " actions, this build uses " +
+                         std::to_string(kObsDim) + " and " + std::to_string(kActDim));
+  }
+  MlpShape shape;
+  StatusOr<std::vector<float>> params = MlpFromProto(p.net(), kObsDim, kActDim, "policy.net", &shape);
+  if (!params.ok()) return params.status();
+  if (p.log_std_size() != kActDim) {
+    return Status::Error("policy.log_std: " + std::to_string(p.log_std_size()) +
+                         " values, expected " + std::to_string(kActDim));
+  }
+  std::vector<float> log_std(p.log_std().begin(), p.log_std().end());
+  for (float v : log_std) {
+    if (!std::isfinite(v)) return Status::Error("policy.log_std: non-finite value");
+  }
+  StatusOr<ObsNormalizer> norm = NormalizerFromProto(p.normalizer(), kObsDim, "policy");
+  if (!norm.ok()) return norm.status();
+  return Policy(std::move(shape), std::move(params).value(), std::move(log_std),
+                std::move(norm).value(), p.version());
+}
+
+}  // namespace truav::learner

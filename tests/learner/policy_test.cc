@@ -1,0 +1,220 @@
+// The acting policy, the normaliser and the learner's bookkeeping.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/config/load.h"
+#include "learner/init.h"
+#include "learner/learner.h"
+
+namespace truav::learner {
+namespace {
+
+config::LearnConfig PaperLearn() {
+  auto c = config::LoadRunConfig("configs/paper.pbtxt", {"learn"});
+  EXPECT_TRUE(c.ok()) << c.message();
+  return c.value().learn();
+}
+
+TEST(LearnConfig, PaperCarriesTable3) {
+  const config::LearnConfig l = PaperLearn();
+  EXPECT_EQ(l.algorithm(), config::ALGORITHM_PPO);
+  EXPECT_EQ(l.learning_rate(), 1e-5);
+  EXPECT_EQ(l.clip_range(), 0.1);
+  EXPECT_EQ(l.gamma(), 0.92);
+  EXPECT_EQ(l.gae_lambda(), 0.95);
+  EXPECT_EQ(l.entropy_coef(), 0.0);
+  EXPECT_EQ(l.steps_per_rollout(), 200);
+  EXPECT_EQ(l.policy_net().hidden_width(), 128);
+  EXPECT_EQ(l.policy_net().hidden_layers(), 2);
+  EXPECT_EQ(l.value_net().hidden_width(), 128);
+  EXPECT_EQ(l.value_net().hidden_layers(), 2);
+}
+
+TEST(LearnConfig, OutOfRangeAndMissingFieldsAreRefused) {
+  config::RunConfig c;
+  *c.mutable_learn() = PaperLearn();
+  c.mutable_learn()->set_gamma(1.5);
+  Status s = config::ValidateRunConfig(c, {"learn"}, "t");
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("learn.gamma: must be in [0, 1]"), std::string::npos) << s.message();
+  *c.mutable_learn() = PaperLearn();
+  c.mutable_learn()->clear_clip_range();
+  s = config::ValidateRunConfig(c, {"learn"}, "t");
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("learn.clip_range: missing"), std::string::npos) << s.message();
+}
+
+TEST(OrthogonalInit, RowsOrColumnsAreOrthonormalTimesGain) {
+  MlpShape shape({kObsDim, 128, 128, kActDim});
+  std::vector<float> p(shape.num_params());
+  Rng rng(5);
+  OrthogonalInit(shape, std::sqrt(2.0), 0.01, rng, p.data());
+  const Eigen::MatrixXd w0 = shape.W(p.data(), 0).cast<double>();  // 128 x 12: columns
+  EXPECT_TRUE((w0.transpose() * w0).isApprox(2.0 * Eigen::MatrixXd::Identity(12, 12), 1e-5));
+  const Eigen::MatrixXd w2 = shape.W(p.data(), 2).cast<double>();  // 4 x 128: rows
+  EXPECT_TRUE((w2 * w2.transpose()).isApprox(1e-4 * Eigen::MatrixXd::Identity(4, 4), 1e-5));
+  EXPECT_EQ(shape.b(p.data(), 1).cwiseAbs().maxCoeff(), 0.0f);
+}
+
+TEST(ObsNormalizer, RunningStatisticsEqualThoseOfAllData) {
+  Rng rng(9);
+  std::vector<double> x(300 * kObsDim);
+  rng.FillNormal(x.data(), static_cast<int>(x.size()));
+  for (size_t i = 0; i < x.size(); ++i) x[i] = 3.0 * x[i] + static_cast<double>(i % kObsDim);
+  ObsNormalizer n(kObsDim, true, 10.0);
+  n.Update(x.data(), 100);
+  n.Update(x.data() + 100 * kObsDim, 200);
+  Eigen::Map<const Eigen::MatrixXd> all(x.data(), kObsDim, 300);
+  const Eigen::VectorXd mean = all.rowwise().mean();
+  const Eigen::VectorXd var = (all.colwise() - mean).array().square().rowwise().mean();
+  EXPECT_EQ(n.count(), 300);
+  EXPECT_TRUE(n.mean().isApprox(mean, 1e-12));
+  EXPECT_TRUE(n.var().isApprox(var, 1e-12));
+  Mat<float> out(kObsDim, 1);
+  n.Apply(x.data(), 1, &out);
+  EXPECT_NEAR(out(3, 0), (x[3] - mean[3]) / std::sqrt(var[3] + 1e-8), 1e-5);
+}
+
+TEST(ObsNormalizer, ClipsAndDisabledIsIdentity) {
+  ObsNormalizer n(kObsDim, true, 2.0);  // mean 0, var 1 before any update
+  std::vector<double> x(kObsDim, 5.0);
+  x[1] = -0.5;
+  Mat<float> out(kObsDim, 1);
+  n.Apply(x.data(), 1, &out);
+  EXPECT_FLOAT_EQ(out(0, 0), 2.0f);
+  EXPECT_NEAR(out(1, 0), -0.5f, 1e-6);
+  ObsNormalizer off(kObsDim, false, 2.0);
+  off.Update(x.data(), 1);
+  EXPECT_EQ(off.count(), 0);
+  off.Apply(x.data(), 1, &out);
+  EXPECT_FLOAT_EQ(out(0, 0), 5.0f);
+}
+
+TEST(Policy, LogProbIsTheGaussianDensityOfTheUnclippedSample) {
+  config::LearnConfig c = PaperLearn();
+  c.set_initial_log_std(0.3);  // std 1.35: many samples fall outside [-1, 1]
+  Learner learner(c);
+  Policy policy = learner.policy();
+  const int n = 64;
+  Rng rng(2);
+  std::vector<double> obs(n * kObsDim), a(n * kActDim), lp(n), mean(n * kActDim);
+  rng.FillNormal(obs.data(), static_cast<int>(obs.size()));
+  policy.Act(obs.data(), n, rng, a.data(), lp.data());
+  policy.Mean(obs.data(), n, mean.data());
+  int outside = 0;
+  for (int i = 0; i < n; ++i) {
+    double expected = 0;
+    for (int j = 0; j < kActDim; ++j) {
+      const double mu = mean[i * kActDim + j], x = a[i * kActDim + j], s = std::exp(0.3);
+      outside += std::abs(x) > 1;
+      expected += -0.5 * ((x - mu) / s) * ((x - mu) / s) - 0.3 - 0.91893853320467274178;
+    }
+    EXPECT_NEAR(lp[i], expected, 1e-4) << i;
+  }
+  EXPECT_GT(outside, 0);  // the samples are stored unclipped
+}
+
+TEST(Policy, MeanIsDeterministicAndClipped) {
+  Learner learner(PaperLearn());
+  Policy policy = learner.policy();
+  std::vector<double> obs(3 * kObsDim, 100.0), a1(3 * kActDim), a2(3 * kActDim);
+  policy.Mean(obs.data(), 3, a1.data());
+  policy.Mean(obs.data(), 3, a2.data());
+  EXPECT_EQ(a1, a2);
+  for (double v : a1) EXPECT_LE(std::abs(v), 1.0);
+}
+
+TEST(Learner, FirstEpochRatioIsOneAgainstTheActingPolicy) {
+  // Experience from policy() gives approx KL ~ 0 on the first minibatch (the normaliser changes
+  // only after the update).
+  config::LearnConfig c = PaperLearn();
+  c.set_epochs(1);
+  c.set_num_minibatches(1);
+  c.set_learning_rate(1e-12);
+  Learner learner(c);
+  Policy policy = learner.policy();
+  SegmentBatch b;
+  b.Resize(4, 50);
+  Rng rng(3);
+  rng.FillNormal(b.obs.data(), static_cast<int>(b.obs.size()));
+  rng.FillNormal(b.reward.data(), b.rows());
+  rng.FillNormal(b.last_obs.data(), static_cast<int>(b.last_obs.size()));
+  policy.Act(b.obs.data(), b.rows(), rng, b.actions.data(), b.log_prob.data());
+  StatusOr<UpdateStats> u = learner.Update(b);
+  ASSERT_TRUE(u.ok()) << u.message();
+  EXPECT_LT(u.value().loss.approx_kl, 1e-9);
+  EXPECT_EQ(u.value().loss.clip_fraction, 0.0);
+  EXPECT_EQ(learner.policy().version(), 1u);
+  EXPECT_EQ(learner.normalizer().count(), 200);
+}
+
+TEST(Learner, A2cTakesOneStepPerBatchAndPpoEpochsTimesMinibatches) {
+  config::LearnConfig c = PaperLearn();
+  SegmentBatch b;
+  b.Resize(2, 30);
+  Rng rng(4);
+  rng.FillNormal(b.obs.data(), static_cast<int>(b.obs.size()));
+  rng.FillNormal(b.actions.data(), static_cast<int>(b.actions.size()));
+  rng.FillNormal(b.reward.data(), b.rows());
+  c.set_epochs(3);
+  c.set_num_minibatches(4);
+  Learner ppo(c);
+  auto u = ppo.Update(b);
+  ASSERT_TRUE(u.ok());
+  EXPECT_EQ(u.value().gradient_steps, 12);
+  c.set_algorithm(config::ALGORITHM_A2C);
+  Learner a2c(c);
+  u = a2c.Update(b);
+  ASSERT_TRUE(u.ok());
+  EXPECT_EQ(u.value().gradient_steps, 1);
+  EXPECT_EQ(a2c.adam().steps(), 1);
+}
+
+TEST(Learner, KlTargetStopsTheEpochsEarly) {
+  config::LearnConfig c = PaperLearn();
+  c.set_learning_rate(1e-2);
+  c.set_epochs(50);
+  c.set_num_minibatches(1);
+  c.set_target_kl(0.01);
+  Learner learner(c);
+  SegmentBatch b;
+  b.Resize(2, 100);
+  Rng rng(5);
+  rng.FillNormal(b.obs.data(), static_cast<int>(b.obs.size()));
+  rng.FillNormal(b.reward.data(), b.rows());
+  learner.policy();
+  Policy p = learner.policy();
+  p.Act(b.obs.data(), b.rows(), rng, b.actions.data(), b.log_prob.data());
+  auto u = learner.Update(b);
+  ASSERT_TRUE(u.ok());
+  EXPECT_TRUE(u.value().stopped_early);
+  EXPECT_LT(u.value().gradient_steps, 50);
+  EXPECT_GT(u.value().gradient_steps, 0);
+}
+
+TEST(Learner, LearningRateAnnealsLinearly) {
+  config::LearnConfig c = PaperLearn();
+  c.set_anneal_learning_rate(true);
+  c.set_total_iterations(4);
+  c.set_learning_rate(1e-3);
+  Learner learner(c);
+  EXPECT_DOUBLE_EQ(learner.CurrentLearningRate(), 1e-3);
+  SegmentBatch b;
+  b.Resize(1, 8);
+  ASSERT_TRUE(learner.Update(b).ok());
+  EXPECT_DOUBLE_EQ(learner.CurrentLearningRate(), 0.75e-3);
+}
+
+TEST(Learner, InvalidBatchIsRefused) {
+  Learner learner(PaperLearn());
+  SegmentBatch b;
+  b.Resize(2, 10);
+  b.reward.pop_back();
+  auto u = learner.Update(b);
+  ASSERT_FALSE(u.ok());
+  EXPECT_NE(u.message().find("reward"), std::string::npos) << u.message();
+}
+
+}  // namespace
+}  // namespace truav::learner
