@@ -1,5 +1,6 @@
 #include "common/dds/participant.h"
 
+#include <cstring>
 #include <map>
 #include <mutex>
 
@@ -92,6 +93,65 @@ Participant::~Participant() {
   const dds_return_t rc = dds_delete(participant_);
   if (rc < 0) spdlog::warn("dds: deleting participant: {}", dds_strretcode(rc));
   if (domain_ref_) ReleaseDomain(options_.domain_id);
+}
+
+namespace {
+
+std::string GuidHex(const dds_guid_t& g) {
+  static const char* kHex = "0123456789abcdef";
+  std::string out;
+  for (uint8_t b : g.v) {
+    out.push_back(kHex[b >> 4]);
+    out.push_back(kHex[b & 15]);
+  }
+  return out;
+}
+
+}  // namespace
+
+StatusOr<std::unique_ptr<ParticipantDiscovery>> ParticipantDiscovery::Create(
+    std::shared_ptr<Participant> participant) {
+  if (!participant) return Status::Error("ParticipantDiscovery::Create: no participant");
+  std::unique_ptr<ParticipantDiscovery> d(new ParticipantDiscovery());
+  d->participant_ = participant;
+  dds_return_t rc = dds_get_guid(participant->handle(), &d->self_);
+  if (rc < 0) return DdsError("getting participant GUID", rc);
+  d->reader_ = dds_create_reader(participant->handle(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT,
+                                 nullptr, nullptr);
+  if (d->reader_ < 0) return DdsError("creating DCPSParticipant reader", d->reader_);
+  return d;
+}
+
+ParticipantDiscovery::~ParticipantDiscovery() {
+  if (reader_ > 0) dds_delete(reader_);
+}
+
+StatusOr<std::vector<DiscoveredParticipant>> ParticipantDiscovery::Alive() {
+  constexpr size_t kMax = 1024;
+  std::vector<void*> buf(kMax, nullptr);
+  std::vector<dds_sample_info_t> info(kMax);
+  const dds_return_t n =
+      dds_read_mask(reader_, buf.data(), info.data(), kMax, kMax,
+                    DDS_ANY_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ALIVE_INSTANCE_STATE);
+  if (n < 0) return DdsError("reading DCPSParticipant", n);
+  std::vector<DiscoveredParticipant> out;
+  for (int32_t i = 0; i < n; ++i) {
+    if (!info[i].valid_data) continue;
+    const auto* p = static_cast<const dds_builtintopic_participant_t*>(buf[i]);
+    DiscoveredParticipant dp;
+    dp.guid = GuidHex(p->key);
+    dp.self = std::memcmp(p->key.v, self_.v, sizeof self_.v) == 0;
+    void* ud = nullptr;
+    size_t sz = 0;
+    if (p->qos != nullptr && dds_qget_userdata(p->qos, &ud, &sz) && ud != nullptr) {
+      dp.user_data.assign(static_cast<const char*>(ud), sz);
+      dds_free(ud);
+    }
+    out.push_back(std::move(dp));
+  }
+  const dds_return_t rc = dds_return_loan(reader_, buf.data(), n);
+  if (rc < 0) return DdsError("returning DCPSParticipant loan", rc);
+  return out;
 }
 
 }  // namespace truav::dds

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <dds/dds.h>
 
@@ -44,6 +45,30 @@ class Participant {
   ParticipantOptions options_;
   dds_entity_t participant_;
   bool domain_ref_;  // holds a reference on an explicitly created domain
+};
+
+// A participant seen through DDS's built-in DCPSParticipant topic (this process's included).
+struct DiscoveredParticipant {
+  std::string guid;       // 32 hex digits
+  std::string user_data;  // ParticipantOptions::user_data of that participant ("" if none)
+  bool self = false;      // the Participant this discovery was created from
+};
+
+// Who is in the domain (all runs: filter on user_data), for truav-monitor and tests.
+class ParticipantDiscovery {
+ public:
+  static StatusOr<std::unique_ptr<ParticipantDiscovery>> Create(
+      std::shared_ptr<Participant> participant);
+  ~ParticipantDiscovery();
+  // The participants currently alive (discovered and not yet lost: a killed process disappears
+  // after the lease duration, 5 s in deploy/cyclonedds-local.xml). Does not wait.
+  StatusOr<std::vector<DiscoveredParticipant>> Alive();
+
+ private:
+  ParticipantDiscovery() = default;
+  std::shared_ptr<Participant> participant_;
+  dds_entity_t reader_ = 0;
+  dds_guid_t self_{};
 };
 
 // "<what>: <dds_strretcode(rc)> (<rc>)" as an error Status.

@@ -14,6 +14,11 @@ int64_t ElapsedNs(SteadyClock::time_point since) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(SteadyClock::now() - since).count();
 }
 
+// now + timeout without overflow for "forever" (Duration::max()).
+SteadyClock::time_point Deadline(Duration timeout) {
+  return SteadyClock::now() + std::min<Duration>(timeout, std::chrono::hours(24 * 365));
+}
+
 dds_duration_t ToDds(Duration d) {
   return std::max<int64_t>(0, std::chrono::duration_cast<std::chrono::nanoseconds>(d).count());
 }
@@ -116,7 +121,7 @@ uint32_t Publisher<Msg>::matched_subscribers() const {
 
 template <class Msg>
 Status Publisher<Msg>::WaitForSubscribers(uint32_t n, Duration timeout) {
-  const auto deadline = SteadyClock::now() + timeout;
+  const auto deadline = Deadline(timeout);
   for (;;) {
     if (matched_subscribers() >= n) return Status::Ok();
     const auto left = deadline - SteadyClock::now();
@@ -240,7 +245,7 @@ StatusOr<size_t> Subscriber<Msg>::TakeAvailable(std::vector<Msg>* out, size_t ma
 template <class Msg>
 StatusOr<size_t> Subscriber<Msg>::Take(std::vector<Msg>* out, size_t max, Duration timeout) {
   if (max == 0) return size_t{0};
-  const auto deadline = SteadyClock::now() + timeout;
+  const auto deadline = Deadline(timeout);
   for (;;) {
     const auto t0 = SteadyClock::now();
     size_t taken = 0;
@@ -272,7 +277,7 @@ uint32_t Subscriber<Msg>::matched_publishers() const {
 
 template <class Msg>
 Status Subscriber<Msg>::WaitForPublishers(uint32_t n, Duration timeout) {
-  const auto deadline = SteadyClock::now() + timeout;
+  const auto deadline = Deadline(timeout);
   for (;;) {
     if (matched_publishers() >= n) return Status::Ok();
     const auto left = deadline - SteadyClock::now();

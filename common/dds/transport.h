@@ -4,6 +4,7 @@
 // and ManualClock are in-process stand-ins for tests.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
@@ -97,7 +98,8 @@ class InMemoryChannel final : public Sink<Msg>, public Source<Msg> {
 
   StatusOr<size_t> Take(std::vector<Msg>* out, size_t max, Duration timeout) override {
     std::unique_lock<std::mutex> lock(mu_);
-    cv_.wait_for(lock, timeout, [&] { return !q_.empty() || interrupted_; });
+    cv_.wait_for(lock, std::min<Duration>(timeout, std::chrono::hours(24 * 365)),
+                 [&] { return !q_.empty() || interrupted_; });
     interrupted_ = false;
     size_t n = 0;
     while (n < max && !q_.empty()) {

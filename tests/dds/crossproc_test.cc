@@ -3,7 +3,7 @@
 // kills its child on exit.
 #include <gtest/gtest.h>
 
-#include "common/dds/pubsub.h"
+#include "common/dds/dds.h"
 #include "test_util.h"
 
 #ifndef TRUAV_DDS_TEST_PEER

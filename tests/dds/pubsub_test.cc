@@ -512,3 +512,57 @@ TEST(DdsConfigTest, UseDefaultConfigIfUnset) {
 
 }  // namespace
 }  // namespace truav::dds
+
+namespace truav::dds {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::LocalConfigUri;
+using testing::UniqueTag;
+
+TEST(DdsDiscoveryTest, SeesParticipantsWithTheirUserData) {
+  const std::string tag = UniqueTag("disc");
+  auto make = [&](const std::string& ud) {
+    ParticipantOptions o;
+    o.domain_id = 176;
+    o.run_tag = tag;
+    o.config = LocalConfigUri();
+    o.user_data = ud;
+    return Participant::Create(o);
+  };
+  auto learner = make("truav-learner " + tag), actor = make("truav-actor " + tag + " 0");
+  ASSERT_TRUE(learner.ok() && actor.ok());
+  auto disc = Participant::Create(ParticipantOptions{176, tag, LocalConfigUri(), "monitor"});
+  ASSERT_TRUE(disc.ok());
+  auto d = ParticipantDiscovery::Create(disc.value());
+  ASSERT_TRUE(d.ok()) << d.message();
+  auto alive = d.value()->Alive();
+  ASSERT_TRUE(alive.ok()) << alive.message();
+  int learners = 0, actors = 0, selves = 0;
+  for (const auto& p : alive.value()) {
+    learners += p.user_data == "truav-learner " + tag;
+    actors += p.user_data == "truav-actor " + tag + " 0";
+    selves += p.self;
+    EXPECT_EQ(p.guid.size(), 32u);
+  }
+  EXPECT_EQ(learners, 1);
+  EXPECT_EQ(actors, 1);
+  EXPECT_EQ(selves, 1);
+}
+
+TEST(DdsPubSubTest, TakeWithInfiniteTimeoutReturnsAvailableData) {
+  const std::string tag = UniqueTag("inf");
+  auto p = testing::MakeParticipant(177, tag);
+  ASSERT_TRUE(p);
+  auto sub = testing::Must(WeightsSubscriber::Create(p));
+  auto pub = testing::Must(WeightsPublisher::Create(p));
+  ASSERT_TRUE(sub && pub);
+  ASSERT_TRUE(pub->Publish(testing::MakeWeights(1, 10)).ok());
+  std::vector<PolicyWeights> got;
+  auto r = sub->Take(&got, 1, Duration::max());
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.value(), 1u);
+}
+
+}  // namespace
+}  // namespace truav::dds
