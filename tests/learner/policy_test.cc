@@ -183,7 +183,6 @@ TEST(Learner, KlTargetStopsTheEpochsEarly) {
   Rng rng(5);
   rng.FillNormal(b.obs.data(), static_cast<int>(b.obs.size()));
   rng.FillNormal(b.reward.data(), b.rows());
-  learner.policy();
   Policy p = learner.policy();
   p.Act(b.obs.data(), b.rows(), rng, b.actions.data(), b.log_prob.data());
   auto u = learner.Update(b);
