@@ -8,7 +8,7 @@
   - Cyclone uses one participant index per process and domain: 64 indices leave room for the
     learner, 32+ actors, the launcher and several monitors on one host.
   - Loopback's MTU is 64 KiB, so messages are allowed up to ~64 KB and fragments of 60000 B: a
-    trajectory segment of 200 steps (~15-20 KB) travels in one datagram, a policy weights sample
+    trajectory segment of 200 steps (~29 KB of doubles) travels in one datagram, a policy weights sample
     (~100 KB) in two fragments instead of ~75 of the default 1344 B.
   - Runs are separated by the domain id (ports) and the run tag (topic names); see common/dds.
 

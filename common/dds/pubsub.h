@@ -49,7 +49,7 @@ struct PublisherOptions {
 };
 
 struct SubscriberOptions {
-  // Segments only: at most this many received samples buffered in the reader (~20 KB each for
+  // Segments only: at most this many received samples buffered in the reader (~29 KB each for
   // T = 200) before writers are held back.
   int32_t max_samples = 1024;
   // Status/metrics only: samples kept per key until taken (1 = the latest only). Weights are

@@ -94,7 +94,7 @@ std::optional<Rejection> CheckLength(const char* field, uint32_t got, uint64_t w
   return std::nullopt;
 }
 
-std::optional<Rejection> CheckFinite(const char* field, const dds_sequence_float& s) {
+std::optional<Rejection> CheckFinite(const char* field, const dds_sequence_double& s) {
   for (uint32_t i = 0; i < s._length; ++i)
     if (!std::isfinite(s._buffer[i]))
       return Reject(RejectReason::kNonFinite,
@@ -123,14 +123,14 @@ void Wire<Segment>::ToWire(const Segment& m, std::string_view run_tag, int64_t n
   c->policy_version = m.policy_version;
   c->seq = m.seq;
   c->num_steps = m.num_steps;
-  c->obs = Borrow<dds_sequence_float>(m.obs);
-  c->actions = Borrow<dds_sequence_float>(m.actions);
-  c->log_probs = Borrow<dds_sequence_float>(m.log_probs);
-  c->rewards = Borrow<dds_sequence_float>(m.rewards);
+  c->obs = Borrow<dds_sequence_double>(m.obs);
+  c->actions = Borrow<dds_sequence_double>(m.actions);
+  c->log_probs = Borrow<dds_sequence_double>(m.log_probs);
+  c->rewards = Borrow<dds_sequence_double>(m.rewards);
   c->step_flags = Borrow<dds_sequence_octet>(m.step_flags);
-  c->final_obs = Borrow<dds_sequence_float>(m.final_obs);
-  c->next_obs = Borrow<dds_sequence_float>(m.next_obs);
-  c->episode_returns = Borrow<dds_sequence_float>(m.episode_returns);
+  c->final_obs = Borrow<dds_sequence_double>(m.final_obs);
+  c->next_obs = Borrow<dds_sequence_double>(m.next_obs);
+  c->episode_returns = Borrow<dds_sequence_double>(m.episode_returns);
   c->episode_lengths = Borrow<dds_sequence_unsigned_long>(m.episode_lengths);
   c->episode_success = Borrow<dds_sequence_octet>(m.episode_success);
   c->timestamp_ns = m.timestamp_ns != 0 ? m.timestamp_ns : now_ns;

@@ -58,7 +58,7 @@ TEST(DdsCrossProcessTest, SegmentsStreamInOrderOverLoopback) {
     EXPECT_EQ(got[i].seq, i);
     EXPECT_EQ(got[i].num_steps, 200u);
     EXPECT_EQ(got[i].obs.size(), 200u * kObsDim);
-    EXPECT_EQ(got[i].final_obs, std::vector<float>(kObsDim, 0.125f));
+    EXPECT_EQ(got[i].final_obs, std::vector<double>(kObsDim, 0.125));
   }
   EXPECT_EQ(actor.ReadLine(20s), "done 300");
   EXPECT_EQ(sub->rejected_total(), 0u);

@@ -56,7 +56,7 @@ Segment MakeSegment(uint32_t T) {
   return s;
 }
 
-double SegmentBytes(uint32_t T) { return T * (kObsDim + kActDim + 2) * 4.0 + T + 200; }
+double SegmentBytes(uint32_t T) { return T * (kObsDim + kActDim + 2) * 8.0 + T + 200; }
 
 void BM_SegmentLoopback(benchmark::State& state) {
   const uint32_t T = static_cast<uint32_t>(state.range(0));
