@@ -48,7 +48,7 @@ std::array<double, sim::kActDim> PidController::ActOne(int i, const sim::State<d
   const double ez = target.z_m() - p_W.z();
   m.z_integral = std::clamp(m.z_integral + ez * dt, -g_.z_integral_max_m_s, g_.z_integral_max_m_s);
   const double az = std::clamp(g_.kp_z_1_s2 * ez - g_.kd_z_1_s * v_W.z() + g_.ki_z_1_s3 * m.z_integral,
-                               -g_.az_max_m_s2, g_.az_max_m_s2);
+                               g_.az_min_m_s2, g_.az_max_m_s2);
   const double ay = g_.kp_y_1_s2 * (target.y_m() - p_W.y()) - g_.kd_y_1_s * v_W.y();
   const double ax = g_.kv_1_s * (target.speed_m_s() - v_W.x());
   const Vector3d a_W(ax, ay, az);

@@ -27,8 +27,9 @@ struct Scheduled {
   double At(double tilt_rad) const;
 };
 
-// Every gain and limit of the baseline, with the values it was tuned with (configs/paper.pbtxt,
-// linear schedule, see the report of issue 2). Units in the comments; angles in rad.
+// Every gain and limit of the baseline; the defaults are the tuned values (configs/paper.pbtxt,
+// linear schedule; tuned on 1000 random starts of seed 1, reported on seed 0). Units in the
+// comments; angles in rad. Attitude bandwidth ~6 rad/s sits under the 0.033 s motor lag.
 struct PidGains {
   // Attitude, outer angle loop (1/s) per body axis: rate reference = kp_angle * angle error.
   // Yaw authority in hover is tiny (reaction torque k only) and grows with the tilt (ly sin i of
@@ -42,9 +43,11 @@ struct PidGains {
   double rate_integral_max_rad_s = 0.5;   // anti-windup clamp of each rate integral (rad/s * s / s)
   double rate_ref_max_rad_s = 3.0;        // clamp of the rate reference (rad/s)
   // Altitude (world z): acceleration command (m/s^2).
-  double kp_z_1_s2 = 4.0, kd_z_1_s = 4.0, ki_z_1_s3 = 1.0;
+  double kp_z_1_s2 = 4.0, kd_z_1_s = 6.0, ki_z_1_s3 = 1.0;
   double z_integral_max_m_s = 2.0;  // anti-windup clamp of the altitude integral (m s)
-  double az_max_m_s2 = 5.0;         // clamp of the vertical acceleration command
+  // Clamp of the vertical acceleration command (m/s^2). The motors give at most 0.2 g upward in
+  // hover; an asymmetric clamp (-2, 3) was tried and lost 2 % success, so it stays symmetric.
+  double az_min_m_s2 = -5.0, az_max_m_s2 = 5.0;
   // Lateral (world y) to roll reference.
   double kp_y_1_s2 = 1.0, kd_y_1_s = 1.5;
   double roll_ref_max_rad = 0.25;
