@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Builds (as deploy/test.sh does) and runs every Google Benchmark program, each pinned to one
+# core, printing their tables. Usage: deploy/bench.sh [extra Google Benchmark flags]
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+source "$ROOT/deploy/setup.sh"
+cd "$ROOT"
+for bench in tests/common/truav_env_bench tests/learner/truav_learner_bench tests/dds/truav_dds_bench; do
+  echo "== $bench"
+  taskset -c 0 "$ROOT/build/$bench" "$@"
+done
