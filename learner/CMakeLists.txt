@@ -15,6 +15,7 @@ add_library(truav_learner STATIC
   env_source.cc
   train.cc
   checkpoint.cc
+  policy_controller.cc
 )
 target_link_libraries(truav_learner PUBLIC truav_common)
 # The numbers quoted in the issue are single-core; keep Eigen's products on one thread.
