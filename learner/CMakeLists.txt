@@ -20,3 +20,9 @@ add_library(truav_learner STATIC
 target_link_libraries(truav_learner PUBLIC truav_common)
 # The numbers quoted in the issue are single-core; keep Eigen's products on one thread.
 target_compile_definitions(truav_learner PUBLIC EIGEN_DONT_PARALLELIZE)
+
+# truav-eval: the evaluation tool of common/eval with trained policies added.
+add_library(truav_policy_eval STATIC eval_factory.cc)
+target_link_libraries(truav_policy_eval PUBLIC truav_learner truav_eval)
+add_executable(truav-eval eval_main.cc)
+target_link_libraries(truav-eval PRIVATE truav_policy_eval)

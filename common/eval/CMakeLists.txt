@@ -1,4 +1,5 @@
-# truav_eval: evaluation of controllers (episodes, statistics, CSV, CLI); truav-eval on top.
+# truav_eval: evaluation of controllers (episodes, statistics, CSV, CLI). The truav-eval
+# executable is built in learner/, where trained policies are known.
 add_library(truav_eval STATIC
   episode_stats.cc
   step_csv.cc
@@ -7,6 +8,3 @@ add_library(truav_eval STATIC
 )
 target_link_libraries(truav_eval PUBLIC truav_control CLI11::CLI11 spdlog::spdlog)
 target_compile_definitions(truav_eval PUBLIC TRUAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-
-add_executable(truav-eval main.cc)
-target_link_libraries(truav-eval PRIVATE truav_eval)

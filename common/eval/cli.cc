@@ -18,8 +18,11 @@ namespace truav::eval {
 namespace fs = std::filesystem;
 
 void AddEvalFlags(CLI::App& app, EvalArgs* a) {
-  app.add_option("--controller", a->controller, "Controller to evaluate: pid")
+  app.add_option("--controller", a->controller, "Classical controller to evaluate: pid")
       ->capture_default_str();
+  app.add_option("--policy", a->policy_path,
+                 "Evaluate a trained policy instead: a policy file or a learner checkpoint")
+      ->each([a](const std::string&) { a->controller = "policy"; });
   app.add_option("--config", a->config_path, "Run config (text-format RunConfig)")
       ->capture_default_str();
   app.add_option("--episodes,-n", a->episodes, "Number of episodes")->capture_default_str();
@@ -50,7 +53,12 @@ Status ValidateEvalArgs(const EvalArgs& a) {
   auto bad = [](const std::string& flag, const std::string& why) {
     return Status::Error(flag + ": " + why);
   };
-  if (a.controller != "pid") {
+  if (a.controller == "policy") {
+    if (a.policy_path.empty()) return bad("--policy", "must name a file");
+    if (!fs::is_regular_file(a.policy_path)) {
+      return bad("--policy", "no such file '" + a.policy_path + "'");
+    }
+  } else if (a.controller != "pid") {
     return bad("--controller", "unknown controller '" + a.controller + "' (known: pid)");
   }
   if (a.config_path.empty()) return bad("--config", "must name a file");
@@ -109,6 +117,9 @@ StatusOr<std::unique_ptr<control::Controller>> MakeController(const EvalArgs& a,
     return std::unique_ptr<control::Controller>(
         std::make_unique<control::PidController>(params, control::PidGains{}, num_envs));
   }
+  if (a.controller == "policy") {
+    return Status::Error("--policy: this build of truav-eval cannot load policies");
+  }
   return Status::Error("--controller: unknown controller '" + a.controller + "'");
 }
 
@@ -131,7 +142,7 @@ Status WriteFile(const fs::path& path, const std::string& text) {
 
 }  // namespace
 
-Status RunEval(const EvalArgs& a) {
+Status RunEval(const EvalArgs& a, const ControllerFactory& factory) {
   if (Status s = ValidateEvalArgs(a); !s.ok()) return s;
   StatusOr<config::RunConfig> cfg = config::LoadRunConfig(a.config_path, {"sim"});
   if (!cfg.ok()) return cfg.status();
@@ -143,7 +154,7 @@ Status RunEval(const EvalArgs& a) {
   o.initial = a.initial == "level" ? sim::InitialMode::kLevel : sim::InitialMode::kRandom;
   o.batch = a.batch;
   o.csv_episodes = a.csv_episodes;
-  auto controller = MakeController(a, params, BatchSize(o));
+  auto controller = factory(a, params, BatchSize(o));
   if (!controller.ok()) return controller.status();
 
   const fs::path out(a.out_dir);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -13,7 +14,8 @@
 namespace truav::eval {
 
 struct EvalArgs {
-  std::string controller = "pid";          // "pid"; a --policy FILE will select a learned one
+  std::string controller = "pid";          // "pid", or "policy" (set by --policy)
+  std::string policy_path;                 // --policy: a policy file or a learner checkpoint
   std::string config_path = "configs/paper.pbtxt";
   int episodes = 1000;
   uint64_t seed = 0;
@@ -42,13 +44,18 @@ Status ValidateEvalArgs(const EvalArgs& args);
 // The scenario the flags select (tilt schedule already validated).
 sim::Scenario ScenarioFromArgs(const EvalArgs& args);
 
-// The controller `args` names, for `num_envs` instances; an error for an unknown one.
+// Builds the controller `args` names for `num_envs` instances, or an error.
+using ControllerFactory = std::function<StatusOr<std::unique_ptr<control::Controller>>(
+    const EvalArgs& args, const sim::SimParams& params, int num_envs)>;
+
+// The classical controllers of common/control ("pid"); an error for any other name. Learned
+// policies are built by the learner library's factory, which falls back to this one.
 StatusOr<std::unique_ptr<control::Controller>> MakeController(const EvalArgs& args,
                                                               const sim::SimParams& params,
                                                               int num_envs);
 
 // Validates, loads the config, runs the evaluation and writes summary.json, config.pbtxt,
 // steps.csv (and plot.png with --plot) into args.out_dir. Logs progress through spdlog.
-Status RunEval(const EvalArgs& args);
+Status RunEval(const EvalArgs& args, const ControllerFactory& factory = MakeController);
 
 }  // namespace truav::eval

@@ -56,9 +56,10 @@ EpisodeRecord EpisodeAccumulator::Finish(uint64_t episode_id, bool terminated,
 Stat MakeStat(const std::vector<double>& xs) {
   Stat s;
   if (xs.empty()) return s;
-  double sum = 0, max_abs = 0;
+  double sum = 0, sum_abs = 0, max_abs = 0;
   for (double x : xs) {
     sum += x;
+    sum_abs += std::abs(x);
     max_abs = std::max(max_abs, std::abs(x));
   }
   const double mean = sum / xs.size();
@@ -66,6 +67,7 @@ Stat MakeStat(const std::vector<double>& xs) {
   for (double x : xs) var += (x - mean) * (x - mean);
   s.set_mean(mean);
   s.set_std(std::sqrt(var / xs.size()));
+  s.set_mean_abs(sum_abs / xs.size());
   s.set_max_abs(max_abs);
   return s;
 }

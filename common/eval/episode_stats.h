@@ -45,7 +45,7 @@ class EpisodeAccumulator {
   sim::Snapshot last_;
 };
 
-// Mean, population std and max |x| of xs; all zero when xs is empty.
+// Mean, population std, max |x| and mean |x| of xs; all zero when xs is empty.
 Stat MakeStat(const std::vector<double>& xs);
 
 // Counts, success rate and statistics of `records` (run metadata is left to the caller).

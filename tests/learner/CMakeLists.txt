@@ -10,3 +10,4 @@ truav_test(truav_learner_tests LIBS truav_learner SOURCES
 truav_bench(truav_learner_bench LIBS truav_learner SOURCES
   learner_bench.cc
 )
+truav_test(truav_eval_policy_tests LIBS truav_policy_eval SOURCES eval_policy_test.cc)

@@ -1,8 +1,9 @@
-// truav-eval: evaluates a controller on many episodes of the tilt-rotor transition and writes
-// summary.json, config.pbtxt and steps.csv to --out (see common/eval/cli.h).
+// truav-eval: evaluates a controller (the PID baseline or a trained policy) on many episodes of
+// the tilt-rotor transition and writes summary.json, config.pbtxt and steps.csv to --out
+// (see common/eval/cli.h).
 #include <spdlog/spdlog.h>
 
-#include "common/eval/cli.h"
+#include "learner/eval_factory.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Evaluate a controller on the tilt-rotor transition (truav)"};
@@ -14,7 +15,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   spdlog::set_level(spdlog::level::from_str(args.log_level));
-  if (truav::Status s = truav::eval::RunEval(args); !s.ok()) {
+  if (truav::Status s = truav::eval::RunEval(args, truav::learner::MakeEvalController); !s.ok()) {
     spdlog::error("{}", s.message());
     return 1;
   }
