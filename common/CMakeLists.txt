@@ -5,6 +5,7 @@ add_library(truav_common STATIC
   config/load.cc
   config/sim_rules.cc
   config/learn_rules.cc
+  config/dist_rules.cc
   sim/params.cc
   sim/tilt.cc
   sim/dynamics.cc

@@ -180,6 +180,7 @@ struct Section {
 const Section kSections[] = {
     {"sim", SimRules},
     {"learn", LearnRules},
+    {"dist", DistRules},
 };
 
 Status CheckInertia(const RunConfig& c, const Locator& where) {

@@ -52,5 +52,7 @@ class RuleSet {
 RuleSet SimRules();
 // Rules of the learn section (learn_rules.cc).
 RuleSet LearnRules();
+// Rules of the dist section (dist_rules.cc).
+RuleSet DistRules();
 
 }  // namespace truav::config

@@ -1,0 +1,255 @@
+#include "actor/actor.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <spdlog/spdlog.h>
+
+#include "common/sim/params.h"
+#include "learner/checkpoint.h"
+
+namespace truav::actor {
+namespace {
+
+// How long one wait for weights lasts at most, so that *stop is noticed promptly.
+constexpr auto kStopCheckPeriod = std::chrono::milliseconds(200);
+
+// splitmix64 of (seed, actor, stream): independent seeds per actor and per purpose.
+uint64_t DeriveSeed(uint64_t seed, uint64_t actor, uint64_t stream) {
+  uint64_t z = seed ^ (actor * 0x9e3779b97f4a7c15ull) ^ (stream * 0xbf58476d1ce4e5b9ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+dds::Duration FromSeconds(double s) {
+  return std::chrono::duration_cast<dds::Duration>(std::chrono::duration<double>(s));
+}
+
+}  // namespace
+
+ActorOptions OptionsFromConfig(const config::RunConfig& config, uint32_t actor_id) {
+  ActorOptions o;
+  o.actor_id = actor_id;
+  o.num_envs = config.dist().envs_per_actor();
+  o.steps = config.learn().steps_per_rollout();
+  o.max_policy_lag = config.dist().max_policy_lag();
+  o.weights_log_period = FromSeconds(config.dist().weights_wait_timeout_s());
+  o.status_period = FromSeconds(config.dist().status_period_s());
+  o.env_seed = DeriveSeed(config.learn().seed(), actor_id, 1);
+  o.action_seed = DeriveSeed(config.learn().seed(), actor_id, 2);
+  return o;
+}
+
+Actor::Actor(const sim::SimParams& params, const ActorOptions& options,
+             dds::Source<dds::PolicyWeights>* weights, dds::Sink<dds::Segment>* segments,
+             dds::Sink<dds::ActorStatus>* status, const dds::Clock* clock,
+             std::function<uint64_t()> rejected_messages)
+    : options_(options),
+      env_(params, sim::BatchEnv::Options{options.num_envs, options.env_seed, true,
+                                          sim::InitialMode::kRandom}),
+      weights_(weights), segments_(segments), status_(status), clock_(clock),
+      rejected_messages_(std::move(rejected_messages)), rng_(options.action_seed),
+      next_seq_(options.first_seq),
+      actions_(static_cast<size_t>(options.num_envs) * sim::kActDim),
+      log_prob_(options.num_envs), episode_return_(options.num_envs, 0.0),
+      episode_length_(options.num_envs, 0), out_(options.num_envs) {
+  last_status_ = clock_->Now();
+}
+
+Status Actor::TakeWeights(dds::Duration timeout) {
+  taken_.clear();
+  StatusOr<size_t> n = weights_->Take(&taken_, 16, timeout);
+  if (!n.ok()) return Status::Error("taking weights: " + n.message());
+  // Newest first: the first one that decodes wins.
+  for (auto it = taken_.rbegin(); it != taken_.rend(); ++it) {
+    ++counters_.weights_received;
+    StatusOr<learner::Policy> p =
+        learner::DecodePolicy(it->policy, "weights version " + std::to_string(it->version));
+    if (!p.ok()) {
+      ++counters_.weights_refused;
+      spdlog::error("actor {}: refused weights: {}", options_.actor_id, p.message());
+      continue;
+    }
+    if (!has_policy_ || p.value().version() != policy_.version()) {
+      spdlog::info("actor {}: policy version {}{}", options_.actor_id, p.value().version(),
+                   has_policy_ ? " (was " + std::to_string(policy_.version()) + ")" : "");
+    }
+    policy_ = std::move(p).value();
+    has_policy_ = true;
+    rollouts_left_ = options_.max_policy_lag + 1;
+    break;
+  }
+  return Status::Ok();
+}
+
+StatusOr<bool> Actor::AwaitPolicy(const std::atomic<bool>& stop) {
+  // Newer weights may have arrived during the last rollout.
+  Status s = TakeWeights(dds::Duration::zero());
+  if (!s.ok()) return s;
+  const auto start = clock_->Now();
+  auto next_log = start + options_.weights_log_period;
+  while (!has_policy_ || rollouts_left_ <= 0) {
+    if (stop.load()) return false;
+    MaybePublishStatus();
+    s = TakeWeights(std::min<dds::Duration>(kStopCheckPeriod, options_.status_period));
+    if (!s.ok()) return s;
+    const auto now = clock_->Now();
+    if (now >= next_log && (!has_policy_ || rollouts_left_ <= 0)) {
+      const double waited = std::chrono::duration<double>(now - start).count();
+      if (has_policy_) {
+        spdlog::warn("actor {}: waiting for weights newer than version {} for {:.0f} s (is the "
+                     "learner running?)", options_.actor_id, policy_.version(), waited);
+      } else {
+        spdlog::warn("actor {}: no weights yet after {:.0f} s (is the learner running with the "
+                     "same domain and tag?)", options_.actor_id, waited);
+      }
+      next_log = now + options_.weights_log_period;
+    }
+  }
+  return true;
+}
+
+void Actor::Rollout() {
+  using sim::kActDim;
+  using sim::kObsDim;
+  const int n = env_.num_envs(), T = options_.steps;
+  for (int s = 0; s < n; ++s) {
+    dds::Segment& m = out_[s];
+    m.actor_id = options_.actor_id;
+    m.env_instance = static_cast<uint32_t>(s);
+    m.policy_version = policy_.version();
+    m.seq = next_seq_;
+    m.num_steps = static_cast<uint32_t>(T);
+    m.obs.resize(static_cast<size_t>(T) * kObsDim);
+    m.actions.resize(static_cast<size_t>(T) * kActDim);
+    m.log_probs.resize(T);
+    m.rewards.resize(T);
+    m.step_flags.resize(T);
+    m.final_obs.clear();
+    m.episode_returns.clear();
+    m.episode_lengths.clear();
+    m.episode_success.clear();
+    m.timestamp_ns = 0;
+  }
+  for (int t = 0; t < T; ++t) {
+    // Step() overwrites the observations: keep the ones acted on first.
+    const double* obs = env_.observations();
+    for (int s = 0; s < n; ++s) {
+      std::copy_n(obs + static_cast<size_t>(s) * kObsDim, kObsDim,
+                  out_[s].obs.begin() + static_cast<size_t>(t) * kObsDim);
+    }
+    policy_.Act(obs, n, rng_, actions_.data(), log_prob_.data());
+    env_.Step(actions_.data(), &result_);
+    for (int s = 0; s < n; ++s) {
+      dds::Segment& m = out_[s];
+      std::copy_n(actions_.begin() + static_cast<size_t>(s) * kActDim, kActDim,
+                  m.actions.begin() + static_cast<size_t>(t) * kActDim);
+      m.log_probs[t] = log_prob_[s];
+      m.rewards[t] = result_.reward[s];
+      m.step_flags[t] = result_.terminated[s]   ? dds::kStepTerminated
+                        : result_.truncated[s] ? dds::kStepTruncated
+                                               : 0;
+      episode_return_[s] += result_.reward[s];
+      ++episode_length_[s];
+      if (m.step_flags[t] != 0) {
+        if (result_.truncated[s]) {
+          m.final_obs.insert(m.final_obs.end(),
+                             result_.final_obs.begin() + static_cast<size_t>(s) * kObsDim,
+                             result_.final_obs.begin() + static_cast<size_t>(s + 1) * kObsDim);
+        }
+        // Success = the episode reached its step limit without a crash.
+        const bool success = result_.truncated[s] != 0;
+        m.episode_returns.push_back(episode_return_[s]);
+        m.episode_lengths.push_back(episode_length_[s]);
+        m.episode_success.push_back(success ? 1 : 0);
+        recent_.push_back({episode_return_[s], episode_length_[s], success});
+        if (recent_.size() > static_cast<size_t>(options_.return_window)) recent_.pop_front();
+        ++counters_.episodes;
+        episode_return_[s] = 0;
+        episode_length_[s] = 0;
+      }
+    }
+    counters_.env_steps += static_cast<uint64_t>(n);
+  }
+  const double* last = env_.observations();
+  for (int s = 0; s < n; ++s) {
+    out_[s].next_obs.assign(last + static_cast<size_t>(s) * kObsDim,
+                            last + static_cast<size_t>(s + 1) * kObsDim);
+  }
+  ++next_seq_;
+  ++counters_.rollouts;
+  --rollouts_left_;
+
+  // A learner that went away makes writes block until they time out: after the first failure
+  // the rest of this rollout is dropped instead of blocking once per segment.
+  for (int s = 0; s < n; ++s) {
+    Status st = segments_->Publish(out_[s]);
+    if (st.ok()) {
+      ++counters_.segments_sent;
+      continue;
+    }
+    counters_.segments_failed += static_cast<uint64_t>(n - s);
+    spdlog::warn("actor {}: dropped {} segments of policy version {}: {}", options_.actor_id,
+                 n - s, policy_.version(), st.message());
+    break;
+  }
+  MaybePublishStatus();
+}
+
+void Actor::MaybePublishStatus() {
+  if (clock_->Now() - last_status_ >= options_.status_period) PublishStatus();
+}
+
+void Actor::PublishStatus() {
+  const auto now = clock_->Now();
+  const double dt = std::chrono::duration<double>(now - last_status_).count();
+  if (dt > 0) steps_per_s_ = static_cast<double>(counters_.env_steps - steps_at_last_status_) / dt;
+  last_status_ = now;
+  steps_at_last_status_ = counters_.env_steps;
+
+  dds::ActorStatus st;
+  st.actor_id = options_.actor_id;
+  st.host = options_.host;
+  st.pid = options_.pid;
+  st.num_envs = static_cast<uint32_t>(options_.num_envs);
+  st.env_steps_per_s = steps_per_s_;
+  st.env_steps = counters_.env_steps;
+  st.episodes = counters_.episodes;
+  st.segments_sent = counters_.segments_sent;
+  st.policy_version = has_policy_ ? policy_.version() : 0;
+  st.return_count = static_cast<uint32_t>(recent_.size());
+  if (!recent_.empty()) {
+    double sum = 0, sq = 0, len = 0, ok = 0;
+    st.return_min = st.return_max = recent_.front().ret;
+    for (const Episode& e : recent_) {
+      sum += e.ret;
+      sq += e.ret * e.ret;
+      len += e.length;
+      ok += e.success ? 1 : 0;
+      st.return_min = std::min(st.return_min, e.ret);
+      st.return_max = std::max(st.return_max, e.ret);
+    }
+    const double k = static_cast<double>(recent_.size());
+    st.return_mean = sum / k;
+    st.return_std = std::sqrt(std::max(0.0, sq / k - st.return_mean * st.return_mean));
+    st.episode_length_mean = len / k;
+    st.success_rate = ok / k;
+  }
+  st.messages_rejected = (rejected_messages_ ? rejected_messages_() : 0) + counters_.weights_refused;
+  Status s = status_->Publish(st);
+  if (!s.ok()) spdlog::debug("actor {}: status not published: {}", options_.actor_id, s.message());
+}
+
+Status Actor::Run(const std::atomic<bool>& stop) {
+  while (!stop.load()) {
+    StatusOr<bool> ready = AwaitPolicy(stop);
+    if (!ready.ok()) return ready.status();
+    if (!ready.value()) break;
+    Rollout();
+  }
+  PublishStatus();
+  return Status::Ok();
+}
+
+}  // namespace truav::actor

@@ -1,0 +1,124 @@
+// The actor's loop (truav-actor): num_envs simulator instances stepped together with batched
+// policy inference; per policy version up to max_policy_lag + 1 rollouts of `steps` steps on
+// every instance (instances continue across rollouts and auto-reset inside them), one Segment
+// per instance and rollout; then it waits for newer weights. Any weights sample that arrives is
+// taken as the policy to run (its version may go down after a learner --resume). Status is
+// published every status_period. The transport reaches it through dds::Sink/Source, so it runs
+// over DDS (main.cc) or InMemoryChannel (tests). Not thread-safe.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/dds/messages.h"
+#include "common/dds/transport.h"
+#include "common/sim/batch_env.h"
+#include "common/status.h"
+#include "learner/policy.h"
+#include "learner/rng.h"
+#include "truav/config.pb.h"
+
+namespace truav::actor {
+
+struct ActorOptions {
+  uint32_t actor_id = 0;
+  int num_envs = 1;          // dist.envs_per_actor
+  int steps = 1;             // learn.steps_per_rollout: segment length
+  int max_policy_lag = 0;    // dist.max_policy_lag: rollouts per weights sample = lag + 1
+  // While waiting for weights, a log line this often (dist.weights_wait_timeout_s).
+  dds::Duration weights_log_period = std::chrono::seconds(5);
+  dds::Duration status_period = std::chrono::seconds(1);  // dist.status_period_s
+  uint64_t env_seed = 0;     // initial states of the instances
+  uint64_t action_seed = 0;  // action sampling
+  // seq of every instance's first segment; later ones count up by 1. A restarted actor must
+  // not reuse a (actor_id, instance, seq) key: main.cc passes the start time in microseconds.
+  uint64_t first_seq = 0;
+  std::string host;
+  int32_t pid = 0;
+  int return_window = 100;   // episodes in the status's return statistics
+};
+
+// The options of a run config for actor `actor_id` (seeds derived from learn.seed and the id).
+ActorOptions OptionsFromConfig(const config::RunConfig& config, uint32_t actor_id);
+
+struct ActorCounters {
+  uint64_t rollouts = 0;
+  uint64_t segments_sent = 0;
+  uint64_t segments_failed = 0;   // Publish failed (e.g. learner gone): dropped
+  uint64_t weights_received = 0;
+  uint64_t weights_refused = 0;   // did not decode into a policy
+  uint64_t env_steps = 0;
+  uint64_t episodes = 0;
+};
+
+class Actor {
+ public:
+  // The sources, sinks and clock must outlive the actor. `rejected_messages` (optional) reports
+  // the DDS layer's count of invalid weights samples, for the status.
+  Actor(const sim::SimParams& params, const ActorOptions& options,
+        dds::Source<dds::PolicyWeights>* weights, dds::Sink<dds::Segment>* segments,
+        dds::Sink<dds::ActorStatus>* status, const dds::Clock* clock,
+        std::function<uint64_t()> rejected_messages = {});
+
+  // Runs rollouts until *stop is set. Returns Ok then; an error only when taking weights fails.
+  Status Run(const std::atomic<bool>& stop);
+
+  // Waits until the lag bound allows a rollout (a policy is loaded and not used up), taking
+  // every weights sample that has arrived meanwhile. Returns false when *stop was set first.
+  StatusOr<bool> AwaitPolicy(const std::atomic<bool>& stop);
+  // One rollout with the current policy (requires AwaitPolicy true), publishing its segments.
+  void Rollout();
+  // Publishes the status now.
+  void PublishStatus();
+
+  bool has_policy() const { return has_policy_; }
+  uint64_t policy_version() const { return policy_.version(); }
+  const ActorCounters& counters() const { return counters_; }
+
+ private:
+  // Takes what arrived (waiting at most timeout); loads the newest valid sample.
+  Status TakeWeights(dds::Duration timeout);
+  void MaybePublishStatus();
+
+  ActorOptions options_;
+  sim::BatchEnv env_;
+  dds::Source<dds::PolicyWeights>* weights_;
+  dds::Sink<dds::Segment>* segments_;
+  dds::Sink<dds::ActorStatus>* status_;
+  const dds::Clock* clock_;
+  std::function<uint64_t()> rejected_messages_;
+
+  learner::Policy policy_;
+  bool has_policy_ = false;
+  int rollouts_left_ = 0;  // with the current weights
+  learner::Rng rng_;
+  uint64_t next_seq_;
+  ActorCounters counters_;
+
+  // Rollout buffers.
+  sim::StepResult result_;
+  std::vector<double> actions_, log_prob_;
+  std::vector<double> episode_return_;  // per instance, so far
+  std::vector<uint32_t> episode_length_;
+  std::vector<dds::Segment> out_;
+  std::vector<dds::PolicyWeights> taken_;
+
+  // Status.
+  struct Episode {
+    double ret;
+    uint32_t length;
+    bool success;
+  };
+  std::deque<Episode> recent_;
+  std::chrono::steady_clock::time_point last_status_{};
+  uint64_t steps_at_last_status_ = 0;
+  double steps_per_s_ = 0;
+};
+
+}  // namespace truav::actor

@@ -1,0 +1,88 @@
+// truav-actor: one actor process of a distributed run (see actor.h).
+//   truav-actor --config C --actor-id N [--domain D] [--tag T] [--log-level L]
+// Exit 0 on SIGINT/SIGTERM, 1 on errors, 2 for bad flags.
+#include <unistd.h>
+
+#include <chrono>
+#include <optional>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "actor/actor.h"
+#include "common/config/load.h"
+#include "common/dds/dds.h"
+#include "common/sim/params.h"
+#include "learner/dist/process.h"
+
+namespace {
+
+using namespace truav;
+
+int Fail(const std::string& message) {
+  spdlog::error("{}", message);
+  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"truav-actor: simulates, samples actions with the latest weights and streams "
+               "trajectory segments to the learner over DDS"};
+  std::string config_path, log_level = "info";
+  uint32_t actor_id = 0;
+  std::optional<int> domain;
+  std::optional<std::string> tag;
+  app.add_option("--config", config_path, "run config (.pbtxt) with sim, learn and dist sections")
+      ->required();
+  app.add_option("--actor-id", actor_id, "this actor's id (unique in the run)")->required();
+  app.add_option("--domain", domain, "DDS domain id (overrides dist.domain_id)");
+  app.add_option("--tag", tag, "run tag (overrides dist.run_tag)");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
+  CLI11_PARSE(app, argc, argv);
+
+  Status s = dist::SetLogLevel(log_level);
+  if (!s.ok()) return Fail(s.message());
+  const std::atomic<bool>& stop = dist::InstallStopSignals();
+
+  StatusOr<config::RunConfig> config =
+      config::LoadRunConfig(config_path, {"sim", "learn", "dist"});
+  if (!config.ok()) return Fail(config.message());
+  StatusOr<dist::RunIdentity> run = dist::ResolveRun(config.value().dist(), domain, tag);
+  if (!run.ok()) return Fail(run.message());
+
+  auto participant = dist::JoinRun(
+      run.value(), dist::MakeUserData("actor", run.value(), "id=" + std::to_string(actor_id)));
+  if (!participant.ok()) return Fail(participant.message());
+  auto p = participant.value();
+  auto weights = dds::WeightsSubscriber::Create(p);
+  if (!weights.ok()) return Fail(weights.message());
+  auto segments = dds::SegmentPublisher::Create(p);
+  if (!segments.ok()) return Fail(segments.message());
+  auto status = dds::ActorStatusPublisher::Create(p);
+  if (!status.ok()) return Fail(status.message());
+
+  actor::ActorOptions options = actor::OptionsFromConfig(config.value(), actor_id);
+  options.host = dist::HostName();
+  options.pid = static_cast<int32_t>(getpid());
+  options.first_seq = static_cast<uint64_t>(
+      std::chrono::duration_cast<std::chrono::microseconds>(
+          std::chrono::system_clock::now().time_since_epoch())
+          .count());
+  const dds::WeightsSubscriber* w = weights.value().get();
+  actor::Actor a(sim::MakeParams(config.value().sim()), options, weights.value().get(),
+                 segments.value().get(), status.value().get(), &dds::SystemClock::Instance(),
+                 [w] { return w->rejected_total(); });
+  spdlog::info("truav-actor {}: domain {} tag {}, {} instances x {} steps per segment",
+               actor_id, run.value().domain_id, run.value().run_tag, options.num_envs,
+               options.steps);
+
+  s = a.Run(stop);
+  const actor::ActorCounters& c = a.counters();
+  spdlog::info("actor {}: {} rollouts, {} segments sent, {} dropped, {} env steps, {} episodes",
+               actor_id, c.rollouts, c.segments_sent, c.segments_failed, c.env_steps, c.episodes);
+  // Deliver what is still in flight before the participant goes.
+  (void)segments.value()->WaitForAcknowledgements(std::chrono::seconds(1));
+  if (!s.ok()) return Fail(s.message());
+  return 0;
+}

@@ -1,0 +1,196 @@
+#include "actor/launch.h"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+
+#include "common/config/load.h"
+#include "common/proc/supervisor.h"
+#include "learner/dist/learner_process.h"
+#include "learner/dist/process.h"
+
+#ifndef TRUAV_LEARNER_BIN
+#error "TRUAV_LEARNER_BIN (build path of truav-learner) must be defined"
+#endif
+#ifndef TRUAV_ACTOR_BIN
+#error "TRUAV_ACTOR_BIN (build path of truav-actor) must be defined"
+#endif
+
+namespace truav::actor {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+// Echoes the complete lines appended to a file since the last call.
+class LogTail {
+ public:
+  explicit LogTail(std::string path) : path_(std::move(path)) {}
+  void Echo() {
+    std::ifstream in(path_, std::ios::binary);
+    if (!in) return;
+    in.seekg(offset_);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (in.eof()) break;  // partial last line: read it again next time
+      offset_ += static_cast<std::streamoff>(line.size()) + 1;
+      std::fprintf(stdout, "learner: %s\n", line.c_str());
+    }
+    std::fflush(stdout);
+  }
+
+ private:
+  std::string path_;
+  std::streamoff offset_ = 0;
+};
+
+int ExitCode(const proc::ChildEvent& e) { return e.signaled ? 128 + e.signal : e.exit_code; }
+
+std::string Describe(const proc::ChildEvent& e) {
+  return e.signaled ? "killed by signal " + std::to_string(e.signal)
+                    : "exited with code " + std::to_string(e.exit_code);
+}
+
+}  // namespace
+
+int DefaultActorCount() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n > 1 ? static_cast<int>(n) - 1 : 1;
+}
+
+std::string DefaultExecutable(const std::string& name) {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path sibling = self.parent_path() / name;
+    if (fs::exists(sibling, ec)) return sibling.string();
+  }
+  return name == "truav-learner" ? TRUAV_LEARNER_BIN : TRUAV_ACTOR_BIN;
+}
+
+int RunLaunch(const LaunchOptions& o) {
+  StatusOr<config::RunConfig> config = config::LoadRunConfig(o.config_path, {"sim", "learn", "dist"});
+  if (!config.ok()) {
+    spdlog::error("{}", config.message());
+    return 1;
+  }
+  StatusOr<dist::RunIdentity> run = dist::ResolveRun(config.value().dist(), o.domain, o.tag);
+  if (!run.ok()) {
+    spdlog::error("{}", run.message());
+    return 1;
+  }
+  if (o.actors < 0) {
+    spdlog::error("--actors: must be >= 1 (got {})", o.actors);
+    return 1;
+  }
+  const int actors = o.actors > 0 ? o.actors : DefaultActorCount();
+  const fs::path dir(o.run_dir), logs = dir / "logs";
+  std::error_code ec;
+  fs::create_directories(logs, ec);
+  if (ec) {
+    spdlog::error("{}: cannot create: {}", logs.string(), ec.message());
+    return 1;
+  }
+  const bool has_checkpoint = fs::exists(dist::CheckpointPath(o.run_dir), ec);
+  if (o.resume != has_checkpoint) {
+    spdlog::error("{}: {}", dist::CheckpointPath(o.run_dir),
+                  o.resume ? "--resume given but there is no checkpoint"
+                           : "the run directory already has a checkpoint; pass --resume to "
+                             "continue it or use a new run directory");
+    return 1;
+  }
+  // The config used, merged over its base chain, next to the results.
+  const std::string config_copy = (dir / "config.pbtxt").string();
+  {
+    std::ofstream out(config_copy, std::ios::trunc);
+    out << "# The merged config of this run (written by truav-launch from " << o.config_path
+        << ").\n"
+        << config::ToText(config.value());
+    if (!out) {
+      spdlog::error("{}: cannot write", config_copy);
+      return 1;
+    }
+  }
+
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  const std::string domain = std::to_string(run.value().domain_id);
+  const std::string& tag = run.value().run_tag;
+  proc::Supervisor supervisor;
+  proc::ChildSpec learner{"learner",
+                          {o.learner_bin.empty() ? DefaultExecutable("truav-learner") : o.learner_bin,
+                           "--config", config_copy, "--run-dir", o.run_dir, "--domain", domain,
+                           "--tag", tag, "--log-level", o.log_level},
+                          (logs / "learner.log").string(),
+                          false};
+  if (o.resume) learner.argv.push_back("--resume");
+  if (o.record_segments) learner.argv.push_back("--record-segments");
+  StatusOr<pid_t> pid = supervisor.Start(learner);
+  if (!pid.ok()) {
+    spdlog::error("starting the learner: {}", pid.message());
+    return 1;
+  }
+  spdlog::info("truav-launch: run dir {}, domain {}, tag {}; learner pid {}", o.run_dir, domain,
+               tag, pid.value());
+  std::vector<std::string> actor_names;
+  for (int i = 0; i < actors; ++i) {
+    proc::ChildSpec a{"actor-" + std::to_string(i),
+                      {o.actor_bin.empty() ? DefaultExecutable("truav-actor") : o.actor_bin,
+                       "--config", config_copy, "--actor-id", std::to_string(i), "--domain",
+                       domain, "--tag", tag, "--log-level", o.log_level},
+                      (logs / ("actor-" + std::to_string(i) + ".log")).string(),
+                      true};
+    pid = supervisor.Start(a);
+    if (!pid.ok()) {
+      spdlog::error("starting {}: {}", a.name, pid.message());
+      supervisor.Stop({}, SIGTERM, 10s);
+      return 1;
+    }
+    spdlog::info("{} pid {}", a.name, pid.value());
+    actor_names.push_back(a.name);
+  }
+
+  LogTail tail((logs / "learner.log").string());
+  int exit_code = -1;
+  while (exit_code < 0) {
+    timespec wait{0, 200'000'000};  // the supervisor is polled between signals
+    const int sig = sigtimedwait(&stop_signals, nullptr, &wait);
+    tail.Echo();
+    if (sig == SIGINT || sig == SIGTERM) {
+      spdlog::info("signal {}: stopping the learner (final checkpoint), then the actors", sig);
+      for (const proc::ChildEvent& e : supervisor.Stop({"learner"}, SIGTERM, 60s)) {
+        exit_code = ExitCode(e);
+      }
+      if (exit_code < 0) exit_code = 0;
+      break;
+    }
+    for (const proc::ChildEvent& e : supervisor.Poll()) {
+      if (e.name == "learner") {
+        spdlog::info("learner {}", Describe(e));
+        exit_code = ExitCode(e);
+      } else if (e.restarted) {
+        spdlog::warn("{} {}; restarted (pid {})", e.name, Describe(e), e.new_pid);
+      } else {
+        spdlog::error("{} {}; not restarted (restart limit)", e.name, Describe(e));
+      }
+    }
+  }
+  tail.Echo();
+  supervisor.Stop(actor_names, SIGTERM, 10s);
+  spdlog::info("truav-launch: done (exit code {}); logs in {}", exit_code, logs.string());
+  return exit_code;
+}
+
+}  // namespace truav::actor

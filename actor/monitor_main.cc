@@ -1,0 +1,102 @@
+// truav-monitor: a live table of a run (actors alive, env steps/s, policy versions and lag,
+// returns, losses), or with --once one JSON snapshot (see monitor.h).
+//   truav-monitor [--domain D] [--tag T] [--once] [--wait-s S] [--refresh-s S]
+// Exit 0; 1 when DDS cannot be joined; 2 for bad flags.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "actor/monitor.h"
+#include "common/dds/dds.h"
+#include "learner/dist/process.h"
+
+namespace {
+
+using namespace truav;
+
+int Fail(const std::string& message) {
+  spdlog::error("{}", message);
+  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"truav-monitor: watches a distributed truav run over DDS"};
+  int domain = 0;
+  std::string tag = "truav", log_level = "warn";
+  bool once = false;
+  double wait_s = 5, refresh_s = 1, actor_timeout_s = 10;
+  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--tag", tag, "run tag");
+  app.add_flag("--once", once, "print one JSON snapshot and exit");
+  app.add_option("--wait-s", wait_s,
+                 "--once: listen at most this long (stops early once the learner and an actor "
+                 "are seen)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--refresh-s", refresh_s, "table refresh period")->check(CLI::PositiveNumber);
+  app.add_option("--actor-timeout-s", actor_timeout_s,
+                 "an actor without status for this long is shown as not alive")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
+  CLI11_PARSE(app, argc, argv);
+
+  Status s = dist::SetLogLevel(log_level);
+  if (!s.ok()) return Fail(s.message());
+  const std::atomic<bool>& stop = dist::InstallStopSignals();
+  config::DistConfig none;
+  StatusOr<dist::RunIdentity> run = dist::ResolveRun(none, domain, tag);
+  if (!run.ok()) return Fail(run.message());
+  auto participant = dist::JoinRun(run.value(), dist::MakeUserData("monitor", run.value()));
+  if (!participant.ok()) return Fail(participant.message());
+  auto p = participant.value();
+  auto status = dds::ActorStatusSubscriber::Create(p);
+  if (!status.ok()) return Fail(status.message());
+  auto metrics = dds::MetricsSubscriber::Create(p);
+  if (!metrics.ok()) return Fail(metrics.message());
+  auto discovery = dds::ParticipantDiscovery::Create(p);
+  if (!discovery.ok()) return Fail(discovery.message());
+
+  actor::MonitorView view(run.value().domain_id, run.value().run_tag, actor_timeout_s);
+  const bool tty = isatty(STDOUT_FILENO) != 0;
+  const auto period = std::chrono::duration_cast<dds::Duration>(
+      std::chrono::duration<double>(once ? 0.2 : refresh_s));
+  const auto deadline =
+      std::chrono::steady_clock::now() +
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(wait_s));
+  std::vector<dds::ActorStatus> st;
+  std::vector<dds::LearnerMetrics> mt;
+  while (!stop.load()) {
+    st.clear();
+    mt.clear();
+    // Waiting on the status topic paces the loop (actors publish every status_period_s).
+    StatusOr<size_t> n = status.value()->Take(&st, 1024, period);
+    if (!n.ok()) return Fail(n.message());
+    n = metrics.value()->Take(&mt, 1024, dds::Duration::zero());
+    if (!n.ok()) return Fail(n.message());
+    const auto now = std::chrono::steady_clock::now();
+    for (const dds::ActorStatus& a : st) view.OnStatus(a, now);
+    for (const dds::LearnerMetrics& m : mt) view.OnMetrics(m, now);
+    StatusOr<std::vector<dds::DiscoveredParticipant>> alive = discovery.value()->Alive();
+    if (alive.ok()) view.OnParticipants(alive.value());
+    if (once) {
+      const bool complete = view.has_metrics() && view.num_actor_status() > 0 &&
+                            view.participants_with_role("learner") > 0 &&
+                            view.participants_with_role("actor") > 0;
+      if (complete || now >= deadline) {
+        std::printf("%s\n", view.Json(now).c_str());
+        return 0;
+      }
+      continue;
+    }
+    std::printf("%s%s", tty ? "\033[H\033[2J" : "\n", view.Table(now).c_str());
+    std::fflush(stdout);
+  }
+  return 0;
+}

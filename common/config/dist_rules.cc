@@ -1,0 +1,39 @@
+#include <algorithm>
+#include <cctype>
+
+#include "common/config/rules.h"
+
+namespace truav::config {
+
+RuleSet DistRules() {
+  RuleSet r;
+#define G(expr) [](const RunConfig& c) -> double { const DistConfig& d = c.dist(); return (expr); }
+  r.InRange("dist.envs_per_actor", G(d.envs_per_actor()), 1, 65536);
+  r.InRange("dist.max_policy_lag", G(d.max_policy_lag()), 0, 1000);
+  r.InRange("dist.weights_wait_timeout_s", G(d.weights_wait_timeout_s()), 0.1, 3600);
+  r.InRange("dist.status_period_s", G(d.status_period_s()), 0.05, 3600);
+  r.Positive("dist.actor_timeout_s", G(d.actor_timeout_s()));
+  r.InRange("dist.checkpoint_every_iterations", G(d.checkpoint_every_iterations()), 1, 1e9);
+  r.NonNegative("dist.max_iterations", G(static_cast<double>(d.max_iterations())));
+  r.NonNegative("dist.max_env_steps", G(static_cast<double>(d.max_env_steps())));
+  r.NonNegative("dist.max_wall_time_s", G(d.max_wall_time_s()));
+  r.Add("dist.max_iterations", G(static_cast<double>(d.max_iterations())),
+        [](const RunConfig& c) {
+          const DistConfig& d = c.dist();
+          return d.max_iterations() > 0 || d.max_env_steps() > 0 || d.max_wall_time_s() > 0;
+        },
+        "at least one of max_iterations, max_env_steps, max_wall_time_s must be > 0");
+  r.InRange("dist.domain_id", G(d.domain_id()), 0, 232);
+  r.Add("dist.run_tag", G(static_cast<double>(d.run_tag().size())),
+        [](const RunConfig& c) {
+          const std::string& t = c.dist().run_tag();
+          return !t.empty() && t.size() <= 64 && std::all_of(t.begin(), t.end(), [](char ch) {
+            return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+          });
+        },
+        "must be 1 to 64 characters of [A-Za-z0-9_] (the value quoted is its length)");
+#undef G
+  return r;
+}
+
+}  // namespace truav::config

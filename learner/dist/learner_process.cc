@@ -1,0 +1,285 @@
+#include "learner/dist/learner_process.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <optional>
+
+#include <spdlog/spdlog.h>
+
+#include "learner/checkpoint.h"
+#include "learner/dist/metrics_csv.h"
+
+namespace truav::dist {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+double Finite(double x) { return std::isfinite(x) ? x : 0.0; }
+
+std::string Hms(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  const long t = std::lround(s);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+  return buf;
+}
+
+// Return and length statistics of the episodes that ended in the batch.
+void EpisodeStats(const learner::SegmentBatch& b, dds::LearnerMetrics* m) {
+  m->episodes = b.episodes.size();
+  if (b.episodes.empty()) return;
+  double sum = 0, sq = 0, len = 0, survived = 0;
+  m->return_min = b.episodes[0].total_reward;
+  m->return_max = b.episodes[0].total_reward;
+  for (const learner::EpisodeSummary& e : b.episodes) {
+    sum += e.total_reward;
+    sq += e.total_reward * e.total_reward;
+    len += e.length;
+    survived += e.terminated ? 0 : 1;
+    m->return_min = std::min(m->return_min, e.total_reward);
+    m->return_max = std::max(m->return_max, e.total_reward);
+  }
+  const double n = static_cast<double>(b.episodes.size());
+  m->return_mean = sum / n;
+  m->return_std = std::sqrt(std::max(0.0, sq / n - m->return_mean * m->return_mean));
+  m->episode_length_mean = len / n;
+  m->success_rate = survived / n;
+}
+
+// Which actors are alive: heard from (status or segment) within the timeout.
+class ActorRoster {
+ public:
+  explicit ActorRoster(double timeout_s) : timeout_(std::chrono::duration_cast<Clock::duration>(
+                                               std::chrono::duration<double>(timeout_s))) {}
+  void Heard(uint32_t actor, Clock::time_point t) {
+    auto& last = last_[actor];
+    last = std::max(last, t);
+  }
+  uint32_t Alive(Clock::time_point now) const {
+    uint32_t n = 0;
+    for (const auto& [id, t] : last_) n += (now - t) <= timeout_ ? 1 : 0;
+    return n;
+  }
+
+ private:
+  Clock::duration timeout_;
+  std::map<uint32_t, Clock::time_point> last_;
+};
+
+}  // namespace
+
+LearnerProcessOptions OptionsFromConfig(const config::RunConfig& config, const std::string& run_dir) {
+  const config::DistConfig& d = config.dist();
+  LearnerProcessOptions o;
+  o.run_dir = run_dir;
+  o.gather.num_segments = config.learn().num_envs();
+  o.gather.steps = config.learn().steps_per_rollout();
+  o.gather.max_policy_lag = d.max_policy_lag();
+  o.gather.wait_report_period = std::chrono::duration_cast<dds::Duration>(
+      std::chrono::duration<double>(d.weights_wait_timeout_s()));
+  o.checkpoint_every = d.checkpoint_every_iterations();
+  o.max_iterations = d.max_iterations();
+  o.max_env_steps = d.max_env_steps();
+  o.max_wall_time_s = d.max_wall_time_s();
+  o.actor_timeout_s = d.actor_timeout_s();
+  return o;
+}
+
+std::string CheckpointPath(const std::string& run_dir) {
+  return (std::filesystem::path(run_dir) / "checkpoint.bin").string();
+}
+
+StatusOr<learner::Learner> OpenLearner(const config::RunConfig& config, const std::string& run_dir,
+                                       bool resume) {
+  const std::string path = CheckpointPath(run_dir);
+  std::error_code ec;
+  const bool exists = std::filesystem::exists(path, ec);
+  if (resume) {
+    if (!exists) return Status::Error(path + ": --resume given but there is no checkpoint");
+    StatusOr<learner::Learner> l = learner::LoadLearner(path, &config.learn());
+    if (!l.ok()) return Status::Error("cannot resume (checkpoint left untouched): " + l.message());
+    return l;
+  }
+  if (exists) {
+    return Status::Error(path + ": the run directory already has a checkpoint; pass --resume "
+                         "to continue it or use a new run directory");
+  }
+  return learner::Learner(config.learn());
+}
+
+Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& options,
+                  const LearnerIo& io, const std::atomic<bool>& stop) {
+  const dds::Clock& clock = io.clock ? *io.clock : dds::SystemClock::Instance();
+  const std::filesystem::path dir(options.run_dir);
+  StatusOr<MetricsCsv> csv = MetricsCsv::Open((dir / "metrics.csv").string());
+  if (!csv.ok()) return csv.status();
+  FILE* audit = nullptr;
+  if (options.record_segments) {
+    audit = std::fopen((dir / "segments.csv").string().c_str(), "a");
+    if (audit == nullptr) return Status::Error((dir / "segments.csv").string() + ": cannot open");
+  }
+  const int64_t batch_steps =
+      static_cast<int64_t>(options.gather.num_segments) * options.gather.steps;
+  auto busy = [&] { return io.transport_busy_ns ? io.transport_busy_ns() : int64_t{0}; };
+
+  // Weights of the current policy; version = iteration (it may go down after --resume).
+  auto publish_weights = [&]() -> Status {
+    dds::PolicyWeights w;
+    w.version = static_cast<uint64_t>(learner.iteration());
+    w.iteration = w.version;
+    w.policy = learner::EncodePolicy(learner.policy());
+    Status s = io.weights->Publish(w);
+    if (!s.ok()) return Status::Error("publishing weights: " + s.message());
+    return Status::Ok();
+  };
+
+  ActorRoster roster(options.actor_timeout_s);
+  std::vector<dds::ActorStatus> statuses;
+  auto drain_status = [&] {
+    if (io.status == nullptr) return;
+    statuses.clear();
+    if (io.status->Take(&statuses, 1024, dds::Duration::zero()).ok()) {
+      for (const dds::ActorStatus& s : statuses) roster.Heard(s.actor_id, clock.Now());
+    }
+  };
+
+  DdsExperienceSource source(
+      io.segments, options.gather, &clock, &stop, [&](const WaitReport& r) {
+        drain_status();
+        spdlog::info("waiting for segments of policy version {}: have {}/{} after {:.1f} s; "
+                     "actors alive {}", learner.iteration(), r.have, r.need, r.waited_s,
+                     roster.Alive(clock.Now()));
+        if (r.nothing_arrived) {
+          // Nothing is flowing (segments lost, actors restarted): tell them again what to run.
+          Status s = publish_weights();
+          if (!s.ok()) spdlog::warn("{}", s.message());
+        }
+      });
+
+  const auto start = clock.Now();
+  const int64_t first_iteration = learner.iteration();
+  Status result = publish_weights();
+  spdlog::info("learner at iteration {} ({} env steps); batch {} segments x {} steps, max policy "
+               "lag {}", learner.iteration(), learner.iteration() * batch_steps,
+               options.gather.num_segments, options.gather.steps, options.gather.max_policy_lag);
+  learner::SegmentBatch batch;
+  uint64_t dropped_before = 0;
+  while (result.ok()) {
+    const int64_t it = learner.iteration();
+    const double elapsed = Seconds(clock.Now() - start);
+    if (options.max_iterations > 0 && it >= options.max_iterations) {
+      spdlog::info("stop: reached {} iterations", it);
+      break;
+    }
+    if (options.max_env_steps > 0 && it * batch_steps >= options.max_env_steps) {
+      spdlog::info("stop: reached {} env steps", it * batch_steps);
+      break;
+    }
+    if (options.max_wall_time_s > 0 && elapsed >= options.max_wall_time_s) {
+      spdlog::info("stop: reached the wall-time limit ({:.0f} s)", elapsed);
+      break;
+    }
+
+    const auto t0 = clock.Now();
+    const int64_t busy0 = busy();
+    Status s = source.Collect(learner.policy(), &batch);
+    if (source.stopped()) break;
+    if (!s.ok()) {
+      result = s;
+      break;
+    }
+    const auto t1 = clock.Now();
+    StatusOr<learner::UpdateStats> u = learner.Update(batch);
+    if (!u.ok()) {
+      result = Status::Error("update: " + u.message());
+      break;
+    }
+    const auto t2 = clock.Now();
+    result = publish_weights();
+    if (!result.ok()) break;
+    for (const auto& [id, t] : source.last_heard()) roster.Heard(id, t);
+    drain_status();
+
+    dds::LearnerMetrics m;
+    m.iteration = static_cast<uint64_t>(learner.iteration());
+    m.env_steps = static_cast<uint64_t>(learner.iteration() * batch_steps);
+    m.policy_version = static_cast<uint64_t>(learner.iteration());
+    EpisodeStats(batch, &m);
+    const learner::UpdateStats& st = u.value();
+    m.policy_loss = Finite(st.loss.policy_loss);
+    m.value_loss = Finite(st.loss.value_loss);
+    m.entropy = Finite(st.loss.entropy);
+    m.approx_kl = Finite(st.loss.approx_kl);
+    m.clip_fraction = Finite(st.loss.clip_fraction);
+    m.explained_variance = Finite(st.explained_variance);
+    m.learning_rate = Finite(st.learning_rate);
+    m.actors_alive = roster.Alive(clock.Now());
+    m.segments_used = source.counters().used;
+    m.segments_dropped = source.counters().dropped();
+    m.time_wait_s = Seconds(t1 - t0);
+    m.time_update_s = Seconds(t2 - t1);
+    if (audit != nullptr) {
+      for (const SegmentKey& k : source.last_batch()) {
+        std::fprintf(audit, "%lld,%u,%u,%llu,%llu\n", static_cast<long long>(m.iteration),
+                     k.actor_id, k.env_instance, static_cast<unsigned long long>(k.seq),
+                     static_cast<unsigned long long>(k.policy_version));
+      }
+      std::fflush(audit);
+    }
+    if (options.checkpoint_every > 0 && learner.iteration() % options.checkpoint_every == 0) {
+      result = learner::SaveLearner(learner, CheckpointPath(options.run_dir));
+      if (!result.ok()) break;
+    }
+    const auto t3 = clock.Now();
+    const double wall = Seconds(t3 - t0);
+    // DDS time of the metrics sample itself is counted in the next iteration.
+    m.time_dds_s = static_cast<double>(busy() - busy0) * 1e-9;
+    m.wall_time_s = Seconds(t3 - start);
+    m.env_steps_per_s = wall > 0 ? static_cast<double>(batch_steps) / wall : 0;
+    Status ms = io.metrics->Publish(m);
+    if (!ms.ok()) spdlog::warn("publishing metrics: {}", ms.message());
+    result = csv.value().Append(m);
+    if (!result.ok()) break;
+
+    // Progress: remaining time from the mean iteration time of this process.
+    const double per_it = m.wall_time_s / static_cast<double>(learner.iteration() - first_iteration);
+    double remaining = -1;
+    if (options.max_iterations > 0) remaining = (options.max_iterations - learner.iteration()) * per_it;
+    if (options.max_env_steps > 0) {
+      const double r = (static_cast<double>(options.max_env_steps) - m.env_steps) / batch_steps * per_it;
+      remaining = remaining < 0 ? r : std::min(remaining, r);
+    }
+    if (options.max_wall_time_s > 0) {
+      const double r = options.max_wall_time_s - m.wall_time_s;
+      remaining = remaining < 0 ? r : std::min(remaining, r);
+    }
+    const std::string of = options.max_iterations > 0 ? "/" + std::to_string(options.max_iterations) : "";
+    spdlog::info("iter {}{} | steps {} | return {:.3f} | length {:.1f} | survived {:.0f}% crashed "
+                 "{:.0f}% ({} episodes) | {:.0f} steps/s | elapsed {} | remaining {} | wait "
+                 "{:.0f}% update {:.0f}% dds {:.2f}% | actors {} | dropped {}",
+                 m.iteration, of, m.env_steps, m.return_mean, m.episode_length_mean,
+                 100 * m.success_rate, m.episodes ? 100 * (1 - m.success_rate) : 0.0, m.episodes,
+                 m.env_steps_per_s, Hms(m.wall_time_s), Hms(remaining),
+                 100 * m.time_wait_s / wall, 100 * m.time_update_s / wall,
+                 100 * m.time_dds_s / wall, m.actors_alive, m.segments_dropped - dropped_before);
+    dropped_before = m.segments_dropped;
+  }
+  if (audit != nullptr) std::fclose(audit);
+  if (source.stopped()) spdlog::info("stop requested");
+  const GatherCounters& c = source.counters();
+  spdlog::info("segments: {} received, {} used; dropped {} stale, {} ahead, {} duplicate, {} "
+               "wrong length", c.received, c.used, c.stale, c.ahead, c.duplicate, c.wrong_shape);
+  Status saved = learner::SaveLearner(learner, CheckpointPath(options.run_dir));
+  if (saved.ok()) {
+    spdlog::info("checkpoint at iteration {}: {}", learner.iteration(),
+                 CheckpointPath(options.run_dir));
+  }
+  if (!result.ok()) return result;
+  return saved;
+}
+
+}  // namespace truav::dist

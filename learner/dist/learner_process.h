@@ -1,0 +1,65 @@
+// The learner process's loop (truav-learner): gather a batch from the actors, update, broadcast
+// the new weights, publish and record metrics, checkpoint; until a stop condition or a stop
+// signal. The transport reaches it through dds::Sink/Source, so it runs over DDS (main.cc) or
+// InMemoryChannel (tests).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "common/dds/messages.h"
+#include "common/dds/transport.h"
+#include "common/status.h"
+#include "learner/dist/dds_experience_source.h"
+#include "learner/learner.h"
+#include "truav/config.pb.h"
+
+namespace truav::dist {
+
+struct LearnerProcessOptions {
+  std::string run_dir;          // must exist; holds checkpoint.bin, metrics.csv (segments.csv)
+  GatherOptions gather;
+  int checkpoint_every = 10;    // iterations
+  // Stop conditions (0 = unlimited); iterations and env steps absolute, wall time of this call.
+  int64_t max_iterations = 0;
+  int64_t max_env_steps = 0;
+  double max_wall_time_s = 0;
+  double actor_timeout_s = 10;  // an actor not heard from for this long is not alive
+  // Append (iteration, actor_id, env_instance, seq, policy_version) of every segment used to
+  // <run-dir>/segments.csv, to audit that none is used twice or beyond the lag bound.
+  bool record_segments = false;
+};
+
+// The options of a run config's learn and dist sections, for run_dir.
+LearnerProcessOptions OptionsFromConfig(const config::RunConfig& config, const std::string& run_dir);
+
+struct LearnerIo {
+  dds::Source<dds::Segment>* segments = nullptr;
+  dds::Sink<dds::PolicyWeights>* weights = nullptr;
+  dds::Sink<dds::LearnerMetrics>* metrics = nullptr;
+  dds::Source<dds::ActorStatus>* status = nullptr;  // optional: actors alive also from segments
+  // Total time spent inside the transport so far (ns), e.g. the sum of the DDS entities'
+  // stats().busy_ns; empty = 0 (no DDS).
+  std::function<int64_t()> transport_busy_ns;
+  const dds::Clock* clock = nullptr;  // nullptr = SystemClock
+};
+
+// <run-dir>/checkpoint.bin.
+std::string CheckpointPath(const std::string& run_dir);
+
+// The learner a run starts with: with resume, the one in <run-dir>/checkpoint.bin (which must
+// exist, load without error and match config.learn's networks; it is never modified on error);
+// without, a new one from config.learn, refusing a run dir that already has a checkpoint.
+StatusOr<learner::Learner> OpenLearner(const config::RunConfig& config, const std::string& run_dir,
+                                       bool resume);
+
+// Runs the loop with `learner` (publishing its current weights first) until a stop condition or
+// *stop, then saves the final checkpoint. Ok at a stop condition or a stop request; an error for
+// a transport failure, a file that cannot be written or a failed update (a checkpoint of the
+// last good state is still attempted).
+Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& options,
+                  const LearnerIo& io, const std::atomic<bool>& stop);
+
+}  // namespace truav::dist

@@ -1,0 +1,101 @@
+#include "learner/dist/process.h"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+#include "common/dds/config.h"
+#include "common/dds/messages.h"
+
+namespace truav::dist {
+namespace {
+
+std::atomic<bool> g_stop{false};
+volatile sig_atomic_t g_signal = 0;
+
+void OnStopSignal(int sig) {
+  g_signal = sig;
+  g_stop.store(true);
+}
+
+}  // namespace
+
+Status SetLogLevel(const std::string& level) {
+  const spdlog::level::level_enum l = spdlog::level::from_str(level);
+  // from_str maps anything unknown to "off": accept "off" only when asked for.
+  if (l == spdlog::level::off && level != "off") {
+    return Status::Error("--log-level: unknown level '" + level +
+                         "' (trace, debug, info, warn, error, off)");
+  }
+  spdlog::set_level(l);
+  return Status::Ok();
+}
+
+const std::atomic<bool>& InstallStopSignals() {
+  static_assert(std::atomic<bool>::is_always_lock_free, "set from a signal handler");
+  struct sigaction sa {};
+  sa.sa_handler = OnStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  return g_stop;
+}
+
+int StopSignalNumber() { return g_signal; }
+
+StatusOr<RunIdentity> ResolveRun(const config::DistConfig& dist, std::optional<int> domain_flag,
+                                 std::optional<std::string> tag_flag) {
+  RunIdentity run;
+  const int64_t domain = domain_flag ? *domain_flag : static_cast<int64_t>(dist.domain_id());
+  if (domain < 0 || domain > 232) {
+    return Status::Error("--domain: must be in [0, 232] (got " + std::to_string(domain) + ")");
+  }
+  run.domain_id = static_cast<uint32_t>(domain);
+  run.run_tag = tag_flag ? *tag_flag : dist.run_tag();
+  Status s = dds::CheckRunTag(run.run_tag);
+  if (!s.ok()) return Status::Error("--tag: " + s.message());
+  return run;
+}
+
+std::string HostName() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0 || buf[0] == '\0') return "unknown";
+  return buf;
+}
+
+std::string MakeUserData(const std::string& role, const RunIdentity& run,
+                         const std::string& extra) {
+  std::string s = "role=" + role + " tag=" + run.run_tag + " pid=" + std::to_string(getpid()) +
+                  " host=" + HostName();
+  if (!extra.empty()) s += " " + extra;
+  return s;
+}
+
+std::string UserDataField(const std::string& user_data, const std::string& key) {
+  std::istringstream in(user_data);
+  std::string word;
+  while (in >> word) {
+    if (word.size() > key.size() && word.compare(0, key.size(), key) == 0 &&
+        word[key.size()] == '=') {
+      return word.substr(key.size() + 1);
+    }
+  }
+  return "";
+}
+
+StatusOr<std::shared_ptr<dds::Participant>> JoinRun(const RunIdentity& run,
+                                                    const std::string& user_data) {
+  StatusOr<std::string> uri = dds::UseDefaultConfigIfUnset();
+  if (!uri.ok()) return uri.status();
+  spdlog::debug("DDS configuration: {}", uri.value());
+  dds::ParticipantOptions o;
+  o.domain_id = run.domain_id;
+  o.run_tag = run.run_tag;
+  o.user_data = user_data;
+  return dds::Participant::Create(o);
+}
+
+}  // namespace truav::dist

@@ -1,0 +1,51 @@
+// What every distributed truav process (truav-learner, truav-actor, truav-monitor) does at start:
+// log level, stop signals, the run it joins (domain id and run tag: config, overridden by flags)
+// and its DDS participant.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "common/dds/participant.h"
+#include "common/status.h"
+#include "truav/dist.pb.h"
+
+namespace truav::dist {
+
+// Sets spdlog's level from "trace", "debug", "info", "warn", "error" or "off"; error otherwise.
+Status SetLogLevel(const std::string& level);
+
+// Installs SIGINT and SIGTERM handlers that set the returned flag (and remember the signal).
+// The flag lives for the whole program. Call once, from main.
+const std::atomic<bool>& InstallStopSignals();
+// The signal that set the flag (0 if none yet).
+int StopSignalNumber();
+
+// The DDS domain and run tag of a run.
+struct RunIdentity {
+  uint32_t domain_id = 0;
+  std::string run_tag;
+};
+// The config's dist.domain_id / dist.run_tag, each overridden by its flag when given. Error for a
+// domain outside [0, 232] or a malformed tag.
+StatusOr<RunIdentity> ResolveRun(const config::DistConfig& dist, std::optional<int> domain_flag,
+                                 std::optional<std::string> tag_flag);
+
+// "role=<role> tag=<tag> pid=<pid> host=<host>[ <extra>]": the DCPSParticipant user_data truav
+// processes announce themselves with (truav-monitor parses it with ParseUserData).
+std::string MakeUserData(const std::string& role, const RunIdentity& run,
+                         const std::string& extra = "");
+// The value of `key` in such a string ("" when absent).
+std::string UserDataField(const std::string& user_data, const std::string& key);
+
+// Points CYCLONEDDS_URI at deploy/cyclonedds-local.xml unless set, and creates the participant.
+StatusOr<std::shared_ptr<dds::Participant>> JoinRun(const RunIdentity& run,
+                                                    const std::string& user_data);
+
+// This machine's host name ("unknown" if it cannot be read).
+std::string HostName();
+
+}  // namespace truav::dist

@@ -1,0 +1,15 @@
+# Distributed-run tests: the actor and learner loops over in-memory channels (loop_test.cc) and
+# the programs as real processes over real DDS on loopback (process_test.cc, domains 200-230).
+set(TRUAV_DIST_TEST_DEFS
+  TRUAV_DIST_TEST_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/small.pbtxt"
+  TRUAV_LEARNER_BIN="$<TARGET_FILE:truav-learner>"
+  TRUAV_ACTOR_BIN="$<TARGET_FILE:truav-actor>"
+  TRUAV_LAUNCH_BIN="$<TARGET_FILE:truav-launch>"
+  TRUAV_MONITOR_BIN="$<TARGET_FILE:truav-monitor>")
+
+truav_test(truav_dist_loop_tests LIBS truav_actor truav_proc SOURCES loop_test.cc)
+target_compile_definitions(truav_dist_loop_tests PRIVATE ${TRUAV_DIST_TEST_DEFS})
+
+truav_test(truav_dist_process_tests LIBS truav_actor truav_proc SOURCES process_test.cc)
+target_compile_definitions(truav_dist_process_tests PRIVATE ${TRUAV_DIST_TEST_DEFS})
+add_dependencies(truav_dist_process_tests truav-learner truav-actor truav-launch truav-monitor)

@@ -1,0 +1,335 @@
+// The actor and learner loops over InMemoryChannel (no DDS): what an actor sends per policy
+// version, how the learner gathers segments (lag bound, duplicates, shapes), the learner process
+// end to end with checkpoint and resume, and the dist config rules.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <thread>
+
+#include "actor/actor.h"
+#include "common/config/load.h"
+#include "common/sim/params.h"
+#include "dist_test_util.h"
+#include "learner/checkpoint.h"
+#include "learner/dist/dds_experience_source.h"
+#include "learner/dist/learner_process.h"
+
+namespace truav::dist {
+namespace {
+
+using namespace std::chrono_literals;
+using dds::InMemoryChannel;
+using testing::TempDir;
+
+config::RunConfig SmallConfig() {
+  StatusOr<config::RunConfig> c =
+      config::LoadRunConfig(TRUAV_DIST_TEST_CONFIG, {"sim", "learn", "dist"});
+  EXPECT_TRUE(c.ok()) << c.message();
+  return c.value();
+}
+
+dds::PolicyWeights WeightsOf(const learner::Policy& policy, uint64_t version) {
+  learn::PolicyState p = policy.ToProto();
+  p.set_version(version);
+  StatusOr<learner::Policy> v = learner::Policy::FromProto(p);
+  EXPECT_TRUE(v.ok());
+  dds::PolicyWeights w;
+  w.version = version;
+  w.iteration = version;
+  w.policy = learner::EncodePolicy(v.value());
+  return w;
+}
+
+learner::Policy PolicyWithVersion(const learner::Policy& policy, uint64_t version) {
+  learn::PolicyState p = policy.ToProto();
+  p.set_version(version);
+  return learner::Policy::FromProto(p).value();
+}
+
+struct ActorRig {
+  explicit ActorRig(const config::RunConfig& c, uint32_t id = 3, uint64_t first_seq = 100)
+      : options(actor::OptionsFromConfig(c, id)) {
+    options.first_seq = first_seq;
+    a = std::make_unique<actor::Actor>(sim::MakeParams(c.sim()), options, &weights, &segments,
+                                       &status, &dds::SystemClock::Instance());
+  }
+  actor::ActorOptions options;
+  InMemoryChannel<dds::PolicyWeights> weights{16, true};
+  InMemoryChannel<dds::Segment> segments;
+  InMemoryChannel<dds::ActorStatus> status;
+  std::unique_ptr<actor::Actor> a;
+};
+
+TEST(ActorTest, OneSegmentPerInstancePerVersionThenWaits) {
+  const config::RunConfig c = SmallConfig();
+  learner::Learner l(c.learn());
+  ActorRig rig(c);
+  const int n = c.dist().envs_per_actor(), T = c.learn().steps_per_rollout();
+  ASSERT_TRUE(rig.weights.Publish(WeightsOf(l.policy(), 7)).ok());
+  std::atomic<bool> stop{false};
+  ASSERT_TRUE(rig.a->AwaitPolicy(stop).value());
+  EXPECT_EQ(rig.a->policy_version(), 7u);
+  rig.a->Rollout();
+  std::vector<dds::Segment> got;
+  ASSERT_EQ(rig.segments.Take(&got, 1000, 0s).value(), static_cast<size_t>(n));
+  std::set<uint32_t> instances;
+  for (const dds::Segment& s : got) {
+    instances.insert(s.env_instance);
+    EXPECT_EQ(s.actor_id, 3u);
+    EXPECT_EQ(s.policy_version, 7u);
+    EXPECT_EQ(s.seq, 100u);
+    EXPECT_EQ(s.num_steps, static_cast<uint32_t>(T));
+    EXPECT_EQ(s.obs.size(), static_cast<size_t>(T) * dds::kObsDim);
+    EXPECT_EQ(s.actions.size(), static_cast<size_t>(T) * dds::kActDim);
+    int truncated = 0, ended = 0;
+    for (uint8_t f : s.step_flags) {
+      truncated += f == dds::kStepTruncated;
+      ended += f != 0;
+    }
+    EXPECT_EQ(s.final_obs.size(), static_cast<size_t>(truncated) * dds::kObsDim);
+    EXPECT_EQ(s.episode_returns.size(), static_cast<size_t>(ended));
+    EXPECT_EQ(s.next_obs.size(), static_cast<size_t>(dds::kObsDim));
+  }
+  EXPECT_EQ(instances.size(), static_cast<size_t>(n));
+  // Lag 0: this version is used up; with stop set the wait returns false instead of rolling out.
+  stop = true;
+  EXPECT_FALSE(rig.a->AwaitPolicy(stop).value());
+  stop = false;
+  // A lower version (a resumed learner) is taken as well; seq keeps counting.
+  ASSERT_TRUE(rig.weights.Publish(WeightsOf(l.policy(), 2)).ok());
+  ASSERT_TRUE(rig.a->AwaitPolicy(stop).value());
+  EXPECT_EQ(rig.a->policy_version(), 2u);
+  rig.a->Rollout();
+  got.clear();
+  ASSERT_EQ(rig.segments.Take(&got, 1000, 0s).value(), static_cast<size_t>(n));
+  EXPECT_EQ(got[0].policy_version, 2u);
+  EXPECT_EQ(got[0].seq, 101u);
+  EXPECT_EQ(rig.a->counters().env_steps, static_cast<uint64_t>(2 * n * T));
+}
+
+TEST(ActorTest, LagBoundAllowsLagPlusOneRolloutsPerVersion) {
+  config::RunConfig c = SmallConfig();
+  c.mutable_dist()->set_max_policy_lag(2);
+  learner::Learner l(c.learn());
+  ActorRig rig(c);
+  ASSERT_TRUE(rig.weights.Publish(WeightsOf(l.policy(), 0)).ok());
+  std::atomic<bool> stop{false};
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(rig.a->AwaitPolicy(stop).value()) << i;
+    rig.a->Rollout();
+  }
+  stop = true;
+  EXPECT_FALSE(rig.a->AwaitPolicy(stop).value());
+  EXPECT_EQ(rig.a->counters().rollouts, 3u);
+}
+
+TEST(ActorTest, UndecodableWeightsAreRefusedAndCounted) {
+  const config::RunConfig c = SmallConfig();
+  ActorRig rig(c);
+  dds::PolicyWeights w;
+  w.version = 1;
+  w.policy = "not a policy";
+  ASSERT_TRUE(rig.weights.Publish(w).ok());
+  std::atomic<bool> stop{true};
+  EXPECT_FALSE(rig.a->AwaitPolicy(stop).value());
+  EXPECT_FALSE(rig.a->has_policy());
+  EXPECT_EQ(rig.a->counters().weights_refused, 1u);
+  rig.a->PublishStatus();
+  std::vector<dds::ActorStatus> st;
+  ASSERT_EQ(rig.status.Take(&st, 10, 0s).value(), 1u);
+  EXPECT_EQ(st[0].messages_rejected, 1u);
+}
+
+// A segment of 6 steps: terminated at step 1, truncated at step 4 (final_obs row 7s).
+dds::Segment HandSegment(uint64_t version, uint64_t seq, uint32_t actor = 1, uint32_t env = 0) {
+  dds::Segment s;
+  s.actor_id = actor;
+  s.env_instance = env;
+  s.policy_version = version;
+  s.seq = seq;
+  s.num_steps = 6;
+  for (int i = 0; i < 6 * dds::kObsDim; ++i) s.obs.push_back(i);
+  for (int i = 0; i < 6 * dds::kActDim; ++i) s.actions.push_back(0.01 * i);
+  s.log_probs = {-1, -2, -3, -4, -5, -6};
+  s.rewards = {1, 2, 3, 4, 5, 6};
+  s.step_flags = {0, dds::kStepTerminated, 0, 0, dds::kStepTruncated, 0};
+  s.final_obs.assign(dds::kObsDim, 7.0);
+  s.next_obs.assign(dds::kObsDim, -3.0);
+  s.episode_returns = {3, 12};
+  s.episode_lengths = {2, 3};
+  s.episode_success = {0, 1};
+  return s;
+}
+
+TEST(GatherTest, ExpandSegmentFillsRowsFlagsFinalAndLastObservation) {
+  learner::SegmentBatch b;
+  b.Resize(2, 6);
+  ExpandSegment(HandSegment(4, 0), 1, &b);
+  const int k0 = 6;  // first row of slot 1
+  EXPECT_EQ(b.obs[k0 * dds::kObsDim], 0.0);
+  EXPECT_EQ(b.obs[(k0 + 5) * dds::kObsDim + 11], 5 * dds::kObsDim + 11.0);
+  EXPECT_EQ(b.reward[k0 + 3], 4.0);
+  EXPECT_EQ(b.log_prob[k0 + 5], -6.0);
+  EXPECT_EQ(b.terminated[k0 + 1], 1);
+  EXPECT_EQ(b.truncated[k0 + 4], 1);
+  EXPECT_EQ(b.truncated[k0 + 1] + b.terminated[k0 + 4] + b.terminated[k0] + b.truncated[k0], 0);
+  EXPECT_EQ(b.final_obs[(k0 + 4) * dds::kObsDim + 5], 7.0);
+  EXPECT_EQ(b.final_obs[(k0 + 1) * dds::kObsDim + 5], 0.0);
+  EXPECT_EQ(b.last_obs[dds::kObsDim + 2], -3.0);
+  EXPECT_EQ(b.policy_version[1], 4u);
+  ASSERT_EQ(b.episodes.size(), 2u);
+  EXPECT_TRUE(b.episodes[0].terminated);
+  EXPECT_EQ(b.episodes[1].length, 3);
+  EXPECT_FALSE(b.episodes[1].terminated);
+}
+
+TEST(GatherTest, DropsStaleAheadDuplicateAndWrongLengthKeepsExtras) {
+  config::RunConfig c = SmallConfig();
+  learner::Learner l(c.learn());
+  InMemoryChannel<dds::Segment> ch;
+  std::atomic<bool> stop{false};
+  GatherOptions o;
+  o.num_segments = 2;
+  o.steps = 6;
+  o.max_policy_lag = 1;
+  DdsExperienceSource src(&ch, o, &dds::SystemClock::Instance(), &stop);
+  const learner::Policy v5 = PolicyWithVersion(l.policy(), 5);
+  ASSERT_TRUE(ch.Publish(HandSegment(3, 0, 1, 0)).ok());  // stale (5 - 3 > 1)
+  ASSERT_TRUE(ch.Publish(HandSegment(6, 0, 1, 1)).ok());  // ahead
+  ASSERT_TRUE(ch.Publish(HandSegment(4, 10, 1, 2)).ok()); // ok (lag 1)
+  ASSERT_TRUE(ch.Publish(HandSegment(4, 10, 1, 2)).ok()); // duplicate
+  dds::Segment shorter = HandSegment(5, 0, 2, 0);
+  shorter.num_steps = 5;
+  ASSERT_TRUE(ch.Publish(shorter).ok());                  // wrong length
+  ASSERT_TRUE(ch.Publish(HandSegment(5, 11, 1, 2)).ok()); // ok
+  ASSERT_TRUE(ch.Publish(HandSegment(5, 0, 2, 1)).ok());  // ok, kept for the next batch
+  learner::SegmentBatch b;
+  ASSERT_TRUE(src.Collect(v5, &b).ok());
+  EXPECT_EQ(b.policy_version, (std::vector<uint64_t>{4, 5}));
+  EXPECT_EQ(src.counters().stale, 1u);
+  EXPECT_EQ(src.counters().ahead, 1u);
+  EXPECT_EQ(src.counters().duplicate, 1u);
+  EXPECT_EQ(src.counters().wrong_shape, 1u);
+  // Version 7: the kept v5 segment is now stale; a fresh one completes the batch after it.
+  ASSERT_TRUE(ch.Publish(HandSegment(6, 12, 1, 2)).ok());
+  ASSERT_TRUE(ch.Publish(HandSegment(7, 13, 1, 2)).ok());
+  ASSERT_TRUE(src.Collect(PolicyWithVersion(l.policy(), 7), &b).ok());
+  EXPECT_EQ(b.policy_version, (std::vector<uint64_t>{6, 7}));
+  EXPECT_EQ(src.counters().stale, 2u);
+  EXPECT_EQ(src.counters().used, 4u);
+  // A stop request ends a wait for data.
+  stop = true;
+  EXPECT_FALSE(src.Collect(PolicyWithVersion(l.policy(), 7), &b).ok());
+  EXPECT_TRUE(src.stopped());
+}
+
+// The learner process with one actor in a thread, over in-memory channels.
+struct LoopRig {
+  explicit LoopRig(const config::RunConfig& c) : config(c), rig(c) {}
+  Status RunLearner(learner::Learner& l, const std::string& dir, int64_t max_iterations) {
+    LearnerProcessOptions o = OptionsFromConfig(config, dir);
+    o.max_iterations = max_iterations;
+    o.record_segments = true;
+    LearnerIo io;
+    io.segments = &rig.segments;
+    io.weights = &rig.weights;
+    io.metrics = &metrics;
+    io.status = &rig.status;
+    std::atomic<bool> actor_stop{false}, learner_stop{false};
+    std::thread actor([&] { (void)rig.a->Run(actor_stop); });
+    Status s = dist::RunLearner(l, o, io, learner_stop);
+    actor_stop = true;
+    actor.join();
+    return s;
+  }
+  config::RunConfig config;
+  ActorRig rig;
+  InMemoryChannel<dds::LearnerMetrics> metrics;
+};
+
+TEST(LearnerProcessTest, TrainsCheckpointsAndResumesWithoutUsingASegmentTwice) {
+  const config::RunConfig c = SmallConfig();
+  TempDir dir("loop");
+  LoopRig rig(c);
+  StatusOr<learner::Learner> l = OpenLearner(c, dir.path(), false);
+  ASSERT_TRUE(l.ok()) << l.message();
+  ASSERT_TRUE(rig.RunLearner(l.value(), dir.path(), 3).ok());
+  EXPECT_EQ(l.value().iteration(), 3);
+  std::vector<dds::LearnerMetrics> m;
+  ASSERT_EQ(rig.metrics.Take(&m, 100, 0s).value(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(m[i].iteration, static_cast<uint64_t>(i + 1));
+    EXPECT_EQ(m[i].env_steps, static_cast<uint64_t>((i + 1) * 4 * 50));
+    EXPECT_EQ(m[i].segments_used, static_cast<uint64_t>((i + 1) * 4));
+    EXPECT_EQ(m[i].actors_alive, 1u);
+  }
+  // The final checkpoint holds exactly the learner's state.
+  StatusOr<learner::Learner> saved = learner::LoadLearner(CheckpointPath(dir.path()));
+  ASSERT_TRUE(saved.ok());
+  EXPECT_EQ(saved.value().ToProto().SerializeAsString(), l.value().ToProto().SerializeAsString());
+  // Without --resume an existing checkpoint is refused.
+  EXPECT_FALSE(OpenLearner(c, dir.path(), false).ok());
+
+  StatusOr<learner::Learner> resumed = OpenLearner(c, dir.path(), true);
+  ASSERT_TRUE(resumed.ok()) << resumed.message();
+  EXPECT_EQ(resumed.value().iteration(), 3);
+  LoopRig rig2(c);  // a new actor process: fresh environments, new seq base
+  rig2.rig.options.first_seq = 1000;
+  rig2.rig.a = std::make_unique<actor::Actor>(sim::MakeParams(c.sim()), rig2.rig.options,
+                                              &rig2.rig.weights, &rig2.rig.segments,
+                                              &rig2.rig.status, &dds::SystemClock::Instance());
+  ASSERT_TRUE(rig2.RunLearner(resumed.value(), dir.path(), 5).ok());
+  EXPECT_EQ(resumed.value().iteration(), 5);
+
+  const auto rows = testing::ReadCsv(dir / "metrics.csv");
+  ASSERT_EQ(rows.size(), 5u);  // header once, rows 1..5
+  for (size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(rows[i].at("iteration"), std::to_string(i + 1));
+  const auto used = testing::ReadAudit(dir / "segments.csv");
+  ASSERT_EQ(used.size(), 5u * 4u);
+  std::set<std::tuple<unsigned, unsigned, unsigned long long>> keys;
+  for (const auto& u : used) {
+    EXPECT_TRUE(keys.insert({u.actor_id, u.env_instance, u.seq}).second) << "used twice";
+    EXPECT_EQ(u.policy_version, static_cast<unsigned long long>(u.iteration - 1));  // lag 0
+  }
+}
+
+TEST(LearnerProcessTest, CorruptCheckpointIsRefusedAndLeftUntouched) {
+  const config::RunConfig c = SmallConfig();
+  TempDir dir("corrupt");
+  const std::string path = CheckpointPath(dir.path());
+  ASSERT_TRUE(learner::SaveLearner(learner::Learner(c.learn()), path).ok());
+  std::string bytes = testing::ReadText(path);
+  bytes[bytes.size() / 2] ^= 0x5a;
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  StatusOr<learner::Learner> l = OpenLearner(c, dir.path(), true);
+  ASSERT_FALSE(l.ok());
+  EXPECT_NE(l.message().find("checkpoint left untouched"), std::string::npos) << l.message();
+  EXPECT_EQ(testing::ReadText(path), bytes);
+  EXPECT_FALSE(OpenLearner(c, (dir / "empty"), true).ok());  // --resume without a checkpoint
+}
+
+TEST(DistConfigTest, RulesRefuseBadValues) {
+  const std::string base = std::string("base: \"") + TRUAV_DIST_TEST_CONFIG + "\"\n";
+  TempDir dir("rules");
+  auto load = [&](const std::string& extra) {
+    const std::string p = dir / "c.pbtxt";
+    std::ofstream(p, std::ios::trunc) << base << extra;
+    return config::LoadRunConfig(p, {"sim", "learn", "dist"});
+  };
+  EXPECT_TRUE(load("").ok()) << load("").message();
+  StatusOr<config::RunConfig> r =
+      load("dist { max_iterations: 0 max_env_steps: 0 max_wall_time_s: 0 }");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("at least one of"), std::string::npos) << r.message();
+  r = load("dist { run_tag: \"bad tag\" }");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("dist.run_tag"), std::string::npos) << r.message();
+  r = load("dist { envs_per_actor: 0 }");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("dist.envs_per_actor"), std::string::npos) << r.message();
+  r = load("dist { domain_id: 300 }");
+  EXPECT_FALSE(r.ok());
+}
+
+}  // namespace
+}  // namespace truav::dist

@@ -1,0 +1,363 @@
+// The distributed run as real processes over real DDS on loopback (deploy/cyclonedds-local.xml):
+// truav-learner, truav-actor, truav-launch and truav-monitor as built. Each test uses its own
+// domain id (200-230) and run tag, a small fast config (tests/dist/small.pbtxt), and kills its
+// processes on exit (proc::Supervisor's destructor).
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <cmath>
+#include <set>
+
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
+
+#include "common/dds/dds.h"
+#include "dist_test_util.h"
+#include "learner/checkpoint.h"
+
+namespace truav::dist {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::ReadAudit;
+using testing::ReadCsv;
+using testing::TempDir;
+using testing::WaitFor;
+
+std::shared_ptr<dds::Participant> Join(uint32_t domain, const std::string& tag) {
+  dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.run_tag = tag;
+  o.config = "file://" + dds::DefaultLocalConfigPath();
+  auto p = dds::Participant::Create(o);
+  EXPECT_TRUE(p.ok()) << p.message();
+  return p.ok() ? p.value() : nullptr;
+}
+
+// Latest metrics row count of a run dir.
+size_t Rows(const TempDir& dir) { return ReadCsv(dir / "metrics.csv").size(); }
+
+// Every segment used at most once and from the current policy (lag 0).
+void ExpectAuditClean(const std::string& path, size_t segments_per_iteration) {
+  const auto used = ReadAudit(path);
+  ASSERT_FALSE(used.empty());
+  std::set<std::tuple<unsigned, unsigned, unsigned long long>> keys;
+  std::map<long long, size_t> per_iteration;
+  for (const auto& u : used) {
+    EXPECT_TRUE(keys.insert({u.actor_id, u.env_instance, u.seq}).second)
+        << "segment used twice: actor " << u.actor_id << " instance " << u.env_instance << " seq "
+        << u.seq;
+    EXPECT_EQ(u.policy_version + 1, static_cast<unsigned long long>(u.iteration))
+        << "segment beyond the lag bound in iteration " << u.iteration;
+    ++per_iteration[u.iteration];
+  }
+  for (const auto& [it, n] : per_iteration) EXPECT_EQ(n, segments_per_iteration) << it;
+}
+
+// Runs truav-monitor --once and parses its JSON.
+google::protobuf::Struct MonitorOnce(int domain, const std::string& tag, const TempDir& dir) {
+  proc::Supervisor sup;
+  const std::string out = dir / "monitor.json";
+  EXPECT_TRUE(sup.Start({"monitor",
+                         {TRUAV_MONITOR_BIN, "--domain", std::to_string(domain), "--tag", tag,
+                          "--once", "--wait-s", "8"},
+                         out, false})
+                  .ok());
+  EXPECT_EQ(testing::WaitExit(sup, "monitor", 20s), 0);
+  google::protobuf::Struct s;
+  const std::string text = testing::ReadText(out);
+  EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(text, &s).ok()) << text;
+  return s;
+}
+
+int CountRole(const google::protobuf::Struct& s, const std::string& role) {
+  int n = 0;
+  for (const auto& v : s.fields().at("participants").list_value().values()) {
+    n += v.struct_value().fields().at("role").string_value() == role ? 1 : 0;
+  }
+  return n;
+}
+
+TEST(DistProcessTest, TrainsOverDdsAndMonitorSeesBothParticipants) {
+  const int domain = 200;
+  const std::string tag = "t200_" + std::to_string(getpid());
+  TempDir dir("train");
+  const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
+  proc::Supervisor sup;
+  ASSERT_TRUE(sup.Start({"learner", testing::Learner(config, dir.path(), domain, tag),
+                         dir / "learner.log", false}).ok());
+  ASSERT_TRUE(sup.Start({"actor", testing::Actor(config, 0, domain, tag), dir / "actor.log",
+                         false}).ok());
+  ASSERT_TRUE(WaitFor([&] { return Rows(dir) >= 3; }, 30s)) << testing::ReadText(dir / "learner.log");
+
+  const google::protobuf::Struct snap = MonitorOnce(domain, tag, dir);
+  EXPECT_EQ(CountRole(snap, "learner"), 1);
+  EXPECT_EQ(CountRole(snap, "actor"), 1);
+  ASSERT_TRUE(snap.fields().at("learner").has_struct_value()) << "no metrics seen";
+  EXPECT_GE(snap.fields().at("learner").struct_value().fields().at("iteration").number_value(), 1);
+  ASSERT_EQ(snap.fields().at("actors").list_value().values_size(), 1);
+  EXPECT_TRUE(snap.fields().at("actors").list_value().values(0).struct_value().fields()
+                  .at("alive").bool_value());
+
+  EXPECT_EQ(testing::Terminate(sup, "learner"), 0);  // SIGTERM: final checkpoint, exit 0
+  EXPECT_EQ(testing::Terminate(sup, "actor"), 0);
+  const auto rows = ReadCsv(dir / "metrics.csv");
+  ASSERT_GE(rows.size(), 3u);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(std::stoul(rows[i].at("iteration")), i + 1);       // the version advances by one
+    EXPECT_EQ(std::stoul(rows[i].at("policy_version")), i + 1);
+    EXPECT_EQ(std::stoul(rows[i].at("env_steps")), (i + 1) * 200);
+  }
+  StatusOr<learner::Learner> ck = learner::LoadLearner(dir / "checkpoint.bin");
+  ASSERT_TRUE(ck.ok()) << ck.message();
+  EXPECT_EQ(static_cast<size_t>(ck.value().iteration()), rows.size());
+  ExpectAuditClean(dir / "segments.csv", 4);
+}
+
+TEST(DistProcessTest, LateActorReceivesTheCurrentWeightsAtOnce) {
+  const int domain = 201;
+  const std::string tag = "t201_" + std::to_string(getpid());
+  TempDir dir("late");
+  const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
+  proc::Supervisor sup;
+  ASSERT_TRUE(sup.Start({"learner", testing::Learner(config, dir.path(), domain, tag),
+                         dir / "learner.log", false}).ok());
+  ASSERT_TRUE(sup.Start({"actor-0", testing::Actor(config, 0, domain, tag), dir / "a0.log",
+                         false}).ok());
+  ASSERT_TRUE(WaitFor([&] { return Rows(dir) >= 3; }, 30s));
+  EXPECT_EQ(testing::Terminate(sup, "actor-0"), 0);  // the learner now waits at version V
+  const size_t v = Rows(dir);
+  auto p = Join(domain, tag);
+  ASSERT_TRUE(p);
+  auto status = dds::ActorStatusSubscriber::Create(p);
+  ASSERT_TRUE(status.ok());
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(sup.Start({"actor-1", testing::Actor(config, 1, domain, tag), dir / "a1.log",
+                         false}).ok());
+  uint64_t seen = 0;
+  const bool got = WaitFor(
+      [&] {
+        std::vector<dds::ActorStatus> st;
+        (void)status.value()->Take(&st, 100, 100ms);
+        for (const auto& s : st) {
+          if (s.actor_id == 1 && s.policy_version >= v) seen = s.policy_version;
+        }
+        return seen != 0;
+      },
+      15s);
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(got) << testing::ReadText(dir / "a1.log");
+  EXPECT_GE(seen, v);
+  EXPECT_LT(dt, 5.0) << "start + discovery + historical weights took " << dt << " s";
+  // Its log names the version it started with: the learner's, not 0.
+  EXPECT_NE(testing::ReadText(dir / "a1.log").find("policy version " + std::to_string(v)),
+            std::string::npos);
+  // And the learner carries on with it.
+  EXPECT_TRUE(WaitFor([&] { return Rows(dir) >= v + 2; }, 20s));
+  EXPECT_EQ(testing::Terminate(sup, "learner"), 0);
+  ExpectAuditClean(dir / "segments.csv", 4);
+}
+
+TEST(DistProcessTest, KilledActorIsRestartedByLauncherAndNoSegmentIsUsedTwice) {
+  const int domain = 202;
+  const std::string tag = "t202_" + std::to_string(getpid());
+  TempDir dir("kill_actor");
+  const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
+  const std::string run = dir / "run";
+  proc::Supervisor sup;
+  ASSERT_TRUE(sup.Start({"launch",
+                         {TRUAV_LAUNCH_BIN, "--config", config, "--run-dir", run, "--actors",
+                          "1", "--domain", std::to_string(domain), "--tag", tag,
+                          "--record-segments"},
+                         dir / "launch.log", false}).ok());
+  auto p = Join(domain, tag);
+  ASSERT_TRUE(p);
+  auto status = dds::ActorStatusSubscriber::Create(p);
+  ASSERT_TRUE(status.ok());
+  auto rows = [&] { return ReadCsv(run + "/metrics.csv").size(); };
+  ASSERT_TRUE(WaitFor([&] { return rows() >= 3; }, 30s)) << testing::ReadText(dir / "launch.log");
+  // The actor's pid from its status.
+  int32_t pid = 0;
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        std::vector<dds::ActorStatus> st;
+        (void)status.value()->Take(&st, 100, 100ms);
+        for (const auto& s : st) pid = s.pid;
+        return pid > 0;
+      },
+      10s));
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  const size_t before = rows();
+  int32_t new_pid = 0;
+  EXPECT_TRUE(WaitFor(
+      [&] {
+        std::vector<dds::ActorStatus> st;
+        (void)status.value()->Take(&st, 100, 100ms);
+        for (const auto& s : st) {
+          if (s.pid != pid) new_pid = s.pid;
+        }
+        return new_pid > 0;
+      },
+      20s))
+      << "no restarted actor";
+  EXPECT_TRUE(WaitFor([&] { return rows() >= before + 3; }, 30s)) << "training did not resume";
+  EXPECT_EQ(testing::Terminate(sup, "launch", 40s), 0);
+  const std::string log = testing::ReadText(dir / "launch.log");
+  EXPECT_NE(log.find("actor-0 killed by signal 9; restarted"), std::string::npos) << log;
+  EXPECT_NE(log.find("learner: "), std::string::npos) << "learner progress not echoed";
+  EXPECT_TRUE(learner::LoadLearner(run + "/checkpoint.bin").ok());
+  EXPECT_NE(testing::ReadText(run + "/config.pbtxt").find("envs_per_actor: 4"), std::string::npos);
+  ExpectAuditClean(run + "/segments.csv", 4);
+}
+
+TEST(DistProcessTest, KilledLearnerResumesFromCheckpointAndActorFollowsWithoutRestart) {
+  const int domain = 203;
+  const std::string tag = "t203_" + std::to_string(getpid());
+  TempDir dir("kill_learner");
+  const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
+  proc::Supervisor sup;
+  ASSERT_TRUE(sup.Start({"learner", testing::Learner(config, dir.path(), domain, tag),
+                         dir / "learner.log", false}).ok());
+  ASSERT_TRUE(sup.Start({"actor", testing::Actor(config, 0, domain, tag), dir / "actor.log",
+                         false}).ok());
+  ASSERT_TRUE(WaitFor([&] { return Rows(dir) >= 5; }, 30s));
+  const pid_t actor_pid = sup.pid("actor");
+  ASSERT_TRUE(sup.Signal("learner", SIGKILL));
+  ASSERT_EQ(testing::WaitExit(sup, "learner", 10s), 128 + SIGKILL);
+  StatusOr<learner::Learner> ck = learner::LoadLearner(dir / "checkpoint.bin");
+  ASSERT_TRUE(ck.ok()) << ck.message();
+  const int64_t c = ck.value().iteration();
+  const size_t killed_at = Rows(dir);
+  EXPECT_EQ(c % 2, 0);  // checkpoint_every_iterations 2
+  EXPECT_GE(c, 4);
+
+  std::vector<std::string> argv = testing::Learner(config, dir.path(), domain, tag);
+  argv.push_back("--resume");
+  ASSERT_TRUE(sup.Start({"learner2", argv, dir / "learner2.log", false}).ok());
+  ASSERT_TRUE(WaitFor([&] { return Rows(dir) >= killed_at + 4; }, 40s))
+      << testing::ReadText(dir / "learner2.log");
+  EXPECT_EQ(sup.pid("actor"), actor_pid) << "the actor must not have been restarted";
+  EXPECT_EQ(testing::Terminate(sup, "learner2"), 0);
+  const auto rows = ReadCsv(dir / "metrics.csv");
+  // Rows of the killed learner, then the resumed one's from c + 1 on.
+  EXPECT_EQ(std::stoll(rows[killed_at].at("iteration")), c + 1);
+  for (size_t i = killed_at + 1; i < rows.size(); ++i) {
+    EXPECT_EQ(std::stoll(rows[i].at("iteration")), std::stoll(rows[i - 1].at("iteration")) + 1);
+  }
+  EXPECT_NE(testing::ReadText(dir / "learner2.log").find("learner at iteration " + std::to_string(c)),
+            std::string::npos);
+}
+
+// Writes raw samples on the segments topic, bypassing the Publisher's own validation.
+class RawSegmentWriter {
+ public:
+  RawSegmentWriter(std::shared_ptr<dds::Participant> p) : p_(std::move(p)) {
+    topic_ = dds_create_topic(p_->handle(), dds::Wire<dds::Segment>::Descriptor(),
+                              p_->topic_name(dds::TopicKind::kSegments).c_str(), nullptr, nullptr);
+    dds_qos_t* qos = dds::MakeQos(dds::TopicKind::kSegments, true, {}, {});
+    writer_ = dds_create_writer(p_->handle(), topic_, qos, nullptr);
+    dds_delete_qos(qos);
+  }
+  ~RawSegmentWriter() { dds_delete(writer_); }
+  bool ok() const { return topic_ > 0 && writer_ > 0; }
+  // Converts msg and lets `mutate` break the C sample before writing it.
+  void Write(const dds::Segment& msg, const std::function<void(truav_msg_Segment&)>& mutate) {
+    truav_msg_Segment c{};
+    dds::Wire<dds::Segment>::ToWire(msg, p_->run_tag(), 1, &c);
+    mutate(c);
+    EXPECT_EQ(dds_write(writer_, &c), DDS_RETCODE_OK);
+  }
+  dds_entity_t handle() const { return writer_; }
+
+ private:
+  std::shared_ptr<dds::Participant> p_;
+  dds_entity_t topic_ = 0, writer_ = 0;
+};
+
+dds::Segment ValidSegment(uint32_t steps, uint64_t version, uint64_t seq) {
+  dds::Segment s;
+  s.actor_id = 9;
+  s.policy_version = version;
+  s.seq = seq;
+  s.num_steps = steps;
+  s.obs.assign(steps * dds::kObsDim, 0.1);
+  s.actions.assign(steps * dds::kActDim, 0.0);
+  s.log_probs.assign(steps, -1.0);
+  s.rewards.assign(steps, 0.1);
+  s.step_flags.assign(steps, 0);
+  s.next_obs.assign(dds::kObsDim, 0.0);
+  return s;
+}
+
+TEST(DistProcessTest, MalformedAndMismatchedSegmentsAreRejectedCountedAndSurvived) {
+  const int domain = 204;
+  const std::string tag = "t204_" + std::to_string(getpid());
+  TempDir dir("malformed");
+  const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
+  proc::Supervisor sup;
+  ASSERT_TRUE(sup.Start({"learner", testing::Learner(config, dir.path(), domain, tag),
+                         dir / "learner.log", false}).ok());
+  auto p = Join(domain, tag);
+  ASSERT_TRUE(p);
+  RawSegmentWriter raw(p);
+  ASSERT_TRUE(raw.ok());
+  auto pub = dds::SegmentPublisher::Create(p);
+  ASSERT_TRUE(pub.ok());
+  ASSERT_TRUE(pub.value()->WaitForSubscribers(1, 20s).ok());
+  dds_instance_handle_t unused;
+  (void)unused;
+  // Wait until the raw writer is matched too.
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        dds_publication_matched_status_t st;
+        return dds_get_publication_matched_status(raw.handle(), &st) == 0 && st.current_count > 0;
+      },
+      20s));
+  raw.Write(ValidSegment(50, 0, 1), [](truav_msg_Segment& c) { c.schema_version = 99; });
+  raw.Write(ValidSegment(50, 0, 2), [](truav_msg_Segment& c) { c.obs._length -= 1; });
+  dds::Segment nan = ValidSegment(50, 0, 3);
+  nan.rewards[7] = std::nan("");
+  raw.Write(nan, [](truav_msg_Segment&) {});
+  // Valid on the wire, but not for this run: 10 steps instead of 50, and a version from the
+  // future. Both are dropped by the learner.
+  ASSERT_TRUE(pub.value()->Publish(ValidSegment(10, 0, 4)).ok());
+  ASSERT_TRUE(pub.value()->Publish(ValidSegment(50, 99, 5)).ok());
+  ASSERT_TRUE(pub.value()->WaitForAcknowledgements(10s).ok());
+  ASSERT_TRUE(dds_wait_for_acks(raw.handle(), DDS_SECS(10)) == DDS_RETCODE_OK);
+  std::this_thread::sleep_for(1500ms);  // the learner takes in 200 ms slices
+  // Still alive and well: it stops cleanly and reports what it dropped.
+  EXPECT_EQ(testing::Terminate(sup, "learner"), 0);
+  const std::string log = testing::ReadText(dir / "learner.log");
+  EXPECT_NE(log.find("3 rejected by validation (schema_version 1, sizes 1, non_finite 1)"),
+            std::string::npos) << log;
+  EXPECT_NE(log.find("1 ahead, 0 duplicate, 1 wrong length"), std::string::npos) << log;
+  EXPECT_EQ(Rows(dir), 0u);
+}
+
+TEST(DistProcessTest, RunsWithDifferentDomainsOrTagsDoNotSeeEachOther) {
+  const std::string tag = "t205_" + std::to_string(getpid());
+  TempDir a("iso_a"), b("iso_b"), c("iso_c");
+  const std::string config = testing::WriteConfig(a, "dist { max_iterations: 100000 }");
+  proc::Supervisor sup;
+  // Run A: learner + actor on (205, tag). B: same domain, other tag. C: other domain, same tag.
+  ASSERT_TRUE(sup.Start({"la", testing::Learner(config, a.path(), 205, tag), a / "l.log",
+                         false}).ok());
+  ASSERT_TRUE(sup.Start({"lb", testing::Learner(config, b.path(), 205, tag + "_b"), b / "l.log",
+                         false}).ok());
+  ASSERT_TRUE(sup.Start({"lc", testing::Learner(config, c.path(), 206, tag), c / "l.log",
+                         false}).ok());
+  ASSERT_TRUE(sup.Start({"actor", testing::Actor(config, 0, 205, tag), a / "a.log", false}).ok());
+  ASSERT_TRUE(WaitFor([&] { return Rows(a) >= 5; }, 30s));
+  const google::protobuf::Struct snap_c = MonitorOnce(206, tag, c);
+  EXPECT_EQ(CountRole(snap_c, "actor"), 0);
+  EXPECT_EQ(CountRole(snap_c, "learner"), 1);  // only C's own learner
+  EXPECT_EQ(snap_c.fields().at("actors").list_value().values_size(), 0);
+  for (const std::string& l : {"la", "lb", "lc", "actor"}) EXPECT_EQ(testing::Terminate(sup, l), 0);
+  EXPECT_EQ(Rows(b), 0u);
+  EXPECT_EQ(Rows(c), 0u);
+  EXPECT_NE(testing::ReadText(b / "l.log").find("waiting for segments"), std::string::npos);
+  ExpectAuditClean(a / "segments.csv", 4);
+}
+
+}  // namespace
+}  // namespace truav::dist
