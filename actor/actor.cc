@@ -71,10 +71,11 @@ Status Actor::TakeWeights(dds::Duration timeout) {
       spdlog::error("actor {}: refused weights: {}", options_.actor_id, p.message());
       continue;
     }
-    if (!has_policy_ || p.value().version() != policy_.version()) {
-      spdlog::info("actor {}: policy version {}{}", options_.actor_id, p.value().version(),
-                   has_policy_ ? " (was " + std::to_string(policy_.version()) + ")" : "");
-    }
+    // The first policy and a version going down (a resumed learner) are worth a line.
+    const bool notable = !has_policy_ || p.value().version() < policy_.version();
+    spdlog::log(notable ? spdlog::level::info : spdlog::level::debug,
+                "actor {}: policy version {}{}", options_.actor_id, p.value().version(),
+                has_policy_ ? " (was " + std::to_string(policy_.version()) + ")" : "");
     policy_ = std::move(p).value();
     has_policy_ = true;
     rollouts_left_ = options_.max_policy_lag + 1;

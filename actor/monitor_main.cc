@@ -36,8 +36,8 @@ int main(int argc, char** argv) {
   app.add_option("--tag", tag, "run tag");
   app.add_flag("--once", once, "print one JSON snapshot and exit");
   app.add_option("--wait-s", wait_s,
-                 "--once: listen at most this long (stops early once the learner and an actor "
-                 "are seen)")
+                 "--once: listen at most this long (stops early once the learner's metrics and "
+                 "every actor's status are seen)")
       ->check(CLI::PositiveNumber);
   app.add_option("--refresh-s", refresh_s, "table refresh period")->check(CLI::PositiveNumber);
   app.add_option("--actor-timeout-s", actor_timeout_s,
@@ -86,9 +86,10 @@ int main(int argc, char** argv) {
     StatusOr<std::vector<dds::DiscoveredParticipant>> alive = discovery.value()->Alive();
     if (alive.ok()) view.OnParticipants(alive.value());
     if (once) {
-      const bool complete = view.has_metrics() && view.num_actor_status() > 0 &&
-                            view.participants_with_role("learner") > 0 &&
-                            view.participants_with_role("actor") > 0;
+      // Complete: the learner's metrics and a status of every actor participant seen.
+      const int actors = view.participants_with_role("actor");
+      const bool complete = view.has_metrics() && view.participants_with_role("learner") > 0 &&
+                            actors > 0 && view.num_actor_status() >= static_cast<size_t>(actors);
       if (complete || now >= deadline) {
         std::printf("%s\n", view.Json(now).c_str());
         return 0;
