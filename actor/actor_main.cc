@@ -1,6 +1,6 @@
 // truav-actor: one actor process of a distributed run (see actor.h).
 //   truav-actor --config C --actor-id N [--domain D] [--tag T] [--log-level L]
-// Exit 0 on SIGINT/SIGTERM, 1 on errors, 2 for bad flags.
+// Exit 0 on SIGINT/SIGTERM, 1 on errors, CLI11's non-zero code for bad flags.
 #include <unistd.h>
 
 #include <chrono>

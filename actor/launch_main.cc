@@ -1,7 +1,8 @@
 // truav-launch: starts the learner and N actors of a run (see launch.h).
 //   truav-launch --config C --run-dir D [--actors N] [--domain D] [--tag T] [--resume]
 //                [--log-level L]
-// Exit: the learner's exit code; 1 when the run cannot start; 2 for bad flags.
+// Exit: the learner's exit code; 1 when the run cannot start; CLI11's non-zero code for bad
+// flags.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 

@@ -1,7 +1,7 @@
 // truav-monitor: a live table of a run (actors alive, env steps/s, policy versions and lag,
 // returns, losses), or with --once one JSON snapshot (see monitor.h).
 //   truav-monitor [--domain D] [--tag T] [--once] [--wait-s S] [--refresh-s S]
-// Exit 0; 1 when DDS cannot be joined; 2 for bad flags.
+// Exit 0; 1 when DDS cannot be joined; CLI11's non-zero code for bad flags.
 #include <unistd.h>
 
 #include <chrono>
