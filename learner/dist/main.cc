@@ -1,7 +1,7 @@
 // truav-learner: the learner process of a distributed run (see learner_process.h).
 //   truav-learner --config C --run-dir D [--domain N] [--tag T] [--resume] [--log-level L]
-// Exit 0 at a stop condition or on SIGINT/SIGTERM (after the final checkpoint), 1 on errors, 2
-// for bad flags.
+// Exit 0 at a stop condition or on SIGINT/SIGTERM (after the final checkpoint), 1 on errors,
+// CLI11's non-zero code for bad flags.
 #include <filesystem>
 #include <optional>
 
