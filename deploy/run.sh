@@ -1,18 +1,36 @@
 #!/usr/bin/env bash
-# The main job. Installs what is missing, builds, then evaluates the classical PID baseline over
-# 1000 episodes from Table 2's random initial states (training by the distributed learner takes
-# its place when it lands). Results: runs/<name>/ (summary.json, steps.csv, plot.png).
-# Usage: deploy/run.sh [run name]
+# The main job: installs what is missing and builds, trains on configs/default.pbtxt with the
+# learner plus actors over DDS on this machine (truav-launch; one actor per spare core), then
+# evaluates the final policy over 1000 episodes from Table 2's random initial states.
+# Results in runs/<name>/: config.pbtxt, checkpoint.bin, metrics.csv, training.png, logs/,
+# eval/ (summary.json, steps.csv, plot.png).
+# Usage: deploy/run.sh [run name] [extra truav-launch flags, e.g. --actors 2 --domain 7]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$ROOT/deploy/setup.sh"
 cd "$ROOT"
-NAME="${1:-baseline-pid-$(date +%Y%m%d-%H%M%S)}"
-OUT="$ROOT/runs/$NAME"
-if [[ -e "$OUT" ]]; then
-  echo "[run] $OUT exists; choose another run name" >&2
+NAME="${1:-default-$(date +%Y%m%d-%H%M%S)}"
+shift || true
+RUN="$ROOT/runs/$NAME"
+CONFIG="${TRUAV_CONFIG:-configs/default.pbtxt}"
+if [[ -e "$RUN" ]]; then
+  echo "[run] $RUN exists: pick another name, or resume it with" >&2
+  echo "      build/actor/truav-launch --config $RUN/config.pbtxt --run-dir $RUN --resume" >&2
   exit 2
 fi
-"$ROOT/build/learner/truav-eval" --controller pid --config configs/paper.pbtxt --episodes 1000 \
-  --seed 0 --out "$OUT" --plot
-echo "[run] results in $OUT: summary.json, steps.csv, plot.png, config.pbtxt"
+mkdir -p "$ROOT/runs"
+echo "[run] training on $CONFIG into $RUN (Ctrl-C stops with a checkpoint)"
+"$ROOT/build/actor/truav-launch" --config "$CONFIG" --run-dir "$RUN" "$@"
+/usr/bin/python3 "$ROOT/deploy/plot_metrics.py" "$RUN/metrics.csv" "$RUN/training.png"
+echo "[run] evaluating the trained policy over 1000 episodes"
+"$ROOT/build/learner/truav-eval" --policy "$RUN/checkpoint.bin" --config "$CONFIG" \
+  --episodes 1000 --seed 0 --out "$RUN/eval" --plot --log-level warn
+/usr/bin/python3 - "$RUN/eval/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+a = {k: s[f"final_{k}_deg"]["mean_abs"] for k in ("roll", "pitch", "yaw")}
+print(f"[run] success {100 * s['success_rate']:.1f} % of {s['episodes']} episodes; final "
+      f"|roll| {a['roll']:.2f}, |pitch| {a['pitch']:.2f}, |yaw| {a['yaw']:.2f} deg (mean); "
+      f"speed {s['final_speed_m_s']['mean']:.2f} m/s")
+PY
+echo "[run] results in $RUN: metrics.csv, training.png, checkpoint.bin, logs/, eval/summary.json, eval/plot.png"
