@@ -2,7 +2,7 @@
 # truav: the paper's experiments (Section 4, Figures 5-15), reproduced end to end (issue 5).
 #
 # Usage: deploy/experiments.sh [--quick] [--out DIR] [--keep-steps]
-#   --quick       shrink everything (1 seed, 120 iterations, 200 evaluation episodes, fewer
+#   --quick       shrink everything (2 seeds, 120 iterations, 200 evaluation episodes, fewer
 #                 scales) so the whole pipeline runs in about 10 minutes, for checking
 #   --out DIR     output directory (default runs/experiments, or runs/experiments-quick with
 #                 --quick)
@@ -79,7 +79,7 @@ PY
 if [[ $QUICK == 1 ]]; then
   OUT="${OUT:-runs/experiments-quick}"
   ITERS=120
-  SEEDS=(1)
+  SEEDS=(1 2)
   EPISODES=200
   CKPTS=(15 40 80 120)
   PAPER_ITERS=60
