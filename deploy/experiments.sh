@@ -34,7 +34,8 @@
 # output each: summary.json, steps_agg.csv, finals.csv), logs/, plots/, data/, report.md.
 # Resumable: rerun the same command; finished trainings (snapshots present) and evaluations
 # (finals.csv present) are skipped, an interrupted training resumes from its checkpoint.
-# Estimated full run on a 2-core machine: about 2 hours (see the report).
+# Estimated full run on a 2-core machine: about 1 h 45 min (12 trainings of default.pbtxt's
+# 900 iterations at about 5.5 min, the capped paper run about 22 min, about 95 evaluations).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
@@ -152,9 +153,11 @@ train() {
     "$LAUNCH" --config "$cfg" --run-dir "$dir" --domain $domain --tag "exp_$name" $resume \
       --log-level warn >> "$dir/launch.log" 2>&1 &
     LAUNCH_PID=$!
+    local tick=0
     while kill -0 "$LAUNCH_PID" 2>/dev/null; do
-      sleep 20
-      if kill -0 "$LAUNCH_PID" 2>/dev/null && [[ -s "$dir/metrics.csv" ]]; then
+      sleep 1
+      tick=$((tick + 1))
+      if (( tick % 30 == 0 )) && kill -0 "$LAUNCH_PID" 2>/dev/null && [[ -s "$dir/metrics.csv" ]]; then
         say "  $name: iteration $(tail -n 1 "$dir/metrics.csv" | cut -d, -f1)/$k ($(( $(date +%s) - s0 )) s)"
       fi
     done
