@@ -43,12 +43,6 @@ TRUAV_INLINE Packet Clamp(const Packet& x, double lo, double hi) { return x.max(
 TRUAV_INLINE double Broadcast(double v, double) { return v; }
 TRUAV_INLINE Packet Broadcast(double v, const Packet&) { return Packet::Constant(v); }
 
-// Sign with sign(0) = 0.
-template <class T>
-TRUAV_INLINE T Sign(const T& x) {
-  return Select(x > 0.0, Broadcast(1.0, x), Select(x < 0.0, Broadcast(-1.0, x), Broadcast(0.0, x)));
-}
-
 // atan(x) for x in [0, 1]: x g(x^2), g a degree-16 polynomial fitted to atan(x)/x at 2000
 // Chebyshev nodes of [0, 1] (absolute error < 1e-13 on [0, 1]). No division, so a packet costs
 // 17 fused multiply-adds.
