@@ -15,16 +15,7 @@
 #include "common/sim/params.h"
 #include "learner/dist/process.h"
 
-namespace {
-
 using namespace truav;
-
-int Fail(const std::string& message) {
-  spdlog::error("{}", message);
-  return 1;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"truav-actor: simulates, samples actions with the latest weights and streams "
@@ -42,25 +33,25 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   Status s = dist::SetLogLevel(log_level);
-  if (!s.ok()) return Fail(s.message());
+  if (!s.ok()) return dist::Fail(s.message());
   const std::atomic<bool>& stop = dist::InstallStopSignals();
 
   StatusOr<config::RunConfig> config =
       config::LoadRunConfig(config_path, {"sim", "learn", "dist"});
-  if (!config.ok()) return Fail(config.message());
+  if (!config.ok()) return dist::Fail(config.message());
   StatusOr<dist::RunIdentity> run = dist::ResolveRun(config.value().dist(), domain, tag);
-  if (!run.ok()) return Fail(run.message());
+  if (!run.ok()) return dist::Fail(run.message());
 
   auto participant = dist::JoinRun(
       run.value(), dist::MakeUserData("actor", run.value(), "id=" + std::to_string(actor_id)));
-  if (!participant.ok()) return Fail(participant.message());
+  if (!participant.ok()) return dist::Fail(participant.message());
   auto p = participant.value();
   auto weights = dds::WeightsSubscriber::Create(p);
-  if (!weights.ok()) return Fail(weights.message());
+  if (!weights.ok()) return dist::Fail(weights.message());
   auto segments = dds::SegmentPublisher::Create(p);
-  if (!segments.ok()) return Fail(segments.message());
+  if (!segments.ok()) return dist::Fail(segments.message());
   auto status = dds::ActorStatusPublisher::Create(p);
-  if (!status.ok()) return Fail(status.message());
+  if (!status.ok()) return dist::Fail(status.message());
 
   actor::ActorOptions options = actor::OptionsFromConfig(config.value(), actor_id);
   options.host = dist::HostName();
@@ -83,6 +74,6 @@ int main(int argc, char** argv) {
                actor_id, c.rollouts, c.segments_sent, c.segments_failed, c.env_steps, c.episodes);
   // Deliver what is still in flight before the participant goes.
   (void)segments.value()->WaitForAcknowledgements(std::chrono::seconds(1));
-  if (!s.ok()) return Fail(s.message());
+  if (!s.ok()) return dist::Fail(s.message());
   return 0;
 }

@@ -15,16 +15,7 @@
 #include "common/dds/dds.h"
 #include "learner/dist/process.h"
 
-namespace {
-
 using namespace truav;
-
-int Fail(const std::string& message) {
-  spdlog::error("{}", message);
-  return 1;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"truav-monitor: watches a distributed truav run over DDS"};
@@ -47,20 +38,20 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   Status s = dist::SetLogLevel(log_level);
-  if (!s.ok()) return Fail(s.message());
+  if (!s.ok()) return dist::Fail(s.message());
   const std::atomic<bool>& stop = dist::InstallStopSignals();
   config::DistConfig none;
   StatusOr<dist::RunIdentity> run = dist::ResolveRun(none, domain, tag);
-  if (!run.ok()) return Fail(run.message());
+  if (!run.ok()) return dist::Fail(run.message());
   auto participant = dist::JoinRun(run.value(), dist::MakeUserData("monitor", run.value()));
-  if (!participant.ok()) return Fail(participant.message());
+  if (!participant.ok()) return dist::Fail(participant.message());
   auto p = participant.value();
   auto status = dds::ActorStatusSubscriber::Create(p);
-  if (!status.ok()) return Fail(status.message());
+  if (!status.ok()) return dist::Fail(status.message());
   auto metrics = dds::MetricsSubscriber::Create(p);
-  if (!metrics.ok()) return Fail(metrics.message());
+  if (!metrics.ok()) return dist::Fail(metrics.message());
   auto discovery = dds::ParticipantDiscovery::Create(p);
-  if (!discovery.ok()) return Fail(discovery.message());
+  if (!discovery.ok()) return dist::Fail(discovery.message());
 
   actor::MonitorView view(run.value().domain_id, run.value().run_tag, actor_timeout_s);
   const bool tty = isatty(STDOUT_FILENO) != 0;
@@ -77,9 +68,9 @@ int main(int argc, char** argv) {
     mt.clear();
     // Waiting on the status topic paces the loop (actors publish every status_period_s).
     StatusOr<size_t> n = status.value()->Take(&st, 1024, period);
-    if (!n.ok()) return Fail(n.message());
+    if (!n.ok()) return dist::Fail(n.message());
     n = metrics.value()->Take(&mt, 1024, dds::Duration::zero());
-    if (!n.ok()) return Fail(n.message());
+    if (!n.ok()) return dist::Fail(n.message());
     const auto now = std::chrono::steady_clock::now();
     for (const dds::ActorStatus& a : st) view.OnStatus(a, now);
     for (const dds::LearnerMetrics& m : mt) view.OnMetrics(m, now);

@@ -13,16 +13,7 @@
 #include "learner/dist/learner_process.h"
 #include "learner/dist/process.h"
 
-namespace {
-
 using namespace truav;
-
-int Fail(const std::string& message) {
-  spdlog::error("{}", message);
-  return 1;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"truav-learner: PPO learner of a distributed truav run (segments in over DDS, "
@@ -43,31 +34,31 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   Status s = dist::SetLogLevel(log_level);
-  if (!s.ok()) return Fail(s.message());
+  if (!s.ok()) return dist::Fail(s.message());
   const std::atomic<bool>& stop = dist::InstallStopSignals();
 
   StatusOr<config::RunConfig> config = config::LoadRunConfig(config_path, {"learn", "dist"});
-  if (!config.ok()) return Fail(config.message());
+  if (!config.ok()) return dist::Fail(config.message());
   StatusOr<dist::RunIdentity> run = dist::ResolveRun(config.value().dist(), domain, tag);
-  if (!run.ok()) return Fail(run.message());
+  if (!run.ok()) return dist::Fail(run.message());
   std::error_code ec;
   std::filesystem::create_directories(run_dir, ec);
-  if (ec) return Fail(run_dir + ": cannot create run directory: " + ec.message());
+  if (ec) return dist::Fail(run_dir + ": cannot create run directory: " + ec.message());
 
   StatusOr<learner::Learner> learner = dist::OpenLearner(config.value(), run_dir, resume);
-  if (!learner.ok()) return Fail(learner.message());
+  if (!learner.ok()) return dist::Fail(learner.message());
 
   auto participant = dist::JoinRun(run.value(), dist::MakeUserData("learner", run.value()));
-  if (!participant.ok()) return Fail(participant.message());
+  if (!participant.ok()) return dist::Fail(participant.message());
   auto p = participant.value();
   auto segments = dds::SegmentSubscriber::Create(p);
-  if (!segments.ok()) return Fail(segments.message());
+  if (!segments.ok()) return dist::Fail(segments.message());
   auto weights = dds::WeightsPublisher::Create(p);
-  if (!weights.ok()) return Fail(weights.message());
+  if (!weights.ok()) return dist::Fail(weights.message());
   auto metrics = dds::MetricsPublisher::Create(p);
-  if (!metrics.ok()) return Fail(metrics.message());
+  if (!metrics.ok()) return dist::Fail(metrics.message());
   auto status = dds::ActorStatusSubscriber::Create(p);
-  if (!status.ok()) return Fail(status.message());
+  if (!status.ok()) return dist::Fail(status.message());
 
   dist::LearnerIo io;
   io.segments = segments.value().get();
@@ -96,6 +87,6 @@ int main(int argc, char** argv) {
                st.rejected_total, reasons.empty() ? "" : " (" + reasons + ")");
   // Let a late monitor or actor see the last weights and metrics before the participant goes.
   (void)weights.value()->WaitForAcknowledgements(std::chrono::seconds(2));
-  if (!s.ok()) return Fail(s.message());
+  if (!s.ok()) return dist::Fail(s.message());
   return 0;
 }

@@ -23,6 +23,11 @@ void OnStopSignal(int sig) {
 
 }  // namespace
 
+int Fail(const std::string& message) {
+  spdlog::error("{}", message);
+  return 1;
+}
+
 Status SetLogLevel(const std::string& level) {
   const spdlog::level::level_enum l = spdlog::level::from_str(level);
   // from_str maps anything unknown to "off": accept "off" only when asked for.

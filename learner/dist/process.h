@@ -15,6 +15,9 @@
 
 namespace truav::dist {
 
+// Logs message as an error and returns 1, the exit code of a process that refuses its input.
+int Fail(const std::string& message);
+
 // Sets spdlog's level from "trace", "debug", "info", "warn", "error" or "off"; error otherwise.
 Status SetLogLevel(const std::string& level);
 

@@ -16,6 +16,7 @@
 #include "child_process.h"
 #include "common/dds/config.h"
 #include "common/dds/pubsub.h"
+#include "uniform_segment.h"
 
 #ifndef TRUAV_DDS_TEST_PEER
 #error "TRUAV_DDS_TEST_PEER must be defined"
@@ -39,22 +40,6 @@ std::shared_ptr<Participant> MakeParticipant(uint32_t domain, const std::string&
   return p.value();
 }
 
-Segment MakeSegment(uint32_t T) {
-  Segment s;
-  s.num_steps = T;
-  s.obs.assign(T * kObsDim, 0.25f);
-  s.actions.assign(T * kActDim, 0.5f);
-  s.log_probs.assign(T, -1.0f);
-  s.rewards.assign(T, 1.0f);
-  s.step_flags.assign(T, 0);
-  s.step_flags[T - 1] = kStepTruncated;
-  s.final_obs.assign(kObsDim, 0.125f);
-  s.next_obs.assign(kObsDim, 0.0f);
-  s.episode_returns = {float(T)};
-  s.episode_lengths = {T};
-  s.episode_success = {1};
-  return s;
-}
 
 double SegmentBytes(uint32_t T) { return T * (kObsDim + kActDim + 2) * 8.0 + T + 200; }
 
@@ -99,7 +84,7 @@ void BM_SegmentInProcess(benchmark::State& state) {
   auto sub = std::move(SegmentSubscriber::Create(pb)).value();
   auto pub = std::move(SegmentPublisher::Create(pa)).value();
   (void)pub->WaitForSubscribers(1, 5s);
-  Segment seg = MakeSegment(T);
+  Segment seg = testing::MakeUniformSegment(T, 0);
   std::vector<Segment> got;
   for (auto _ : state) {
     ++seg.seq;

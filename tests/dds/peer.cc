@@ -14,6 +14,7 @@
 #include "common/dds/config.h"
 #include "common/dds/participant.h"
 #include "common/dds/pubsub.h"
+#include "uniform_segment.h"
 
 using namespace truav::dds;
 using truav::Status;
@@ -27,25 +28,6 @@ bool StdinClosed(int timeout_ms) {
   return read(STDIN_FILENO, buf, sizeof buf) <= 0;
 }
 
-Segment MakeSegment(uint32_t T, uint64_t seq) {
-  Segment s;
-  s.actor_id = 1;
-  s.policy_version = 1;
-  s.seq = seq;
-  s.num_steps = T;
-  s.obs.assign(T * kObsDim, 0.25f);
-  s.actions.assign(T * kActDim, 0.5f);
-  s.log_probs.assign(T, -1.0f);
-  s.rewards.assign(T, 1.0f);
-  s.step_flags.assign(T, 0);
-  s.step_flags[T - 1] = kStepTruncated;
-  s.final_obs.assign(kObsDim, 0.125f);
-  s.next_obs.assign(kObsDim, 0.0f);
-  s.episode_returns = {float(T)};
-  s.episode_lengths = {T};
-  s.episode_success = {1};
-  return s;
-}
 
 int Fail(const std::string& m) {
   std::fprintf(stderr, "peer: %s\n", m.c_str());
@@ -90,7 +72,7 @@ int main(int argc, char** argv) {
       return Fail(s.message());
     std::printf("matched\n");
     std::fflush(stdout);
-    Segment seg = MakeSegment(T, 0);
+    Segment seg = testing::MakeUniformSegment(T, 0);
     long published = 0;
     for (uint64_t seq = 0; n == 0 || static_cast<long>(seq) < n; ++seq) {
       seg.seq = seq;
