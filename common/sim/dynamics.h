@@ -145,10 +145,10 @@ Wrench<T> AeroWrench(const SimParams& p, const T& u, const T& v_flu, const T& w_
 }
 
 // Total force and moment in B (Eq. 2): gravity + rotors + aerodynamics; sin/cos of the tilt.
+// R is R_WB of x's quaternion (the caller has it already).
 template <class T>
-Wrench<T> TotalWrench(const SimParams& p, const State<T>& x, const T& sin_tilt,
-                      const T& cos_tilt) {
-  const Rotation<T> R = RotationFromQuaternion(x[kQw], x[kQx], x[kQy], x[kQz]);
+Wrench<T> TotalWrench(const SimParams& p, const State<T>& x, const Rotation<T>& R,
+                      const T& sin_tilt, const T& cos_tilt) {
   // Wind in B: R^T wind_W. Air-relative velocity v_air_B = v_B - wind_B.
   const Eigen::Vector3d& wind = p.wind_W_m_s;
   const T wind_u = R.r00 * wind.x() + R.r10 * wind.y() + R.r20 * wind.z();
@@ -174,8 +174,8 @@ Wrench<T> TotalWrench(const SimParams& p, const State<T>& x, const T& sin_tilt,
 template <class T>
 State<T> Derivative(const SimParams& p, const State<T>& x, const std::array<T, 4>& cmd,
                     const T& sin_tilt, const T& cos_tilt) {
-  const Wrench<T> f = TotalWrench(p, x, sin_tilt, cos_tilt);
   const Rotation<T> R = RotationFromQuaternion(x[kQw], x[kQx], x[kQy], x[kQz]);
+  const Wrench<T> f = TotalWrench(p, x, R, sin_tilt, cos_tilt);
   const T &u = x[kVx], &v = x[kVy], &w = x[kVz];
   const T &wx = x[kWx], &wy = x[kWy], &wz = x[kWz];
   State<T> d;
