@@ -12,12 +12,14 @@
 # What it runs (trainings one at a time, each with its own DDS domain and tag):
 #   training  configs/compare/{proposed,standard,a2c,no_jitter}.pbtxt (default.pbtxt's
 #             hyperparameters, see the configs' comments) x seeds 1 2 3, each for default.pbtxt's
-#             dist.max_iterations; proposed seed 1 in stages (--resume with a larger
-#             dist.max_iterations) keeping the policy at each stage for Fig. 6; and
+#             dist.max_iterations, as deploy/run.sh trains (the proposed runs keep their policy
+#             every dist.keep_policy_every_iterations); and
 #             configs/paper.pbtxt itself (Table 3, lr 1e-5) once, capped at PAPER_ITERS
 #             iterations (of the paper's 8000), kept at the paper's checkpoints 500/1500/2500.
 #   Fig. 5    training curves of every run (return and episode length per iteration)
-#   Fig. 6    proposed seed 1 (and the capped paper run) evaluated at each kept checkpoint
+#   criterion every kept policy of every proposed seed (deploy/criterion.py): the time to
+#             issue 5's bar (>= 99 % success, mean |final roll|, |pitch|, |yaw| < 2 deg)
+#   Fig. 6    proposed seed 1 (and the capped paper run) evaluated at several kept policies
 #   Fig. 7    jitter cost on/off: proposed vs no_jitter, throttle mean and spread per step
 #   Fig. 8    tilt coefficient f(i) on/off: no_jitter vs standard (both without jitter cost)
 #   Fig. 9    take-off mass x 0.6 .. 1.4, every seed's proposed policy, no retraining
@@ -61,38 +63,43 @@ for b in "$LAUNCH" "$EVAL"; do
 done
 "$PY" -c 'import numpy, matplotlib' 2>/dev/null || { echo "experiments.sh: $PY lacks numpy/matplotlib" >&2; exit 1; }
 
-# dist.max_iterations of a config, following its base chain (the child's value wins).
-max_iterations() {
-  "$PY" - "$1" <<'PY'
+# config_int CONFIG FIELD: an integer field of a config, following its base chain (the child's
+# value wins), e.g. dist's max_iterations.
+config_int() {
+  "$PY" - "$1" "$2" <<'PY'
 import os, re, sys
-p = sys.argv[1]
+p, field = sys.argv[1], sys.argv[2]
 while p:
     t = re.sub(r"#.*", "", open(p).read())
-    m = re.search(r"\bmax_iterations\s*:\s*(\d+)", t)
+    m = re.search(r"\b" + field + r"\s*:\s*(\d+)", t)
     if m:
         print(m.group(1)); sys.exit(0)
     b = re.search(r'^\s*base\s*:\s*"([^"]+)"', t, re.M)
     p = os.path.join(os.path.dirname(p), b.group(1)) if b else None
-sys.exit("no dist.max_iterations in " + sys.argv[1] + " or its bases")
+sys.exit("no " + field + " in " + sys.argv[1] + " or its bases")
 PY
 }
+# The proposed runs keep their policy every KEEP iterations (dist.keep_policy_every_iterations):
+# Fig. 6's checkpoints and the time to the success criterion (deploy/criterion.py) come from them.
+KEEP=$(config_int configs/compare/proposed.pbtxt keep_policy_every_iterations)
+[[ $KEEP -gt 0 ]] || { echo "experiments.sh: configs/compare/proposed.pbtxt keeps no policies (dist.keep_policy_every_iterations 0)" >&2; exit 1; }
 
 if [[ $QUICK == 1 ]]; then
   OUT="${OUT:-runs/experiments-quick}"
   ITERS=120
   SEEDS=(1 2)
   EPISODES=200
-  CKPTS=(15 40 80 120)
+  CKPTS=($KEEP $((2 * KEEP)) $((4 * KEEP)) $ITERS)
   PAPER_ITERS=60
   PAPER_CKPTS=(20 60)
   MASS=(0.6 0.8 1.0 1.1 1.2 1.4)
   WHEEL=(0.3 0.5 1.0 1.5 2.0)
 else
   OUT="${OUT:-runs/experiments}"
-  ITERS=$(max_iterations configs/compare/proposed.pbtxt)
+  ITERS=$(config_int configs/compare/proposed.pbtxt max_iterations)
   SEEDS=(1 2 3)
   EPISODES=1000
-  CKPTS=($((ITERS / 30)) $((ITERS / 10)) $((ITERS / 3)) $ITERS)
+  CKPTS=($KEEP $((ITERS / 9 / KEEP * KEEP)) $((ITERS / 3 / KEEP * KEEP)) $ITERS)
   PAPER_ITERS=2500
   PAPER_CKPTS=(500 1500 2500)
   MASS=(0.6 0.7 0.8 0.9 1.0 1.05 1.1 1.15 1.2 1.3 1.4)
@@ -191,22 +198,28 @@ say "mode $([[ $QUICK == 1 ]] && echo quick || echo full): out $OUT; $ITERS iter
 # ---- Training (Fig. 5 and the policies of every other figure) ----
 for m in "${METHODS[@]}"; do
   for s in "${SEEDS[@]}"; do
-    if [[ $m == proposed && $s == "${SEEDS[0]}" ]]; then
-      train "${m}_s$s" "configs/compare/$m.pbtxt" $s $ITERS "" "${CKPTS[@]}"
-    else
-      train "${m}_s$s" "configs/compare/$m.pbtxt" $s $ITERS "" $ITERS
-    fi
+    train "${m}_s$s" "configs/compare/$m.pbtxt" $s $ITERS "" $ITERS
   done
 done
 # paper.pbtxt itself: capped at PAPER_ITERS; envs_per_actor = learn.num_envs (80) so one actor
 # fills an iteration's batch (a dist setting, not a Table 3 hyperparameter).
 train paper_s1 configs/paper.pbtxt 1 0 "envs_per_actor: 80" "${PAPER_CKPTS[@]}"
 
+# ---- The trained controller: time to issue 5's bar, every proposed seed ----
+for s in "${SEEDS[@]}"; do
+  say "eval criterion: proposed_s$s, every kept policy ($EPISODES episodes each)"
+  "$PY" "$ROOT/deploy/criterion.py" "$OUT/train/proposed_s$s" --config configs/compare/proposed.pbtxt \
+    --episodes $EPISODES --seed 0 > "$OUT/logs/criterion_s$s.log" 2>&1 || {
+    echo "experiments.sh: deploy/criterion.py failed on proposed_s$s (see $OUT/logs/criterion_s$s.log)" >&2; exit 1; }
+  tail -n 2 "$OUT/logs/criterion_s$s.log" | head -n 1
+done
+
 # ---- Fig. 6: behaviour at several checkpoints ----
 say "eval fig6: proposed_s${SEEDS[0]} at iterations ${CKPTS[*]}; paper_s1 at ${PAPER_CKPTS[*]}"
 for k in "${CKPTS[@]}"; do
-  evaluate "$OUT/eval/checkpoints/iter_$k" configs/compare/proposed.pbtxt \
-    --policy "$OUT/train/proposed_s${SEEDS[0]}/snapshots/iter_$k.bin"
+  pol="$OUT/train/proposed_s${SEEDS[0]}/policies/policy-$(printf %07d $k).bin"
+  [[ $k == "$ITERS" ]] && pol="$OUT/train/proposed_s${SEEDS[0]}/snapshots/iter_$k.bin"
+  evaluate "$OUT/eval/checkpoints/iter_$k" configs/compare/proposed.pbtxt --policy "$pol"
 done
 for k in "${PAPER_CKPTS[@]}"; do
   evaluate "$OUT/eval/paper_checkpoints/iter_$k" configs/paper.pbtxt \

@@ -3,7 +3,9 @@
 # learner plus actors over DDS on this machine (truav-launch; one actor per spare core), then
 # evaluates the final policy over 1000 episodes from Table 2's random initial states.
 # Results in runs/<name>/: config.pbtxt, checkpoint.bin, metrics.csv, training.png, logs/,
-# eval/ (summary.json, steps.csv, plot.png).
+# policies/ (the policy every dist.keep_policy_every_iterations), criterion/ (deploy/criterion.py:
+# when each kept policy first met issue 5's bar, criterion.png), eval/ (summary.json, steps.csv,
+# plot.png).
 # Usage: deploy/run.sh [run name] [extra truav-launch flags, e.g. --actors 2 --domain 7]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -22,6 +24,10 @@ mkdir -p "$ROOT/runs"
 echo "[run] training on $CONFIG into $RUN (Ctrl-C stops with a checkpoint)"
 "$ROOT/build/actor/truav-launch" --config "$CONFIG" --run-dir "$RUN" "$@"
 /usr/bin/python3 "$ROOT/deploy/plot_metrics.py" "$RUN/metrics.csv" "$RUN/training.png"
+if compgen -G "$RUN/policies/policy-*.bin" > /dev/null; then
+  echo "[run] time to the success criterion: evaluating the policies kept during training"
+  /usr/bin/python3 "$ROOT/deploy/criterion.py" "$RUN" --config "$CONFIG" --episodes 1000 --seed 0
+fi
 echo "[run] evaluating the trained policy over 1000 episodes"
 "$ROOT/build/learner/truav-eval" --policy "$RUN/checkpoint.bin" --config "$CONFIG" \
   --episodes 1000 --seed 0 --out "$RUN/eval" --plot --log-level warn

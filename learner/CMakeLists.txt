@@ -17,7 +17,7 @@ add_library(truav_learner STATIC
   checkpoint.cc
   policy_controller.cc
 )
-target_link_libraries(truav_learner PUBLIC truav_common)
+target_link_libraries(truav_learner PUBLIC truav_common Threads::Threads)
 # The numbers quoted in the issue are single-core; keep Eigen's products on one thread.
 target_compile_definitions(truav_learner PUBLIC EIGEN_DONT_PARALLELIZE)
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 #include <string>
+#include <thread>
 
 #include "common/config/load.h"
 #include "learner/gae.h"
@@ -119,6 +120,58 @@ void Learner::Prepare(const SegmentBatch& b, UpdateStats* stats) {
   stats->value_mean = mv;
 }
 
+LossStats Learner::MinibatchGradient() {
+  const LossOptions options = MakeLossOptions();
+  const int n = mb_.size();
+  const int threads = std::clamp(config_.update_threads(), 1, n);
+  if (threads == 1) {
+    return LossAndGradient(layout_, options, params_.data(), mb_, &loss_ws_, grad_.data());
+  }
+  parts_.resize(threads);
+  part_ws_.resize(threads);
+  part_grad_.resize(threads);
+  part_stats_.resize(threads);
+  for (int t = 0; t < threads; ++t) {
+    const int begin = static_cast<int>(static_cast<int64_t>(n) * t / threads);
+    const int m = static_cast<int>(static_cast<int64_t>(n) * (t + 1) / threads) - begin;
+    LossBatch<float>& p = parts_[t];
+    p.Resize(m);
+    p.obs = mb_.obs.middleCols(begin, m);
+    p.actions = mb_.actions.middleCols(begin, m);
+    p.old_log_prob = mb_.old_log_prob.segment(begin, m);
+    p.advantages = mb_.advantages.segment(begin, m);
+    p.returns = mb_.returns.segment(begin, m);
+    p.old_values = mb_.old_values.segment(begin, m);
+    part_grad_[t].resize(layout_.num_params);
+  }
+  auto work = [&](int t) {
+    part_stats_[t] = LossAndGradient(layout_, options, params_.data(), parts_[t], &part_ws_[t],
+                                     part_grad_[t].data());
+  };
+  std::vector<std::thread> workers;
+  workers.reserve(threads - 1);
+  for (int t = 1; t < threads; ++t) workers.emplace_back(work, t);
+  work(0);
+  for (std::thread& w : workers) w.join();
+  // Every loss is a mean over the minibatch: the parts' means weighted by their sizes.
+  LossStats ls;
+  std::fill(grad_.begin(), grad_.end(), 0.0f);
+  for (int t = 0; t < threads; ++t) {
+    const double w = static_cast<double>(parts_[t].size()) / n;
+    const float wf = static_cast<float>(w);
+    const ParamVector& g = part_grad_[t];
+    for (int i = 0; i < layout_.num_params; ++i) grad_[i] += wf * g[i];
+    const LossStats& s = part_stats_[t];
+    ls.loss += w * s.loss;
+    ls.policy_loss += w * s.policy_loss;
+    ls.value_loss += w * s.value_loss;
+    ls.entropy += w * s.entropy;
+    ls.approx_kl += w * s.approx_kl;
+    ls.clip_fraction += w * s.clip_fraction;
+  }
+  return ls;
+}
+
 bool Learner::Step(const SegmentBatch& b, const int* idx, int n, double lr, UpdateStats* stats) {
   mb_.Resize(n);
   for (int i = 0; i < n; ++i) {
@@ -137,8 +190,7 @@ bool Learner::Step(const SegmentBatch& b, const int* idx, int n, double lr, Upda
     const float sd = std::sqrt((mb_.advantages.array() - mean).square().sum() / (n - 1));
     mb_.advantages = ((mb_.advantages.array() - mean) / (sd + 1e-8f)).matrix();
   }
-  const LossStats ls =
-      LossAndGradient(layout_, MakeLossOptions(), params_.data(), mb_, &loss_ws_, grad_.data());
+  const LossStats ls = MinibatchGradient();
   if (config_.target_kl() > 0 && ls.approx_kl > config_.target_kl()) {
     stats->stopped_early = true;
     return false;

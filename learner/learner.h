@@ -76,6 +76,8 @@ class Learner {
   LossOptions MakeLossOptions() const;
   // Normalised observations, values, rewards, GAE of the batch into the per-row buffers.
   void Prepare(const SegmentBatch& b, UpdateStats* stats);
+  // The loss and its gradient (into grad_) on mb_, over learn.update_threads threads.
+  LossStats MinibatchGradient();
   // One gradient step on rows idx[0, n); returns false (no step) when the KL target is exceeded.
   bool Step(const SegmentBatch& b, const int* idx, int n, double lr, UpdateStats* stats);
 
@@ -98,6 +100,11 @@ class Learner {
   std::vector<int> index_;
   LossBatch<float> mb_;
   LossWorkspace<float> loss_ws_;
+  // learn.update_threads > 1: the minibatch's parts, their scratch, gradients and losses.
+  std::vector<LossBatch<float>> parts_;
+  std::vector<LossWorkspace<float>> part_ws_;
+  std::vector<ParamVector> part_grad_;
+  std::vector<LossStats> part_stats_;
 };
 
 }  // namespace truav::learner

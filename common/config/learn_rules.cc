@@ -31,6 +31,7 @@ RuleSet LearnRules() {
   r.NonNegative("learn.target_kl", G(l.target_kl()));
   r.Positive("learn.observation_clip", G(l.observation_clip()));
   r.InRange("learn.num_envs", G(l.num_envs()), 1, 1e6);
+  r.InRange("learn.update_threads", G(l.update_threads()), 1, 256);
   r.InRange("learn.steps_per_rollout", G(l.steps_per_rollout()), 1, 1e6);
   r.Add("learn.num_minibatches", G(l.num_minibatches()),
         [](const RunConfig& c) {

@@ -82,6 +82,7 @@ LearnerProcessOptions OptionsFromConfig(const config::RunConfig& config, const s
   o.gather.wait_report_period = std::chrono::duration_cast<dds::Duration>(
       std::chrono::duration<double>(d.weights_wait_timeout_s()));
   o.checkpoint_every = d.checkpoint_every_iterations();
+  o.keep_policy_every = d.keep_policy_every_iterations();
   o.max_iterations = d.max_iterations();
   o.max_env_steps = d.max_env_steps();
   o.max_wall_time_s = d.max_wall_time_s();
@@ -91,6 +92,12 @@ LearnerProcessOptions OptionsFromConfig(const config::RunConfig& config, const s
 
 std::string CheckpointPath(const std::string& run_dir) {
   return (std::filesystem::path(run_dir) / "checkpoint.bin").string();
+}
+
+std::string PolicySnapshotPath(const std::string& run_dir, int64_t iteration) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "policy-%07lld.bin", static_cast<long long>(iteration));
+  return (std::filesystem::path(run_dir) / "policies" / name).string();
 }
 
 StatusOr<learner::Learner> OpenLearner(const config::RunConfig& config, const std::string& run_dir,
@@ -117,6 +124,11 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
   const std::filesystem::path dir(options.run_dir);
   StatusOr<MetricsCsv> csv = MetricsCsv::Open((dir / "metrics.csv").string());
   if (!csv.ok()) return csv.status();
+  if (options.keep_policy_every > 0) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir / "policies", ec);
+    if (ec) return Status::Error((dir / "policies").string() + ": cannot create: " + ec.message());
+  }
   FILE* audit = nullptr;
   if (options.record_segments) {
     audit = std::fopen((dir / "segments.csv").string().c_str(), "a");
@@ -232,6 +244,11 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
     }
     if (options.checkpoint_every > 0 && learner.iteration() % options.checkpoint_every == 0) {
       result = learner::SaveLearner(learner, CheckpointPath(options.run_dir));
+      if (!result.ok()) break;
+    }
+    if (options.keep_policy_every > 0 && learner.iteration() % options.keep_policy_every == 0) {
+      result = learner::SavePolicy(learner.policy(),
+                                   PolicySnapshotPath(options.run_dir, learner.iteration()));
       if (!result.ok()) break;
     }
     const auto t3 = clock.Now();

@@ -22,6 +22,7 @@ struct LearnerProcessOptions {
   std::string run_dir;          // must exist; holds checkpoint.bin, metrics.csv (segments.csv)
   GatherOptions gather;
   int checkpoint_every = 10;    // iterations
+  int keep_policy_every = 0;    // iterations; 0 = keep no policy snapshots (PolicySnapshotPath)
   // Stop conditions (0 = unlimited); iterations and env steps absolute, wall time of this call.
   int64_t max_iterations = 0;
   int64_t max_env_steps = 0;
@@ -48,6 +49,9 @@ struct LearnerIo {
 
 // <run-dir>/checkpoint.bin.
 std::string CheckpointPath(const std::string& run_dir);
+
+// <run-dir>/policies/policy-NNNNNNN.bin, the policy kept at `iteration` (7 digits, zero-padded).
+std::string PolicySnapshotPath(const std::string& run_dir, int64_t iteration);
 
 // The learner a run starts with: with resume, the one in <run-dir>/checkpoint.bin (which must
 // exist, load without error and match config.learn's networks; it is never modified on error);

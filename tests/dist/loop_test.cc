@@ -293,6 +293,30 @@ TEST(LearnerProcessTest, TrainsCheckpointsAndResumesWithoutUsingASegmentTwice) {
   }
 }
 
+TEST(LearnerProcessTest, KeepsThePolicyOfEveryKthIteration) {
+  config::RunConfig c = SmallConfig();
+  c.mutable_dist()->set_keep_policy_every_iterations(2);
+  TempDir dir("snapshots");
+  LoopRig rig(c);
+  learner::Learner l(c.learn());
+  ASSERT_TRUE(rig.RunLearner(l, dir.path(), 5).ok());
+  for (int it = 1; it <= 5; ++it) {
+    EXPECT_EQ(std::filesystem::exists(PolicySnapshotPath(dir.path(), it)), it % 2 == 0) << it;
+  }
+  EXPECT_EQ(PolicySnapshotPath(dir.path(), 4), (std::filesystem::path(dir.path()) / "policies" / "policy-0000004.bin").string());
+  StatusOr<learner::Policy> p2 = learner::LoadPolicy(PolicySnapshotPath(dir.path(), 2));
+  StatusOr<learner::Policy> p4 = learner::LoadPolicy(PolicySnapshotPath(dir.path(), 4));
+  ASSERT_TRUE(p2.ok()) << p2.message();
+  ASSERT_TRUE(p4.ok()) << p4.message();
+  EXPECT_NE(p2.value().ToProto().SerializeAsString(), p4.value().ToProto().SerializeAsString());
+  // Iteration 5 changed the policy again; the snapshot of 4 is not the final one.
+  EXPECT_NE(p4.value().ToProto().SerializeAsString(), l.policy().ToProto().SerializeAsString());
+  StatusOr<learner::Learner> final_state = learner::LoadLearner(CheckpointPath(dir.path()));
+  ASSERT_TRUE(final_state.ok());
+  EXPECT_EQ(final_state.value().policy().ToProto().SerializeAsString(),
+            l.policy().ToProto().SerializeAsString());
+}
+
 TEST(LearnerProcessTest, CorruptCheckpointIsRefusedAndLeftUntouched) {
   const config::RunConfig c = SmallConfig();
   TempDir dir("corrupt");
@@ -329,6 +353,9 @@ TEST(DistConfigTest, RulesRefuseBadValues) {
   EXPECT_NE(r.message().find("dist.envs_per_actor"), std::string::npos) << r.message();
   r = load("dist { domain_id: 300 }");
   EXPECT_FALSE(r.ok());
+  r = load("dist { keep_policy_every_iterations: -1 }");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("dist.keep_policy_every_iterations"), std::string::npos) << r.message();
 }
 
 }  // namespace

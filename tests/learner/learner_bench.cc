@@ -1,6 +1,7 @@
-// Speed of the learning core on one core (Eigen is built with EIGEN_DONT_PARALLELIZE).
+// Speed of the learning core (Eigen is built with EIGEN_DONT_PARALLELIZE).
 //   PPO update: batch 16384, minibatch 4096, 10 epochs, paper shapes (12-128-128-4 and
-//   12-128-128-1); counter sample_epochs/s (target >= 150,000).
+//   12-128-128-1), with learn.update_threads 1 and 2; counter sample_epochs/s (target >= 150,000
+//   on one thread), measured in wall time.
 //   Policy inference at batch 256, sampled and deterministic; counter samples/s (>= 1,000,000).
 #include <benchmark/benchmark.h>
 
@@ -36,6 +37,7 @@ void BM_PpoUpdate(benchmark::State& state) {
   config::LearnConfig c = PaperLearnConfig();
   c.set_epochs(10);
   c.set_num_minibatches(4);
+  c.set_update_threads(static_cast<int>(state.range(0)));
   Learner learner(c);
   Rng rng(7);
   const SegmentBatch b = RandomBatch(64, 256, rng);  // 16384 rows, minibatches of 4096
@@ -47,7 +49,8 @@ void BM_PpoUpdate(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(b.rows()) * c.epochs() * state.iterations(),
                          benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_PpoUpdate)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+// Arg: learn.update_threads. Wall time (UseRealTime) so that the threads' speed-up shows.
+BENCHMARK(BM_PpoUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 
 void BM_PolicyAct(benchmark::State& state) {
   Learner learner(PaperLearnConfig());

@@ -171,6 +171,46 @@ TEST(Learner, A2cTakesOneStepPerBatchAndPpoEpochsTimesMinibatches) {
   EXPECT_EQ(a2c.adam().steps(), 1);
 }
 
+TEST(Learner, ThreadedUpdateMatchesOneThreadUpToRounding) {
+  // Splitting each minibatch between threads averages the parts' gradients by size: the update
+  // equals the one-thread update up to float rounding, for any count (3 does not divide 61).
+  config::LearnConfig c = PaperLearn();
+  c.set_epochs(2);
+  c.set_num_minibatches(2);
+  c.set_learning_rate(1e-3);
+  c.set_clip_range(0.2);
+  SegmentBatch b;
+  b.Resize(2, 61);
+  Rng rng(11);
+  rng.FillNormal(b.obs.data(), static_cast<int>(b.obs.size()));
+  rng.FillNormal(b.reward.data(), b.rows());
+  rng.FillNormal(b.last_obs.data(), static_cast<int>(b.last_obs.size()));
+  Learner one(c);
+  Policy acting = one.policy();
+  acting.Act(b.obs.data(), b.rows(), rng, b.actions.data(), b.log_prob.data());
+  StatusOr<UpdateStats> u1 = one.Update(b);
+  ASSERT_TRUE(u1.ok()) << u1.message();
+  for (int threads : {2, 3}) {
+    c.set_update_threads(threads);
+    Learner many(c);
+    StatusOr<UpdateStats> u = many.Update(b);
+    ASSERT_TRUE(u.ok()) << u.message();
+    EXPECT_EQ(u.value().gradient_steps, u1.value().gradient_steps);
+    EXPECT_NEAR(u.value().loss.loss, u1.value().loss.loss, 1e-5 * (1 + std::abs(u1.value().loss.loss)));
+    EXPECT_NEAR(u.value().loss.approx_kl, u1.value().loss.approx_kl, 1e-6);
+    EXPECT_NEAR(u.value().loss.clip_fraction, u1.value().loss.clip_fraction, 1e-9);
+    EXPECT_NEAR(u.value().grad_norm, u1.value().grad_norm, 1e-4 * u1.value().grad_norm);
+    double max_diff = 0, max_step = 0;
+    Learner fresh(c);  // the parameters before the update (same seed)
+    for (size_t i = 0; i < one.params().size(); ++i) {
+      max_diff = std::max(max_diff, static_cast<double>(std::abs(many.params()[i] - one.params()[i])));
+      max_step = std::max(max_step, static_cast<double>(std::abs(one.params()[i] - fresh.params()[i])));
+    }
+    EXPECT_GT(max_step, 1e-4) << "the update must move the parameters";
+    EXPECT_LT(max_diff, 1e-3 * max_step) << threads << " threads";
+  }
+}
+
 TEST(Learner, KlTargetStopsTheEpochsEarly) {
   config::LearnConfig c = PaperLearn();
   c.set_learning_rate(1e-2);
