@@ -28,6 +28,12 @@ dds::Duration FromSeconds(double s) {
 
 }  // namespace
 
+sim::SimParams TrainingParams(const config::RunConfig& config) {
+  sim::SimParams p = sim::MakeParams(config.sim());
+  if (config.dist().train_episode_steps() > 0) p.max_steps = config.dist().train_episode_steps();
+  return p;
+}
+
 ActorOptions OptionsFromConfig(const config::RunConfig& config, uint32_t actor_id) {
   ActorOptions o;
   o.actor_id = actor_id;

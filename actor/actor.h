@@ -47,6 +47,10 @@ struct ActorOptions {
 // The options of a run config for actor `actor_id` (seeds derived from learn.seed and the id).
 ActorOptions OptionsFromConfig(const config::RunConfig& config, uint32_t actor_id);
 
+// The simulation an actor trains on: config.sim, with episodes of dist.train_episode_steps steps
+// when that is > 0.
+sim::SimParams TrainingParams(const config::RunConfig& config);
+
 struct ActorCounters {
   uint64_t rollouts = 0;
   uint64_t segments_sent = 0;

@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
           std::chrono::system_clock::now().time_since_epoch())
           .count());
   const dds::WeightsSubscriber* w = weights.value().get();
-  actor::Actor a(sim::MakeParams(config.value().sim()), options, weights.value().get(),
+  actor::Actor a(actor::TrainingParams(config.value()), options, weights.value().get(),
                  segments.value().get(), status.value().get(), &dds::SystemClock::Instance(),
                  [w] { return w->rejected_total(); });
   spdlog::info("truav-actor {}: domain {} tag {}, {} instances x {} steps per segment",

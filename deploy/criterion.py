@@ -153,7 +153,7 @@ def main():
     with open(os.path.join(out_root, "criterion.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=cols, extrasaction="ignore")
         w.writeheader()
-        w.writerows(rows)
+        w.writerows([dict(r, meets=int(r["meets"])) for r in rows])
     first = next((r for r in rows if r["meets"]), None)
     final = rows[-1]
     answer = {

@@ -15,6 +15,7 @@ RuleSet DistRules() {
   r.Positive("dist.actor_timeout_s", G(d.actor_timeout_s()));
   r.InRange("dist.checkpoint_every_iterations", G(d.checkpoint_every_iterations()), 1, 1e9);
   r.InRange("dist.keep_policy_every_iterations", G(d.keep_policy_every_iterations()), 0, 1e9);
+  r.InRange("dist.train_episode_steps", G(d.train_episode_steps()), 0, 100000);
   r.NonNegative("dist.max_iterations", G(static_cast<double>(d.max_iterations())));
   r.NonNegative("dist.max_env_steps", G(static_cast<double>(d.max_env_steps())));
   r.NonNegative("dist.max_wall_time_s", G(d.max_wall_time_s()));

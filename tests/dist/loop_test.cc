@@ -50,7 +50,7 @@ struct ActorRig {
   explicit ActorRig(const config::RunConfig& c, uint32_t id = 3, uint64_t first_seq = 100)
       : options(actor::OptionsFromConfig(c, id)) {
     options.first_seq = first_seq;
-    a = std::make_unique<actor::Actor>(sim::MakeParams(c.sim()), options, &weights, &segments,
+    a = std::make_unique<actor::Actor>(actor::TrainingParams(c), options, &weights, &segments,
                                        &status, &dds::SystemClock::Instance());
   }
   actor::ActorOptions options;
@@ -291,6 +291,34 @@ TEST(LearnerProcessTest, TrainsCheckpointsAndResumesWithoutUsingASegmentTwice) {
     EXPECT_TRUE(keys.insert({u.actor_id, u.env_instance, u.seq}).second) << "used twice";
     EXPECT_EQ(u.policy_version, static_cast<unsigned long long>(u.iteration - 1));  // lag 0
   }
+}
+
+TEST(ActorTest, TrainingEpisodesLastDistTrainEpisodeSteps) {
+  config::RunConfig c = SmallConfig();
+  c.mutable_dist()->set_train_episode_steps(0);  // 0: the task's own episodes
+  EXPECT_EQ(actor::TrainingParams(c).max_steps, c.sim().episode().max_steps());
+  // A level start at about hover thrust survives; its episode is truncated at step 30.
+  c.mutable_dist()->set_train_episode_steps(30);
+  EXPECT_EQ(actor::TrainingParams(c).max_steps, 30);
+  sim::BatchEnv::Options o;
+  o.num_envs = 1;
+  o.seed = 5;
+  o.initial = sim::InitialMode::kLevel;
+  sim::BatchEnv env(actor::TrainingParams(c), o);
+  env.ResetAll();
+  std::vector<double> a(sim::kActDim, 0.67);  // about hover thrust
+  sim::StepResult r;
+  int first_end = -1;
+  bool truncated = false;
+  for (int t = 1; t <= 40 && first_end < 0; ++t) {
+    env.Step(a.data(), &r);
+    if (r.truncated[0] || r.terminated[0]) {
+      first_end = t;
+      truncated = r.truncated[0];
+    }
+  }
+  EXPECT_EQ(first_end, 30);
+  EXPECT_TRUE(truncated);
 }
 
 TEST(LearnerProcessTest, KeepsThePolicyOfEveryKthIteration) {
