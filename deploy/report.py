@@ -318,19 +318,22 @@ def criterion_section(P):
     md(f"{len(met)} of {len(rows)} seeds met the bar during training; "
        f"{sum(r[4] == 'yes' for r in rows)} of {len(rows)} final policies meet it.")
     md()
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 3.8))
+    fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(15, 3.8))
     for s, c in curves:
         t = np.asarray(c["wall_time_s"], float)
         a1.plot(t, 100 * np.asarray(c["success_rate"], float), label=f"seed {s}", lw=1.2)
         worst = np.max(np.vstack([np.asarray(c[k], float) for k in ("roll", "pitch", "yaw")]), axis=0)
         a2.plot(t, worst, label=f"seed {s}", lw=1.2)
+        a3.plot(t, np.asarray(c["speed"], float), label=f"seed {s}", lw=1.2)
     a1.axhline(99, color="k", ls="--", lw=0.8)
-    a1.set_ylim(80, 100.5)
+    a1.set_ylim(0, 100.5)
     a1.set_ylabel("success (%)")
     a2.axhline(2, color="k", ls="--", lw=0.8)
-    a2.set_ylim(0, 6)
-    a2.set_ylabel("largest of mean |final roll|, |pitch|, |yaw| (°)")
-    for a in (a1, a2):
+    a2.set_ylim(0, 8)
+    a2.set_ylabel("largest mean |final roll|, |pitch|, |yaw| (°)")
+    a3.axhline(10, color="k", ls="--", lw=0.8)
+    a3.set_ylabel("mean final speed (m/s; target 10)")
+    for a in (a1, a2, a3):
         a.set_xlabel("training wall time (s)")
         a.grid(alpha=0.3)
         a.legend(fontsize=8)
