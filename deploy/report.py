@@ -272,16 +272,17 @@ def config_section(P):
         txt = open(p).read() if os.path.isfile(p) else ""
         g = {}
         for k in ("algorithm", "variant", "c_da", "learning_rate", "anneal_learning_rate",
-                  "num_envs", "epochs", "gamma", "clip_range", "total_iterations"):
+                  "num_envs", "epochs", "gamma", "clip_range", "total_iterations",
+                  "train_episode_steps"):
             import re
             mm = re.search(rf"\b{k}:\s*(\S+)", txt)
             g[k] = mm.group(1) if mm else "?"
         rows.append([m, cfg, g["algorithm"].replace("ALGORITHM_", ""),
                      g["variant"].replace("REWARD_", ""), g["c_da"], g["learning_rate"],
                      g["anneal_learning_rate"], g["num_envs"], g["epochs"], g["gamma"],
-                     g["clip_range"]])
+                     g["clip_range"], g["train_episode_steps"]])
     table(["run", "config", "algorithm", "reward", "c_da", "lr", "anneal", "envs", "epochs",
-           "gamma", "clip"], rows)
+           "gamma", "clip", "train episode steps (0: 200)"], rows)
     md("Merged configs: train/<run>/config.pbtxt; generated overrides: configs/.")
     md()
     md("**Verdict rule.** A claim \"A < B\" over training seeds is SUPPORTED when the difference "
@@ -342,6 +343,9 @@ def criterion_section(P):
     savefig(fig, "criterion.png")
 
 
+SURVIVE = 0.975  # share of a training iteration's ended episodes that survived: "no falls"
+
+
 def fig5(P):
     md("## Fig. 5 — Convergence")
     md()
@@ -358,7 +362,7 @@ def fig5(P):
                 data.append([m, s, int(t["iteration"][i]), t["return_mean"][i],
                              t["episode_length_mean"][i], t["success_rate"][i]])
             its.append(t["iteration"]), rets.append(t["return_mean"]), lens.append(t["episode_length_mean"])
-            hit = np.flatnonzero(t["episode_length_mean"] >= 195)
+            hit = np.flatnonzero(t["success_rate"] >= SURVIVE)
             surv_it.setdefault(m, []).append(float(t["iteration"][hit[0]]) if len(hit) else float("nan"))
         n = min(len(x) for x in its)
         it = its[0][:n]
@@ -368,8 +372,10 @@ def fig5(P):
             line, = ax.plot(it, Y.mean(0), label=m, lw=1.2)
             ax.fill_between(it, Y.min(0), Y.max(0), color=line.get_color(), alpha=0.2)
         k = max(1, n // 10)
+        hits = [x for x in surv_it[m] if not math.isnan(x)]
         rows.append([m, len(P["seeds"]), ms(R[:, -k:].mean(1)), ms(L[:, -k:].mean(1)),
-                     ms(surv_it[m])])
+                     (ms(hits) + (f" ({len(hits)} of {len(surv_it[m])} seeds)"
+                                  if len(hits) < len(surv_it[m]) else "")) if hits else "never"])
     paper = metrics("paper_s1")
     for i in range(len(paper["iteration"])):
         data.append(["paper", 1, int(paper["iteration"][i]), paper["return_mean"][i],
@@ -389,29 +395,34 @@ def fig5(P):
                ["run", "seed", "iteration", "return_mean", "episode_length_mean", "success_rate"])
     savefig(fig, "fig5_convergence.png")
     k = max(1, len(paper["iteration"]) // 10)
-    hit = np.flatnonzero(paper["episode_length_mean"] >= 195)
+    hit = np.flatnonzero(paper["success_rate"] >= SURVIVE)
     surv_it["paper"] = [float(paper["iteration"][hit[0]]) if len(hit) else float("nan")]
     rows.append(["paper.pbtxt", 1, ms([paper["return_mean"][-k:].mean()]),
-                 ms([paper["episode_length_mean"][-k:].mean()]), ms(surv_it["paper"])])
+                 ms([paper["episode_length_mean"][-k:].mean()]),
+                 "never" if math.isnan(surv_it["paper"][0]) else ms(surv_it["paper"])])
     table(["run", "seeds", "return (last 10 %)", "episode length (last 10 %)",
-           "first iteration with mean length ≥ 195"], rows)
-    md("Rule: \"keeps the UAV from falling\" = mean training episode length ≥ 195 of 200 steps "
-       "over the last 10 % of iterations, for every seed.")
+           f"first iteration with ≥ {100 * SURVIVE:.1f} % of its episodes surviving"], rows)
+    md(f"Rule: \"keeps the UAV from falling\" = at least {100 * SURVIVE:.1f} % of the training "
+       "episodes that end in an iteration survive to the training episode length (200 steps, or "
+       "dist.train_episode_steps: 300 for compare/*), over the last 10 % of iterations, for every "
+       "seed. Episode lengths are not comparable between the two: compare/* train on 300-step "
+       "episodes, paper.pbtxt on 200.")
     md()
-    L = [float(x) for x in np.array([metrics(f"proposed_s{s}")["episode_length_mean"][-max(1, P['iterations'] // 10):].mean() for s in P["seeds"]])]
+    L = [float(x) for x in np.array([metrics(f"proposed_s{s}")["success_rate"][-max(1, P['iterations'] // 10):].mean() for s in P["seeds"]])]
     verdict("Fig. 5", "proposed method learns to keep the UAV from falling (default hyperparameters)",
-            threshold(min(L) >= 195), f"final mean episode length per seed {['%.1f' % x for x in L]}, "
-            f"first reached ≥ 195 at iteration {ms(surv_it['proposed'])}")
+            threshold(min(L) >= SURVIVE), f"surviving share of the last 10 % of iterations per seed "
+            f"{['%.3f' % x for x in L]}, first reached ≥ {SURVIVE} at iteration {ms(surv_it['proposed'])}")
     last = int(paper["iteration"][-1])
     if last >= 1500:
         i1500 = np.searchsorted(paper["iteration"], 1500)
-        l1500 = float(paper["episode_length_mean"][max(0, i1500 - 10):i1500 + 1].mean())
-        verdict("Fig. 5", "paper.pbtxt: no falls after 1500 iterations", threshold(l1500 >= 195),
-                f"mean episode length around iteration 1500: {l1500:.1f}")
+        l1500 = float(paper["success_rate"][max(0, i1500 - 10):i1500 + 1].mean())
+        verdict("Fig. 5", "paper.pbtxt: no falls after 1500 iterations", threshold(l1500 >= SURVIVE),
+                f"surviving share around iteration 1500: {l1500:.3f}")
     else:
         verdict("Fig. 5", "paper.pbtxt: no falls after 1500 iterations", "NOT TESTED",
                 f"the capped run stops at iteration {last}; mean episode length there "
-                f"{paper['episode_length_mean'][-1]:.1f}")
+                f"{paper['episode_length_mean'][-1]:.1f} of 200, surviving share "
+                f"{paper['success_rate'][-1]:.3f}")
     verdict("Fig. 5", "maximum reward reached after 5000 iterations (paper.pbtxt)", "NOT TESTED",
             f"paper.pbtxt capped at {last} iterations")
 
