@@ -36,8 +36,9 @@
 # output each: summary.json, steps_agg.csv, finals.csv), logs/, plots/, data/, report.md.
 # Resumable: rerun the same command; finished trainings (snapshots present) and evaluations
 # (finals.csv present) are skipped, an interrupted training resumes from its checkpoint.
-# Estimated full run on a 2-core machine: about 1 h 45 min (12 trainings of default.pbtxt's
-# 900 iterations at about 5.5 min, the capped paper run about 22 min, about 95 evaluations).
+# Measured full run on a 2-core machine: 44 min 54 s (12 trainings of default.pbtxt's 750
+# iterations, 3-3.5 min each for PPO and under 1 min for A2C; the capped paper run about 5.5 min;
+# about 95 evaluations and the criterion scans in about 4 min).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"

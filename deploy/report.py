@@ -758,10 +758,18 @@ def fig13(P):
     verdict("Fig. 13", "A2C ends with a large pitch angle (|pitch| > proposed's and > 5°)",
             compare(pit["a2c"], pit["proposed"], ">", "") if np.mean(pit["a2c"]) > 5 else "NOT SUPPORTED",
             f"|final pitch| A2C {ms(pit['a2c'])}° vs proposed {ms(pit['proposed'])}°")
-    verdict("Fig. 14", "A2C uses more energy than proposed PPO", compare(en["a2c"], en["proposed"], ">", ""),
-            f"mean throttle {ms(en['a2c'])} vs {ms(en['proposed'])}")
-    verdict("Fig. 14", "A2C uses more energy than standard PPO", compare(en["a2c"], en["standard"], ">", ""),
-            f"mean throttle {ms(en['a2c'])} vs {ms(en['standard'])}")
+    # Energy over the flown steps says nothing when the policy falls early (it flies the
+    # high-thrust part of the transition only briefly, or not at all).
+    a2c_surv = float(np.mean([e.survival for e in E["a2c"]]))
+    for other in ("proposed", "standard"):
+        claim = f"A2C uses more energy than {other} PPO"
+        evidence = f"mean throttle {ms(en['a2c'])} vs {ms(en[other])}"
+        if a2c_surv < 0.5:
+            verdict("Fig. 14", claim, "NOT TESTED",
+                    f"A2C's policies fall (survival {a2c_surv:.3f}), so their throttle over the few "
+                    f"flown steps is not comparable; {evidence}")
+        else:
+            verdict("Fig. 14", claim, compare(en["a2c"], en[other], ">", ""), evidence)
     verdict("Fig. 14", "proposed PPO uses slightly more energy than standard PPO",
             compare(en["proposed"], en["standard"], ">", ""), f"mean throttle {ms(en['proposed'])} vs {ms(en['standard'])}")
     verdict("Fig. 15", "proposed PPO has a smaller final attitude deviation than standard PPO",
