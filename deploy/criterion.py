@@ -8,6 +8,9 @@ config's success criterion, and the mean absolute final roll, pitch and yaw are 
 --max-deg degrees. The training time of a policy is the learner's wall_time_s in metrics.csv at its
 iteration (seconds since the learner started).
 
+The final checkpoint is taken to be at the last iteration of metrics.csv (true when the run ended
+normally: the learner saves it at every stop).
+
 Writes <run>/criterion/criterion.csv (one row per policy), criterion.png and criterion.json (the
 answer), and prints progress. Evaluations already in <run>/criterion/ are reused, so a second call
 only evaluates new policies.
@@ -31,18 +34,29 @@ def fail(msg):
 
 
 def read_metrics(path):
-    """iteration -> (wall_time_s, env_steps) from a learner metrics.csv."""
+    """iteration -> (training seconds, env_steps) from a learner metrics.csv.
+
+    wall_time_s restarts with each learner process; a resumed run appends to the same file (and
+    may repeat the iterations after its last checkpoint). The training time of a row is its
+    wall_time_s plus the time of every earlier process; for a repeated iteration the later row
+    (the one the final policy descends from) wins."""
     try:
         with open(path, newline="") as f:
             rows = list(csv.DictReader(f))
     except OSError as e:
         fail(f"{path}: cannot read ({e.strerror})")
     out = {}
+    offset, prev_it, prev_wall = 0.0, None, 0.0
     for n, r in enumerate(rows, start=2):
         try:
-            out[int(r["iteration"])] = (float(r["wall_time_s"]), int(float(r["env_steps"])))
+            it, wall = int(r["iteration"]), float(r["wall_time_s"])
+            steps = int(float(r["env_steps"]))
         except (KeyError, TypeError, ValueError):
             fail(f"{path}:{n}: not a learner metrics row (needs iteration, wall_time_s, env_steps)")
+        if prev_it is not None and (it <= prev_it or wall < prev_wall):  # a new learner process
+            offset += prev_wall
+        out[it] = (offset + wall, steps)
+        prev_it, prev_wall = it, wall
     if not out:
         fail(f"{path}: no iterations recorded")
     return out
@@ -50,6 +64,15 @@ def read_metrics(path):
 
 def evaluate(args, policy, out_dir):
     summary = os.path.join(out_dir, "summary.json")
+    if os.path.exists(summary):  # reuse an earlier evaluation only if it is of the same episodes
+        try:
+            with open(summary) as f:
+                old = json.load(f)
+            same = old.get("episodes") == args.episodes and int(old.get("seed", -1)) == args.seed
+        except (OSError, ValueError):
+            same = False
+        if not same:
+            os.remove(summary)
     if not os.path.exists(summary):
         cmd = [args.eval, "--policy", policy, "--config", args.config, "--episodes",
                str(args.episodes), "--seed", str(args.seed), "--out", out_dir, "--csv-episodes", "0",
@@ -57,15 +80,18 @@ def evaluate(args, policy, out_dir):
         r = subprocess.run(cmd)
         if r.returncode != 0:
             fail(f"truav-eval failed (exit {r.returncode}) on {policy}: {' '.join(cmd)}")
-    with open(summary) as f:
-        s = json.load(f)
-    return {
-        "success_rate": s["success_rate"],
-        "roll": s["final_roll_deg"]["mean_abs"],
-        "pitch": s["final_pitch_deg"]["mean_abs"],
-        "yaw": s["final_yaw_deg"]["mean_abs"],
-        "speed": s["final_speed_m_s"]["mean"],
-    }
+    try:
+        with open(summary) as f:
+            s = json.load(f)
+        return {
+            "success_rate": s["success_rate"],
+            "roll": s["final_roll_deg"]["mean_abs"],
+            "pitch": s["final_pitch_deg"]["mean_abs"],
+            "yaw": s["final_yaw_deg"]["mean_abs"],
+            "speed": s["final_speed_m_s"]["mean"],
+        }
+    except (OSError, ValueError, KeyError) as e:
+        fail(f"{summary}: not a truav-eval summary ({e!r})")
 
 
 def plot(rows, args, path):

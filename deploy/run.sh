@@ -24,10 +24,6 @@ mkdir -p "$ROOT/runs"
 echo "[run] training on $CONFIG into $RUN (Ctrl-C stops with a checkpoint)"
 "$ROOT/build/actor/truav-launch" --config "$CONFIG" --run-dir "$RUN" "$@"
 /usr/bin/python3 "$ROOT/deploy/plot_metrics.py" "$RUN/metrics.csv" "$RUN/training.png"
-if compgen -G "$RUN/policies/policy-*.bin" > /dev/null; then
-  echo "[run] time to the success criterion: evaluating the policies kept during training"
-  /usr/bin/python3 "$ROOT/deploy/criterion.py" "$RUN" --config "$CONFIG" --episodes 1000 --seed 0
-fi
 echo "[run] evaluating the trained policy over 1000 episodes"
 "$ROOT/build/learner/truav-eval" --policy "$RUN/checkpoint.bin" --config "$CONFIG" \
   --episodes 1000 --seed 0 --out "$RUN/eval" --plot --log-level warn
@@ -39,4 +35,8 @@ print(f"[run] success {100 * s['success_rate']:.1f} % of {s['episodes']} episode
       f"|roll| {a['roll']:.2f}, |pitch| {a['pitch']:.2f}, |yaw| {a['yaw']:.2f} deg (mean); "
       f"speed {s['final_speed_m_s']['mean']:.2f} m/s")
 PY
-echo "[run] results in $RUN: metrics.csv, training.png, checkpoint.bin, logs/, eval/summary.json, eval/plot.png"
+if compgen -G "$RUN/policies/policy-*.bin" > /dev/null; then
+  echo "[run] time to the success criterion: evaluating the policies kept during training"
+  /usr/bin/python3 "$ROOT/deploy/criterion.py" "$RUN" --config "$CONFIG" --episodes 1000 --seed 0
+fi
+echo "[run] results in $RUN: metrics.csv, training.png, checkpoint.bin, policies/, criterion/criterion.png, logs/, eval/summary.json, eval/plot.png"

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 #include <string>
+#include <system_error>
 #include <thread>
 
 #include "common/config/load.h"
@@ -150,7 +151,13 @@ LossStats Learner::MinibatchGradient() {
   };
   std::vector<std::thread> workers;
   workers.reserve(threads - 1);
-  for (int t = 1; t < threads; ++t) workers.emplace_back(work, t);
+  int started = 1;
+  try {
+    for (; started < threads; ++started) workers.emplace_back(work, started);
+  } catch (const std::system_error&) {
+    // No thread to be had: the parts not started run here (same result).
+  }
+  for (int t = started; t < threads; ++t) work(t);
   work(0);
   for (std::thread& w : workers) w.join();
   // Every loss is a mean over the minibatch: the parts' means weighted by their sizes.
