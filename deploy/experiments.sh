@@ -3,7 +3,7 @@
 #
 # Usage: deploy/experiments.sh [--quick] [--out DIR] [--keep-steps]
 #   --quick       shrink everything (2 seeds, 120 iterations, 200 evaluation episodes, fewer
-#                 scales) so the whole pipeline runs in about 10 minutes, for checking
+#                 scales) so the whole pipeline runs in about 5 minutes (5 min 3 s here), for checking
 #   --out DIR     output directory (default runs/experiments, or runs/experiments-quick with
 #                 --quick)
 #   --keep-steps  keep every evaluation's raw steps.csv (about 50 MB per 1000 episodes);
