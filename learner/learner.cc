@@ -168,13 +168,7 @@ LossStats Learner::MinibatchGradient() {
     const float wf = static_cast<float>(w);
     const ParamVector& g = part_grad_[t];
     for (int i = 0; i < layout_.num_params; ++i) grad_[i] += wf * g[i];
-    const LossStats& s = part_stats_[t];
-    ls.loss += w * s.loss;
-    ls.policy_loss += w * s.policy_loss;
-    ls.value_loss += w * s.value_loss;
-    ls.entropy += w * s.entropy;
-    ls.approx_kl += w * s.approx_kl;
-    ls.clip_fraction += w * s.clip_fraction;
+    ls.AddScaled(part_stats_[t], w);
   }
   return ls;
 }
@@ -204,13 +198,7 @@ bool Learner::Step(const SegmentBatch& b, const int* idx, int n, double lr, Upda
   }
   stats->grad_norm += ClipGradNorm(grad_.data(), layout_.num_params, config_.max_grad_norm());
   adam_.Step(params_.data(), grad_.data(), lr);
-  LossStats& acc = stats->loss;
-  acc.loss += ls.loss;
-  acc.policy_loss += ls.policy_loss;
-  acc.value_loss += ls.value_loss;
-  acc.entropy += ls.entropy;
-  acc.approx_kl += ls.approx_kl;
-  acc.clip_fraction += ls.clip_fraction;
+  stats->loss.AddScaled(ls, 1.0);
   ++stats->gradient_steps;
   return true;
 }
@@ -242,13 +230,9 @@ StatusOr<UpdateStats> Learner::Update(const SegmentBatch& b) {
   }
   if (stats.gradient_steps > 0) {
     const double g = stats.gradient_steps;
-    LossStats& l = stats.loss;
-    l.loss /= g;
-    l.policy_loss /= g;
-    l.value_loss /= g;
-    l.entropy /= g;
-    l.approx_kl /= g;
-    l.clip_fraction /= g;
+    LossStats mean;
+    mean.AddScaled(stats.loss, 1.0 / g);
+    stats.loss = mean;
     stats.grad_norm /= g;
   }
   normalizer_.Update(b.obs.data(), N);

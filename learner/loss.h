@@ -44,6 +44,15 @@ struct LossStats {
   double entropy = 0;       // H (nats)
   double approx_kl = 0;     // mean((r - 1) - log r), KL(behaviour || current) estimate
   double clip_fraction = 0; // fraction with |r - 1| > eps
+  // this += w * other, field by field (sums and weighted means of minibatch statistics).
+  void AddScaled(const LossStats& other, double w) {
+    loss += w * other.loss;
+    policy_loss += w * other.policy_loss;
+    value_loss += w * other.value_loss;
+    entropy += w * other.entropy;
+    approx_kl += w * other.approx_kl;
+    clip_fraction += w * other.clip_fraction;
+  }
 };
 
 // Scratch buffers of one minibatch size; reused across calls without allocation.
