@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
 """Training curves of a truav run (the paper's Fig. 5): mean episode return and mean episode
-length per iteration, plus the survival share and the learner's diagnostics, from metrics.csv.
+length per iteration, plus the survival share and the learner's diagnostics, from metrics.csv;
+and, when validation.csv lies beside it (dist.stop_at_criterion), the learner's checks of its
+policy against the success criterion.
 
 Usage: deploy/plot_metrics.py RUN_DIR/metrics.csv OUT.png
 """
 import csv
+import os
 import sys
 
 import matplotlib
@@ -37,7 +40,34 @@ def main():
         ("explained_variance", "explained variance of V"),
         ("env_steps_per_s", "env steps / s"),
     ]
-    fig, axes = plt.subplots(3, 2, figsize=(11, 9), sharex=True)
+    vpath = os.path.join(os.path.dirname(path), "validation.csv")
+    val = []
+    if os.path.exists(vpath):
+        with open(vpath, newline="") as f:
+            try:
+                val = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+            except ValueError as e:
+                sys.exit(f"{vpath}: not a truav validation.csv ({e})")
+    rows_n = 4 if val else 3
+    fig, axes = plt.subplots(rows_n, 2, figsize=(11, 3 * rows_n), sharex=True)
+    if val:
+        vit = [r["iteration"] for r in val]
+        full = [r for r in val if not r["gave_up_early"]]
+        ax = axes[3][0]
+        ax.plot(vit, [100 * r["success_rate"] for r in val], lw=1, color="0.6",
+                label="all checks (a check gives up once the bar is out of reach)")
+        ax.plot([r["iteration"] for r in full], [100 * r["success_rate"] for r in full], "o",
+                ms=3, label="complete checks")
+        ax.set_ylabel("validation success (%)")
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+        ax = axes[3][1]
+        for key, name in (("roll", "|roll|"), ("pitch", "|pitch|"), ("yaw", "|yaw|")):
+            ax.plot(vit, [r[f"mean_abs_final_{key}_deg"] for r in val], lw=1, label=name)
+        ax.set_ylabel("validation mean final angle (deg)")
+        ax.set_ylim(0, 5)
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
     for ax, (key, label) in zip(axes.flat, panels):
         ax.plot(it, col[key], lw=1.2)
         ax.set_ylabel(label)

@@ -2,10 +2,12 @@
 # The main job: installs what is missing and builds, trains on configs/default.pbtxt with the
 # learner plus actors over DDS on this machine (truav-launch; one actor per spare core), then
 # evaluates the final policy over 1000 episodes from Table 2's random initial states.
-# Results in runs/<name>/: config.pbtxt, checkpoint.bin, metrics.csv, training.png, logs/,
-# policies/ (the policy every dist.keep_policy_every_iterations), criterion/ (deploy/criterion.py:
-# when each kept policy first met issue 5's bar, criterion.png), eval/ (summary.json, steps.csv,
-# plot.png).
+# The learner stops as soon as its policy meets the success criterion on a validation set
+# (dist.stop_at_criterion). Results in runs/<name>/: config.pbtxt, checkpoint.bin, metrics.csv,
+# validation.csv (every check), criterion.json (when it was met), policy.bin (that policy),
+# training.png, logs/, policies/ (the policy every dist.keep_policy_every_iterations), eval/
+# (summary.json, steps.csv, plot.png). The last line says whether the controller meets the
+# criterion on the test set and how long training took to meet it.
 # Usage: deploy/run.sh [run name] [extra truav-launch flags, e.g. --actors 2 --domain 7]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -24,19 +26,8 @@ mkdir -p "$ROOT/runs"
 echo "[run] training on $CONFIG into $RUN (Ctrl-C stops with a checkpoint)"
 "$ROOT/build/actor/truav-launch" --config "$CONFIG" --run-dir "$RUN" "$@"
 /usr/bin/python3 "$ROOT/deploy/plot_metrics.py" "$RUN/metrics.csv" "$RUN/training.png"
-echo "[run] evaluating the trained policy over 1000 episodes"
+echo "[run] evaluating the trained policy over 1000 episodes (test seed 0)"
 "$ROOT/build/learner/truav-eval" --policy "$RUN/checkpoint.bin" --config "$CONFIG" \
   --episodes 1000 --seed 0 --out "$RUN/eval" --plot --log-level warn
-/usr/bin/python3 - "$RUN/eval/summary.json" <<'PY'
-import json, sys
-s = json.load(open(sys.argv[1]))
-a = {k: s[f"final_{k}_deg"]["mean_abs"] for k in ("roll", "pitch", "yaw")}
-print(f"[run] success {100 * s['success_rate']:.1f} % of {s['episodes']} episodes; final "
-      f"|roll| {a['roll']:.2f}, |pitch| {a['pitch']:.2f}, |yaw| {a['yaw']:.2f} deg (mean); "
-      f"speed {s['final_speed_m_s']['mean']:.2f} m/s")
-PY
-if compgen -G "$RUN/policies/policy-*.bin" > /dev/null; then
-  echo "[run] time to the success criterion: evaluating the policies kept during training"
-  /usr/bin/python3 "$ROOT/deploy/criterion.py" "$RUN" --config "$CONFIG" --episodes 1000 --seed 0
-fi
-echo "[run] results in $RUN: metrics.csv, training.png, checkpoint.bin, policies/, criterion/criterion.png, logs/, eval/summary.json, eval/plot.png"
+echo "[run] results in $RUN: metrics.csv, validation.csv, training.png, checkpoint.bin, policy.bin, criterion.json, logs/, eval/summary.json, eval/plot.png"
+/usr/bin/python3 "$ROOT/deploy/verdict.py" "$RUN"

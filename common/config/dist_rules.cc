@@ -34,6 +34,22 @@ RuleSet DistRules() {
           });
         },
         "must be 1 to 64 characters of [A-Za-z0-9_] (the value quoted is its length)");
+#define S(expr) \
+  [](const RunConfig& c) -> double { const StopAtCriterion& s = c.dist().stop_at_criterion(); return (expr); }
+  r.InRange("dist.stop_at_criterion.every_iterations", S(s.every_iterations()), 0, 1e9);
+  r.InRange("dist.stop_at_criterion.episodes", S(s.episodes()), 1, 1e6);
+  r.Add("dist.stop_at_criterion.seed", S(static_cast<double>(s.seed())),
+        [](const RunConfig& c) { return c.dist().stop_at_criterion().seed() != 0; },
+        "must not be 0, truav-eval's default test seed: validate on other starts than the test");
+  r.InRange("dist.stop_at_criterion.min_success_rate", S(s.min_success_rate()), 0, 1);
+  r.Positive("dist.stop_at_criterion.max_mean_abs_angle_deg", S(s.max_mean_abs_angle_deg()));
+  r.Add("dist.stop_at_criterion.max_mean_speed_m_s", S(s.max_mean_speed_m_s()),
+        [](const RunConfig& c) {
+          const StopAtCriterion& s = c.dist().stop_at_criterion();
+          return s.max_mean_speed_m_s() >= s.min_mean_speed_m_s();
+        },
+        "must be >= dist.stop_at_criterion.min_mean_speed_m_s");
+#undef S
 #undef G
   return r;
 }

@@ -5,6 +5,7 @@
 namespace truav::config {
 
 RuleSet SimRules() {
+  using Getter = RuleSet::Getter;
   RuleSet r;
 #define G(expr) [](const RunConfig& c) -> double { const SimConfig& s = c.sim(); return (expr); }
   r.Positive("sim.airframe.mass_kg", G(s.airframe().mass_kg()));
@@ -60,6 +61,22 @@ RuleSet SimRules() {
   r.NonNegative("sim.success.euler_max_abs_rad", G(s.success().euler_max_abs_rad()));
   r.NonNegative("sim.success.z_max_dev_m", G(s.success().z_max_dev_m()));
   r.NonNegative("sim.success.y_max_abs_m", G(s.success().y_max_abs_m()));
+  // REWARD_TRUAV's hold terms: bounded and >= 0; the paper's variants keep Table 3's reward.
+  r.Positive("sim.reward.position_scale_m", G(s.reward().position_scale_m()));
+  r.Positive("sim.reward.speed_scale_m_s", G(s.reward().speed_scale_m_s()));
+  r.Positive("sim.reward.attitude_scale_rad", G(s.reward().attitude_scale_rad()));
+  for (const auto& [field, get] :
+       {std::pair<const char*, Getter>{"sim.reward.k_position", G(s.reward().k_position())},
+        {"sim.reward.k_speed", G(s.reward().k_speed())},
+        {"sim.reward.k_attitude", G(s.reward().k_attitude())}}) {
+    r.NonNegative(field, get);
+    r.Add(field, get,
+          [get](const RunConfig& c) {
+            return c.sim().reward().variant() == REWARD_TRUAV || get(c) == 0;
+          },
+          "must be 0 unless sim.reward.variant is REWARD_TRUAV (the paper's variants keep "
+          "Table 3's reward)");
+  }
 #undef G
   return r;
 }

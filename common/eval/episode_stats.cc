@@ -43,6 +43,17 @@ EpisodeRecord EpisodeAccumulator::Finish(uint64_t episode_id, bool terminated,
   r.length_steps = steps_;
   r.success = IsSuccess(p.success, p.episode.target(), p.max_steps, terminated, last_);
   for (int k = 0; k < 3; ++k) r.final_euler_rad[k] = last_.euler_rad[k];
+  if (!terminated && last_.step >= p.max_steps) {
+    const config::Success& c = p.success;
+    for (int k = 0; k < 3; ++k) {
+      r.failed_attitude = r.failed_attitude || !(std::abs(last_.euler_rad[k]) <= c.euler_max_abs_rad());
+    }
+    r.failed_altitude =
+        !(std::abs(last_.position_W.z() - p.episode.target().z_m()) <= c.z_max_dev_m());
+    r.failed_lateral =
+        !(std::abs(last_.position_W.y() - p.episode.target().y_m()) <= c.y_max_abs_m());
+    r.failed_speed = !(last_.velocity_W.x() >= c.speed_min_m_s());
+  }
   r.final_speed_m_s = last_.velocity_W.x();
   r.final_altitude_error_m = last_.position_W.z() - p.episode.target().z_m();
   r.final_lateral_error_m = last_.position_W.y() - p.episode.target().y_m();
@@ -75,8 +86,8 @@ Stat MakeStat(const std::vector<double>& xs) {
 Summary Summarize(const std::vector<EpisodeRecord>& records) {
   Summary out;
   const size_t n = records.size();
-  int successes = 0, terminated = 0;
-  std::vector<std::vector<double>> v(10, std::vector<double>(n));
+  int successes = 0, terminated = 0, f_att = 0, f_alt = 0, f_lat = 0, f_speed = 0;
+  std::vector<std::vector<double>> v(11, std::vector<double>(n));
   for (size_t i = 0; i < n; ++i) {
     const EpisodeRecord& r = records[i];
     successes += r.success;
@@ -91,10 +102,19 @@ Summary Summarize(const std::vector<EpisodeRecord>& records) {
     v[7][i] = r.mean_abs_action;
     v[8][i] = r.mean_action_jitter;
     v[9][i] = r.length_steps;
+    v[10][i] = 0.5 * r.mean_action_jitter;
+    f_att += r.failed_attitude;
+    f_alt += r.failed_altitude;
+    f_lat += r.failed_lateral;
+    f_speed += r.failed_speed;
   }
   out.set_episodes(static_cast<int>(n));
   out.set_successes(successes);
   out.set_terminated(terminated);
+  out.set_failed_attitude(f_att);
+  out.set_failed_altitude(f_alt);
+  out.set_failed_lateral(f_lat);
+  out.set_failed_speed(f_speed);
   out.set_success_rate(n > 0 ? static_cast<double>(successes) / n : 0.0);
   *out.mutable_final_roll_deg() = MakeStat(v[0]);
   *out.mutable_final_pitch_deg() = MakeStat(v[1]);
@@ -106,6 +126,7 @@ Summary Summarize(const std::vector<EpisodeRecord>& records) {
   *out.mutable_mean_abs_action() = MakeStat(v[7]);
   *out.mutable_mean_action_jitter() = MakeStat(v[8]);
   *out.mutable_episode_length_steps() = MakeStat(v[9]);
+  *out.mutable_mean_throttle_jitter() = MakeStat(v[10]);
   return out;
 }
 

@@ -15,6 +15,9 @@ struct EpisodeRecord {
   uint64_t episode_id = 0;
   bool terminated = false;        // crashed or left the bounds before max_steps
   bool success = false;           // under the config's criterion (IsSuccess)
+  // Survived max_steps but missed this bound of the criterion at the last step.
+  bool failed_attitude = false, failed_altitude = false, failed_lateral = false,
+       failed_speed = false;
   int length_steps = 0;
   std::array<double, 3> final_euler_rad{};
   double final_speed_m_s = 0;     // world forward speed vx at the last step

@@ -29,7 +29,8 @@ std::vector<EpisodeRecord> RunEpisodes(const sim::SimParams& params,
   uint64_t next_episode = static_cast<uint64_t>(n);
   int successes = 0;
   sim::StepResult result;
-  while (static_cast<int>(records.size()) < o.episodes) {
+  bool stopped = false;
+  while (!stopped && static_cast<int>(records.size()) < o.episodes) {
     controller.Act(env, actions.data());
     for (int i = 0; i < n; ++i) was_active[i] = env.active(i);
     env.Step(actions.data(), &result);
@@ -45,6 +46,10 @@ std::vector<EpisodeRecord> RunEpisodes(const sim::SimParams& params,
       records.push_back(acc[i].Finish(id, result.terminated[i] != 0, params));
       successes += records.back().success;
       if (o.progress) o.progress(static_cast<int>(records.size()), successes);
+      if (o.stop_early && o.stop_early(static_cast<int>(records.size()), successes)) {
+        stopped = true;
+        break;
+      }
       acc[i].Clear();
       if (next_episode < static_cast<uint64_t>(o.episodes)) {
         env.Reset(i, next_episode++);

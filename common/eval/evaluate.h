@@ -18,11 +18,15 @@ struct EvalOptions {
   int csv_episodes = 0;            // episodes 0 .. csv_episodes-1 go to the CSV, if one is given
   // Called after each finished episode with (episodes done, successes so far); may be empty.
   std::function<void(int, int)> progress;
+  // Called after each finished episode with (episodes done, successes so far); when it returns
+  // true the run stops there and returns the episodes finished so far. May be empty.
+  std::function<bool(int, int)> stop_early;
 };
 
 // Runs episodes 0 .. episodes-1, each from its initial state until termination or max_steps,
 // with `controller` (built for min(batch, episodes) instances). Writes the CSV header and rows to
-// `csv` when it is not null. Returns one record per episode, ordered by episode id.
+// `csv` when it is not null. Returns one record per episode, ordered by episode id (fewer than
+// `episodes` only when options.stop_early stopped the run).
 std::vector<EpisodeRecord> RunEpisodes(const sim::SimParams& params,
                                        control::Controller& controller, const EvalOptions& options,
                                        std::ostream* csv);

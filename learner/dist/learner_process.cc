@@ -9,6 +9,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "common/sim/params.h"
 #include "learner/checkpoint.h"
 #include "learner/dist/metrics_csv.h"
 
@@ -70,6 +71,39 @@ class ActorRoster {
   std::map<uint32_t, Clock::time_point> last_;
 };
 
+// <run-dir>/criterion.json: whether the criterion was met, when, and with what (r: the check that
+// met it, or the last check when none did).
+Status WriteCriterionJson(const std::filesystem::path& dir, const config::StopAtCriterion& c,
+                          const CriterionResult& r, int64_t iteration, int64_t env_steps,
+                          double wall_s, double check_s, bool resumed) {
+  const bool met = r.met;
+  const std::filesystem::path path = dir / "criterion.json";
+  const std::filesystem::path tmp = dir / "criterion.json.tmp";
+  FILE* f = std::fopen(tmp.string().c_str(), "w");
+  if (f == nullptr) return Status::Error(tmp.string() + ": cannot write");
+  std::fprintf(f,
+               "{\n  \"met\": %s,\n  \"iteration\": %lld,\n  \"env_steps\": %lld,\n"
+               "  \"wall_time_s\": %.3f,\n  \"resumed\": %s,\n  \"check_time_s\": %.3f,\n"
+               "  \"validation\": {\"seed\": %llu, \"episodes\": %d, \"success_rate\": %.6f, "
+               "\"mean_abs_final_roll_deg\": %.4f, \"mean_abs_final_pitch_deg\": %.4f, "
+               "\"mean_abs_final_yaw_deg\": %.4f, \"mean_final_speed_m_s\": %.4f},\n"
+               "  \"criterion\": {\"min_success_rate\": %.6g, \"max_mean_abs_angle_deg\": %.6g, "
+               "\"min_mean_speed_m_s\": %.6g, \"max_mean_speed_m_s\": %.6g}\n}\n",
+               met ? "true" : "false", static_cast<long long>(iteration),
+               static_cast<long long>(env_steps), wall_s,
+               resumed ? "true" : "false", check_s, static_cast<unsigned long long>(c.seed()),
+               r.episodes, r.success_rate, r.mean_abs_final_angle_deg[0],
+               r.mean_abs_final_angle_deg[1], r.mean_abs_final_angle_deg[2],
+               r.mean_final_speed_m_s, c.min_success_rate(), c.max_mean_abs_angle_deg(),
+               c.min_mean_speed_m_s(), c.max_mean_speed_m_s());
+  const bool ok = std::fflush(f) == 0 && std::ferror(f) == 0;
+  if (std::fclose(f) != 0 || !ok) return Status::Error(tmp.string() + ": write failed");
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) return Status::Error(path.string() + ": cannot rename into place: " + ec.message());
+  return Status::Ok();
+}
+
 }  // namespace
 
 LearnerProcessOptions OptionsFromConfig(const config::RunConfig& config, const std::string& run_dir) {
@@ -87,6 +121,11 @@ LearnerProcessOptions OptionsFromConfig(const config::RunConfig& config, const s
   o.max_env_steps = d.max_env_steps();
   o.max_wall_time_s = d.max_wall_time_s();
   o.actor_timeout_s = d.actor_timeout_s();
+  if (config.has_sim() && d.stop_at_criterion().every_iterations() > 0) {
+    o.criterion_every = d.stop_at_criterion().every_iterations();
+    o.criterion = std::make_shared<CriterionCheck>(sim::MakeParams(config.sim()),
+                                                   d.stop_at_criterion());
+  }
   return o;
 }
 
@@ -180,7 +219,24 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
                options.gather.num_segments, options.gather.steps, options.gather.max_policy_lag);
   learner::SegmentBatch batch;
   uint64_t dropped_before = 0;
-  while (result.ok()) {
+  FILE* validation = nullptr;
+  if (options.criterion != nullptr) {
+    const std::filesystem::path vpath = dir / "validation.csv";
+    const bool fresh = !std::filesystem::exists(vpath);
+    validation = std::fopen(vpath.string().c_str(), "a");
+    if (validation == nullptr) return Status::Error(vpath.string() + ": cannot open");
+    if (fresh) {
+      std::fprintf(validation, "iteration,env_steps,wall_time_s,episodes,gave_up_early,success_rate,"
+                               "mean_abs_final_roll_deg,mean_abs_final_pitch_deg,"
+                               "mean_abs_final_yaw_deg,mean_final_speed_m_s,met,check_s\n");
+    }
+  }
+  double check_seconds = 0;
+  bool criterion_met = false;
+  std::optional<CriterionResult> last_check;
+  int64_t last_check_iteration = 0, last_check_env_steps = 0;
+  double last_check_wall_s = 0;
+  while (result.ok() && !criterion_met) {
     const int64_t it = learner.iteration();
     const double elapsed = Seconds(clock.Now() - start);
     if (options.max_iterations > 0 && it >= options.max_iterations) {
@@ -284,6 +340,58 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
                  100 * m.time_wait_s / wall, 100 * m.time_update_s / wall,
                  100 * m.time_dds_s / wall, m.actors_alive, m.segments_dropped - dropped_before);
     dropped_before = m.segments_dropped;
+
+    if (options.criterion != nullptr && options.criterion_every > 0 &&
+        learner.iteration() % options.criterion_every == 0) {
+      // The actors already run the new weights, so the check overlaps their next rollout.
+      const CriterionResult r = options.criterion->Check(learner.policy());
+      check_seconds += r.seconds;
+      const double wall_s = Seconds(clock.Now() - start);
+      last_check = r;
+      last_check_iteration = learner.iteration();
+      last_check_env_steps = static_cast<int64_t>(m.env_steps);
+      last_check_wall_s = wall_s;
+      const auto& a = r.mean_abs_final_angle_deg;
+      std::fprintf(validation, "%lld,%lld,%.3f,%d,%d,%.6f,%.4f,%.4f,%.4f,%.4f,%d,%.4f\n",
+                   static_cast<long long>(learner.iteration()),
+                   static_cast<long long>(m.env_steps), wall_s, r.episodes, r.gave_up_early ? 1 : 0,
+                   r.success_rate, a[0], a[1], a[2], r.mean_final_speed_m_s, r.met ? 1 : 0,
+                   r.seconds);
+      std::fflush(validation);
+      spdlog::info("validation at iteration {}: success {:.1f}% of {} episodes{} | mean |final "
+                   "angle| {:.2f} / {:.2f} / {:.2f} deg | speed {:.2f} m/s | criterion {} | check "
+                   "{:.2f} s ({:.1f}% of the time so far)",
+                   learner.iteration(), 100 * r.success_rate, r.episodes,
+                   r.gave_up_early ? " (gave up: too many failures)" : "", a[0], a[1], a[2],
+                   r.mean_final_speed_m_s, r.met ? "MET" : "not met", r.seconds,
+                   wall_s > 0 ? 100 * check_seconds / wall_s : 0.0);
+      if (r.met) {
+        criterion_met = true;
+        result = learner::SavePolicy(learner.policy(), (dir / "policy.bin").string());
+        if (!result.ok()) break;
+        result = WriteCriterionJson(dir, options.criterion->criterion(), r, learner.iteration(),
+                                    static_cast<int64_t>(m.env_steps), wall_s, check_seconds,
+                                    first_iteration > 0);
+        if (!result.ok()) break;
+        spdlog::info("stop: the success criterion is met at iteration {} ({} env steps, {:.1f} s "
+                     "of training); its policy is {}", learner.iteration(), m.env_steps, wall_s,
+                     (dir / "policy.bin").string());
+      }
+    }
+  }
+  if (validation != nullptr) {
+    std::fclose(validation);
+    const double total = Seconds(clock.Now() - start);
+    if (!criterion_met && last_check.has_value()) {
+      Status w = WriteCriterionJson(dir, options.criterion->criterion(), *last_check,
+                                    last_check_iteration, last_check_env_steps, last_check_wall_s,
+                                    check_seconds, first_iteration > 0);
+      if (!w.ok()) spdlog::warn("{}", w.message());
+      spdlog::info("the success criterion was not met (last check at iteration {})",
+                   last_check_iteration);
+    }
+    spdlog::info("criterion checks took {:.1f} s of {:.1f} s ({:.1f}%)", check_seconds, total,
+                 total > 0 ? 100 * check_seconds / total : 0.0);
   }
   if (audit != nullptr) std::fclose(audit);
   if (source.stopped()) spdlog::info("stop requested");

@@ -7,11 +7,13 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "common/dds/messages.h"
 #include "common/dds/transport.h"
 #include "common/status.h"
+#include "learner/dist/criterion.h"
 #include "learner/dist/dds_experience_source.h"
 #include "learner/learner.h"
 #include "truav/config.pb.h"
@@ -31,9 +33,15 @@ struct LearnerProcessOptions {
   // Append (iteration, actor_id, env_instance, seq, policy_version) of every segment used to
   // <run-dir>/segments.csv, to audit that none is used twice or beyond the lag bound.
   bool record_segments = false;
+  // Stop at a success criterion (dist.stop_at_criterion): check the current policy every
+  // criterion_every iterations (0 = never); null = no check.
+  std::shared_ptr<const CriterionCheck> criterion;
+  int criterion_every = 0;
 };
 
-// The options of a run config's learn and dist sections, for run_dir.
+// The options of a run config's learn and dist sections, for run_dir; the criterion check also
+// needs the sim section (without it, or with dist.stop_at_criterion.every_iterations 0, there is
+// none).
 LearnerProcessOptions OptionsFromConfig(const config::RunConfig& config, const std::string& run_dir);
 
 struct LearnerIo {
@@ -59,8 +67,9 @@ std::string PolicySnapshotPath(const std::string& run_dir, int64_t iteration);
 StatusOr<learner::Learner> OpenLearner(const config::RunConfig& config, const std::string& run_dir,
                                        bool resume);
 
-// Runs the loop with `learner` (publishing its current weights first) until a stop condition or
-// *stop, then saves the final checkpoint. Ok at a stop condition or a stop request; an error for
+// Runs the loop with `learner` (publishing its current weights first) until a stop condition
+// (including the criterion, which also writes <run-dir>/criterion.json and policy.bin) or *stop,
+// then saves the final checkpoint. Ok at a stop condition or a stop request; an error for
 // a transport failure, a file that cannot be written or a failed update (a checkpoint of the
 // last good state is still attempted).
 Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& options,

@@ -39,6 +39,10 @@ int main(int argc, char** argv) {
 
   StatusOr<config::RunConfig> config = config::LoadRunConfig(config_path, {"learn", "dist"});
   if (!config.ok()) return dist::Fail(config.message());
+  if (config.value().dist().stop_at_criterion().every_iterations() > 0 && !config.value().has_sim()) {
+    return dist::Fail(config_path + ": dist.stop_at_criterion.every_iterations > 0 needs a sim "
+                      "section (the task the policy is validated on)");
+  }
   StatusOr<dist::RunIdentity> run = dist::ResolveRun(config.value().dist(), domain, tag);
   if (!run.ok()) return dist::Fail(run.message());
   std::error_code ec;

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "tests/common/test_util.h"
 
 namespace truav::sim {
@@ -35,8 +37,81 @@ TEST(Reward, ProposedTermsMatchHandComputation) {
   // f(pi/2) = 1 + 0.5 (pi/2) / pi = 1.25
   EXPECT_DOUBLE_EQ(t[kRewardAttitude], 1.25 * -0.067 * (0.01 + 0.04 + 0.09));
   EXPECT_DOUBLE_EQ(t[kRewardRates], -0.0002 * (1.0 + 4.0 + 4.0));
-  EXPECT_DOUBLE_EQ(t[kRewardAction], -0.0002 * (0.25 + 0.25 + 1.0 + 0.0));
-  EXPECT_DOUBLE_EQ(t[kRewardActionChange], -0.00002 * (0.25 + 0.0 + 0.25 + 0.25));
+  // Throttles u = (a + 1) / 2: (0.75, 0.25, 1, 0.5) after (0.5, 0.25, 0.75, 0.75).
+  EXPECT_DOUBLE_EQ(t[kRewardAction], -0.0002 * (0.5625 + 0.0625 + 1.0 + 0.25));
+  EXPECT_DOUBLE_EQ(t[kRewardActionChange], -0.00002 * (0.0625 + 0.0 + 0.0625 + 0.0625));
+  // The hold terms belong to REWARD_TRUAV only.
+  EXPECT_EQ(t[kRewardPositionHold], 0.0);
+  EXPECT_EQ(t[kRewardSpeedHold], 0.0);
+  EXPECT_EQ(t[kRewardAttitudeHold], 0.0);
+}
+
+TEST(Reward, EnergyTermIsZeroAtZeroThrustAndFullAtFullThrust) {
+  const config::SimConfig& sim = testing::PaperConfig().sim();
+  RewardInput<double> in = HandState();
+  in.action = {-1, -1, -1, -1};
+  in.prev_action = {-1, -1, -1, -1};
+  auto t = RewardTerms(sim.reward(), sim.episode().target(), in);
+  EXPECT_EQ(t[kRewardAction], 0.0);
+  EXPECT_EQ(t[kRewardActionChange], 0.0);
+  in.action = {1, 1, 1, 1};  // from no thrust to full thrust: every throttle changes by 1
+  t = RewardTerms(sim.reward(), sim.episode().target(), in);
+  EXPECT_DOUBLE_EQ(t[kRewardAction], -0.0002 * 4);
+  EXPECT_DOUBLE_EQ(t[kRewardActionChange], -0.00002 * 4);
+}
+
+config::Reward TruavReward() {
+  config::Reward r = testing::PaperConfig().sim().reward();
+  r.set_variant(config::REWARD_TRUAV);
+  r.set_k_position(0.05);
+  r.set_position_scale_m(0.5);
+  r.set_k_speed(0.03);
+  r.set_speed_scale_m_s(2.0);
+  r.set_k_attitude(0.04);
+  r.set_attitude_scale_rad(0.2);
+  return r;
+}
+
+TEST(Reward, TruavHoldTermsMatchHandComputation) {
+  const auto t = RewardTerms(TruavReward(), testing::PaperConfig().sim().episode().target(),
+                             HandState());
+  // ||(0.5, -1)||^2 = 1.25 over 0.5^2; (12 - 10)^2 over 2^2; 0.01 + 0.04 + 0.09 over 0.2^2.
+  EXPECT_DOUBLE_EQ(t[kRewardPositionHold], 0.05 * std::exp(-5.0));
+  EXPECT_DOUBLE_EQ(t[kRewardSpeedHold], 0.03 * std::exp(-1.0));
+  EXPECT_DOUBLE_EQ(t[kRewardAttitudeHold], 0.04 * std::exp(-3.5));
+  // Everything else is REWARD_PROPOSED's, tilt coefficient and jitter cost included.
+  EXPECT_DOUBLE_EQ(t[kRewardAttitude], 1.25 * -0.067 * (0.01 + 0.04 + 0.09));
+  EXPECT_DOUBLE_EQ(t[kRewardActionChange], -0.00002 * (0.0625 + 0.0 + 0.0625 + 0.0625));
+  EXPECT_DOUBLE_EQ(t[kRewardForward], 0.0009 * 10.0);
+}
+
+TEST(Reward, TruavSpeedHoldPenalisesSpeedAboveTheTargetAsMuchAsBelow) {
+  const config::Target& target = testing::PaperConfig().sim().episode().target();
+  RewardInput<double> in = HandState();
+  in.vx_W = 10.0;
+  const double at = RewardTerms(TruavReward(), target, in)[kRewardSpeedHold];
+  EXPECT_DOUBLE_EQ(at, 0.03);
+  in.vx_W = 13.0;
+  const double above = RewardTerms(TruavReward(), target, in)[kRewardSpeedHold];
+  in.vx_W = 7.0;
+  const double below = RewardTerms(TruavReward(), target, in)[kRewardSpeedHold];
+  EXPECT_DOUBLE_EQ(above, below);
+  EXPECT_DOUBLE_EQ(above, 0.03 * std::exp(-9.0 / 4.0));
+}
+
+TEST(Reward, TruavSurvivingStepIsAlwaysWorthMoreThanTheHoldTermsAlone) {
+  // The hold terms are bounded in [0, k]: whatever the state, they never make a step negative.
+  RewardInput<double> in = HandState();
+  const config::Target& target = testing::PaperConfig().sim().episode().target();
+  for (double far : {0.0, 1.0, 10.0, 1e3}) {
+    in.y = far;
+    in.vx_W = 10 + far;
+    in.euler = {far, far, far};
+    const auto t = RewardTerms(TruavReward(), target, in);
+    for (int k : {kRewardPositionHold, kRewardSpeedHold, kRewardAttitudeHold}) {
+      EXPECT_GE(t[k], 0.0) << RewardTermName(k) << " at " << far;
+    }
+  }
 }
 
 TEST(Reward, StandardVariantDropsTiltCoefficientAndJitterCost) {
@@ -45,7 +120,7 @@ TEST(Reward, StandardVariantDropsTiltCoefficientAndJitterCost) {
   const auto t = RewardTerms(r, testing::PaperConfig().sim().episode().target(), HandState());
   EXPECT_DOUBLE_EQ(t[kRewardAttitude], -0.067 * (0.01 + 0.04 + 0.09));
   EXPECT_DOUBLE_EQ(t[kRewardActionChange], 0.0);
-  EXPECT_DOUBLE_EQ(t[kRewardAction], -0.0002 * 1.5);
+  EXPECT_DOUBLE_EQ(t[kRewardAction], -0.0002 * 1.875);
 }
 
 TEST(Reward, ForwardTermRewardsSpeedBelowTheCap) {

@@ -384,6 +384,77 @@ TEST(DistConfigTest, RulesRefuseBadValues) {
   r = load("dist { keep_policy_every_iterations: -1 }");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.message().find("dist.keep_policy_every_iterations"), std::string::npos) << r.message();
+  // The criterion's validation set must not be truav-eval's default test set.
+  r = load("dist { stop_at_criterion { seed: 0 } }");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("dist.stop_at_criterion.seed"), std::string::npos) << r.message();
+  EXPECT_TRUE(load("dist { stop_at_criterion { seed: 1 } }").ok());
+  r = load("dist { stop_at_criterion { min_success_rate: 1.01 } }");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("dist.stop_at_criterion.min_success_rate"), std::string::npos);
+  EXPECT_TRUE(load("dist { stop_at_criterion { min_success_rate: 1 } }").ok());
+  r = load("dist { stop_at_criterion { min_mean_speed_m_s: 12 max_mean_speed_m_s: 11 } }");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("dist.stop_at_criterion.max_mean_speed_m_s"), std::string::npos);
+  r = load("dist { stop_at_criterion { episodes: 0 } }");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("dist.stop_at_criterion.episodes"), std::string::npos);
+}
+
+// A loose criterion (any success rate, any angle and speed) is met at the first check: the run
+// stops there, before its iteration limit, and keeps that policy.
+TEST(LearnerProcessTest, StopsWhenThePolicyMeetsTheCriterion) {
+  config::RunConfig c = SmallConfig();
+  config::StopAtCriterion& k = *c.mutable_dist()->mutable_stop_at_criterion();
+  k.set_every_iterations(2);
+  k.set_episodes(8);
+  k.set_min_success_rate(0);
+  k.set_max_mean_abs_angle_deg(1e9);
+  k.set_min_mean_speed_m_s(-1e9);
+  k.set_max_mean_speed_m_s(1e9);
+  TempDir dir("criterion_met");
+  LoopRig rig(c);
+  learner::Learner l(c.learn());
+  ASSERT_TRUE(rig.RunLearner(l, dir.path(), 6).ok());
+  EXPECT_EQ(l.iteration(), 2);
+  const std::string json = testing::ReadText(dir / "criterion.json");
+  EXPECT_NE(json.find("\"met\": true,"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"iteration\": 2,"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"episodes\": 8,"), std::string::npos) << json;
+  StatusOr<learner::Policy> kept = learner::LoadPolicy(dir / "policy.bin");
+  ASSERT_TRUE(kept.ok()) << kept.message();
+  EXPECT_EQ(kept.value().ToProto().SerializeAsString(), l.policy().ToProto().SerializeAsString());
+  const auto rows = testing::ReadCsv(dir / "validation.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].at("iteration"), "2");
+  EXPECT_EQ(rows[0].at("met"), "1");
+  EXPECT_EQ(rows[0].at("episodes"), "8");
+}
+
+// A criterion an untrained policy cannot meet: every check gives up after the first failures
+// that rule it out, and the run goes on to its iteration limit; criterion.json says so.
+TEST(LearnerProcessTest, ChecksEveryKIterationsAndGoesOnWhileTheCriterionIsNotMet) {
+  config::RunConfig c = SmallConfig();
+  config::StopAtCriterion& k = *c.mutable_dist()->mutable_stop_at_criterion();
+  k.set_every_iterations(2);
+  k.set_episodes(50);
+  k.set_min_success_rate(0.9);  // at most 5 failures
+  TempDir dir("criterion_not_met");
+  LoopRig rig(c);
+  learner::Learner l(c.learn());
+  ASSERT_TRUE(rig.RunLearner(l, dir.path(), 5).ok());
+  EXPECT_EQ(l.iteration(), 5);
+  EXPECT_FALSE(std::filesystem::exists(dir / "policy.bin"));
+  const std::string json = testing::ReadText(dir / "criterion.json");  // the last check
+  EXPECT_NE(json.find("\"met\": false,"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"iteration\": 4,"), std::string::npos) << json;
+  const auto rows = testing::ReadCsv(dir / "validation.csv");
+  ASSERT_EQ(rows.size(), 2u);  // iterations 2 and 4
+  for (const auto& row : rows) {
+    EXPECT_EQ(row.at("met"), "0");
+    EXPECT_EQ(row.at("gave_up_early"), "1");
+    EXPECT_EQ(row.at("episodes"), "6");  // the sixth failure rules 90 % out
+  }
 }
 
 }  // namespace

@@ -1,0 +1,68 @@
+#!/usr/bin/env python3
+"""The main job's verdict: does the trained controller of a run meet the success criterion on the
+test set, and how long did training take to meet it on the validation set?
+
+Reads RUN/criterion.json (written by the learner, dist.stop_at_criterion) and RUN/eval/summary.json
+(truav-eval on the test seed). Prints the test result, then one last line with the verdict.
+Exit 0 whether or not the criterion is met; 1 when a file is missing or malformed.
+
+Usage: deploy/verdict.py RUN_DIR
+"""
+import json
+import os
+import sys
+
+
+def load(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except OSError as e:
+        sys.exit(f"{path}: {e.strerror}")
+    except json.JSONDecodeError as e:
+        sys.exit(f"{path}: not JSON ({e})")
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    run = sys.argv[1]
+    summary = load(os.path.join(run, "eval", "summary.json"))
+    crit_path = os.path.join(run, "criterion.json")
+    if not os.path.exists(crit_path):
+        sys.exit(f"{crit_path}: missing (dist.stop_at_criterion.every_iterations is 0 in the run's "
+                 "config, so there is no criterion to judge by)")
+    crit = load(crit_path)
+    try:
+        c = crit["criterion"]
+        angles = [summary[f"final_{k}_deg"]["mean_abs"] for k in ("roll", "pitch", "yaw")]
+        speed = summary["final_speed_m_s"]["mean"]
+        success = summary["success_rate"]
+        episodes = summary["episodes"]
+        seed = summary.get("seed", "0")
+    except KeyError as e:
+        sys.exit(f"{run}: criterion.json or eval/summary.json lacks {e}")
+    z = summary.get("final_altitude_error_m", {}).get("mean_abs", 0.0)
+    y = summary.get("final_lateral_error_m", {}).get("mean_abs", 0.0)
+    print(f"[run] test (seed {seed}, {episodes} episodes): success {100 * success:.1f} %; mean "
+          f"|final roll| {angles[0]:.2f}, |pitch| {angles[1]:.2f}, |yaw| {angles[2]:.2f} deg; "
+          f"speed {speed:.2f} m/s; mean |z - 5| {z:.2f} m, |y| {y:.2f} m")
+    bar = (f">= {100 * c['min_success_rate']:g} % success, mean |final angle| < "
+           f"{c['max_mean_abs_angle_deg']:g} deg, mean speed in [{c['min_mean_speed_m_s']:g}, "
+           f"{c['max_mean_speed_m_s']:g}] m/s")
+    test_ok = (success >= c["min_success_rate"] - 1e-12
+               and all(a < c["max_mean_abs_angle_deg"] for a in angles)
+               and c["min_mean_speed_m_s"] <= speed <= c["max_mean_speed_m_s"])
+    resumed = " (a resumed run: this process's time)" if crit.get("resumed") else ""
+    if crit.get("met"):
+        when = (f"training met it on validation at iteration {crit['iteration']} after "
+                f"{crit['wall_time_s']:.0f} s{resumed} ({crit['env_steps']:,} env steps)")
+    else:
+        when = (f"training did NOT meet it on validation (last check at iteration "
+                f"{crit['iteration']}, {crit['wall_time_s']:.0f} s{resumed})")
+    verdict = "MEETS" if test_ok else "does NOT meet"
+    print(f"[run] the controller {verdict} the criterion ({bar}) on the test set; {when}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,58 @@
+#include "learner/dist/criterion.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "common/eval/evaluate.h"
+#include "learner/policy_controller.h"
+
+namespace truav::dist {
+
+CriterionCheck::CriterionCheck(const sim::SimParams& params,
+                               const config::StopAtCriterion& criterion)
+    : params_(params), criterion_(criterion) {}
+
+CriterionResult CriterionCheck::Check(const learner::Policy& policy) const {
+  const auto start = std::chrono::steady_clock::now();
+  learner::PolicyController controller(policy, "validation");
+  eval::EvalOptions o;
+  o.episodes = criterion_.episodes();
+  o.seed = criterion_.seed();
+  o.initial = sim::InitialMode::kRandom;
+  o.batch = 256;
+  // More failures than this and the success bound cannot hold any more.
+  const int allowed_failures = static_cast<int>(
+      std::floor((1.0 - criterion_.min_success_rate()) * criterion_.episodes() + 1e-9));
+  o.stop_early = [allowed_failures](int done, int successes) {
+    return done - successes > allowed_failures;
+  };
+  const std::vector<eval::EpisodeRecord> records = eval::RunEpisodes(params_, controller, o, nullptr);
+
+  CriterionResult r;
+  r.episodes = static_cast<int>(records.size());
+  r.gave_up_early = r.episodes < criterion_.episodes();
+  int successes = 0;
+  std::array<double, 3> angle{};
+  double speed = 0;
+  for (const eval::EpisodeRecord& e : records) {
+    successes += e.success;
+    for (int k = 0; k < 3; ++k) angle[k] += std::abs(e.final_euler_rad[k]);
+    speed += e.final_speed_m_s;
+  }
+  const double n = r.episodes > 0 ? r.episodes : 1;
+  r.success_rate = successes / n;
+  for (int k = 0; k < 3; ++k) r.mean_abs_final_angle_deg[k] = angle[k] / n * 180.0 / M_PI;
+  r.mean_final_speed_m_s = speed / n;
+  bool angles_ok = true;
+  for (double a : r.mean_abs_final_angle_deg) {
+    angles_ok = angles_ok && a < criterion_.max_mean_abs_angle_deg();
+  }
+  r.met = !r.gave_up_early && r.episodes > 0 &&
+          r.success_rate >= criterion_.min_success_rate() - 1e-12 && angles_ok &&
+          r.mean_final_speed_m_s >= criterion_.min_mean_speed_m_s() &&
+          r.mean_final_speed_m_s <= criterion_.max_mean_speed_m_s();
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace truav::dist
