@@ -3,7 +3,7 @@
 
 Evaluates every policy a run kept (dist.keep_policy_every_iterations: <run>/policies/
 policy-NNNNNNN.bin) and its final checkpoint with truav-eval over the same episodes, and finds the
-first one that meets issue 5's bar: at least --min-success of the episodes succeed under the
+first one that meets the success bar: at least --min-success of the episodes succeed under the
 config's success criterion, and the mean absolute final roll, pitch and yaw are each below
 --max-deg degrees. The training time of a policy is the learner's wall_time_s in metrics.csv at its
 iteration (seconds since the learner started).

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# truav: the paper's experiments (Section 4, Figures 5-15), reproduced end to end (issue 5).
+# truav: the paper's experiments (Section 4, Figures 5-15), reproduced end to end.
 #
 # Usage: deploy/experiments.sh [--quick] [--out DIR] [--keep-steps]
 #   --quick       shrink everything (2 seeds, 120 iterations, 200 evaluation episodes, fewer
@@ -10,7 +10,7 @@
 #                 by default each is reduced to steps_agg.csv + finals.csv and deleted
 #
 # What it runs (trainings one at a time, each with its own DDS domain and tag):
-#   training  configs/compare/{proposed,standard,a2c,no_jitter}.pbtxt (default.pbtxt's
+#   training  configs/compare/{proposed,standard,a2c,no_jitter,truav}.pbtxt (default.pbtxt's
 #             hyperparameters, see the configs' comments) x seeds 1 2 3, each for default.pbtxt's
 #             dist.max_iterations, as deploy/run.sh trains (the proposed runs keep their policy
 #             every dist.keep_policy_every_iterations); and
@@ -18,7 +18,7 @@
 #             iterations (of the paper's 8000), kept at 250/500/1000.
 #   Fig. 5    training curves of every run (return and episode length per iteration)
 #   criterion every kept policy of every proposed seed (deploy/criterion.py): the time to
-#             issue 5's bar (>= 99 % success, mean |final roll|, |pitch|, |yaw| < 2 deg)
+#             the success bar (>= 99 % success, mean |final roll|, |pitch|, |yaw| < 2 deg)
 #   Fig. 6    proposed seed 1 (and the capped paper run) evaluated at several kept policies
 #   Fig. 7    jitter cost on/off: proposed vs no_jitter, throttle mean and spread per step
 #   Fig. 8    tilt coefficient f(i) on/off: no_jitter vs standard (both without jitter cost)
@@ -113,7 +113,7 @@ for k in "${CKPTS[@]}"; do
 done
 SCHEDULES=(linear power sine quadratic)
 THREADS=$(nproc); (( THREADS > 2 )) && THREADS=2
-METHODS=(proposed standard a2c no_jitter)
+METHODS=(proposed standard a2c no_jitter truav)
 mkdir -p "$OUT"/{configs,train,eval,logs}
 OUT="$(cd "$OUT" && pwd)"
 T0=$(date +%s)
@@ -218,7 +218,7 @@ policy_at() {
   else echo "$OUT/train/$1/policies/policy-$(printf %07d "$2").bin"; fi
 }
 
-# ---- The trained controller: time to issue 5's bar, every proposed seed ----
+# ---- The trained controller: time to the success bar, every proposed seed ----
 for s in "${SEEDS[@]}"; do
   say "eval criterion: proposed_s$s, every kept policy ($EPISODES episodes each)"
   "$PY" "$ROOT/deploy/criterion.py" "$OUT/train/proposed_s$s" --config configs/compare/proposed.pbtxt \

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Plots and report.md from the outputs of deploy/experiments.sh (issue 5, paper Section 4).
+"""Plots and report.md from the outputs of deploy/experiments.sh (paper Section 4).
 
 Usage: deploy/report.py OUT_DIR   (the --out of experiments.sh; default runs/experiments)
 
@@ -256,7 +256,7 @@ def config_section(P):
        f"initial states, truav-eval --seed {P['eval_seed']} (the same initial states for every "
        f"controller).")
     md("- Methods are compared on **default.pbtxt's hyperparameters** (configs/compare/*.pbtxt), not "
-       "Table 3's: its learning rate of 1e-5 needs thousands of iterations (issue 5 allows this). "
+       "Table 3's: its learning rate of 1e-5 needs thousands of iterations (too slow for this machine). "
        "Every method gets the same hyperparameters; only the reward (standard, no_jitter) or the "
        "update rule (a2c) differs.")
     md(f"- configs/paper.pbtxt itself (Table 3 exactly) is run once, seed 1, **capped at "
@@ -294,7 +294,7 @@ def config_section(P):
 
 
 def criterion_section(P):
-    md("## The trained controller: time to issue 5's bar")
+    md("## The trained controller: time to the success bar")
     md()
     md("Bar: at least 99 % of the evaluation episodes succeed under the config's criterion, and "
        "the mean absolute final roll, pitch and yaw are each below 2°. Every policy each proposed "
@@ -707,10 +707,12 @@ def fig13(P):
           "method improves the attitude control performance [...] significantly\" compared with "
           "standard PPO (Fig. 15).")
     names = ["proposed", "standard", "a2c"]
-    E = {m: method_evals(P, m) for m in names + ["no_jitter"]}
+    # truav's own reward (compare/truav) is one more row, beside the paper's methods.
+    extra = [m for m in ("no_jitter", "truav") if m in P["methods"]]
+    E = {m: method_evals(P, m) for m in names + extra}
     pid = ev("methods", "pid")
     rows, data = [], []
-    for m in names + ["no_jitter", "pid"]:
+    for m in names + extra + ["pid"]:
         es = E.get(m, [pid])
         rows.append([m, len(es), ms([e.success for e in es]), ms([e.survival for e in es]),
                      ms([e.abs_final("roll") for e in es]), ms([e.abs_final("pitch") for e in es]),

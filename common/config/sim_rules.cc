@@ -68,7 +68,8 @@ RuleSet SimRules() {
   for (const auto& [field, get] :
        {std::pair<const char*, Getter>{"sim.reward.k_position", G(s.reward().k_position())},
         {"sim.reward.k_speed", G(s.reward().k_speed())},
-        {"sim.reward.k_attitude", G(s.reward().k_attitude())}}) {
+        {"sim.reward.k_attitude", G(s.reward().k_attitude())},
+        {"sim.reward.k_transition_success", G(s.reward().k_transition_success())}}) {
     r.NonNegative(field, get);
     r.Add(field, get,
           [get](const RunConfig& c) {

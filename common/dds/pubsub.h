@@ -1,4 +1,4 @@
-// Typed DDS writers and readers for truav's four topics, with the QoS of issue 4 on both sides:
+// Typed DDS writers and readers for truav's four topics, with the same QoS on both sides:
 //
 //   topic                      reliability  durability       history           resources
 //   truav/<tag>/weights        reliable     transient-local  keep-last 1       -

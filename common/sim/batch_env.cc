@@ -206,8 +206,11 @@ void BatchEnv::StepPacket(int base, const double* actions, StepResult* out) {
   in.tilt = tilt_now;
   in.action = a;
   in.prev_action = prev;
+  for (int l = 0; l < kLanes; ++l) {
+    in.transition_end[l] = step_[base + l] + 1 == p_.episode.max_steps() ? 1.0 : 0.0;
+  }
   const std::array<Packet, kRewardTerms> terms =
-      RewardTerms(p_.reward, p_.episode.target(), in);
+      RewardTerms(p_.reward, p_.episode.target(), p_.success, in);
 
   const auto& bounds = p_.episode.bounds();
   for (int l = 0; l < kLanes; ++l) {

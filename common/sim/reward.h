@@ -19,6 +19,8 @@ enum RewardTerm : int {
   kRewardPositionHold,  // k_position exp(-(||(y, z) - target|| / scale)^2)   (REWARD_TRUAV only)
   kRewardSpeedHold,     // k_speed exp(-((vx_W - v_max) / scale)^2)         (REWARD_TRUAV only)
   kRewardAttitudeHold,  // k_attitude exp(-(||euler|| / scale)^2)           (REWARD_TRUAV only)
+  kRewardTransitionSuccess,  // k_transition_success once, at the step that ends the transition
+                             // (sim.episode.max_steps), if sim.success holds  (REWARD_TRUAV only)
   kRewardTerms
 };
 
@@ -33,6 +35,9 @@ struct RewardInput {
   T p, q, r;              // body rates (rad/s)
   T tilt;                 // i_t (rad)
   std::array<T, 4> action, prev_action;  // network outputs after clipping, in [-1, 1]
+  // 1 at the step that ends the evaluation episode (step sim.episode.max_steps: the end of the
+  // transition, where sim.success is judged), else 0. Training episodes may go on past it.
+  T transition_end;
 };
 
 // Squared norms throughout (MODEL.md). f(i_t) = 1 + 0.5 i_t / pi for REWARD_PROPOSED and
@@ -41,6 +46,7 @@ struct RewardInput {
 // REWARD_TRUAV's own and 0 for the other variants.
 template <class T>
 std::array<T, kRewardTerms> RewardTerms(const config::Reward& c, const config::Target& target,
+                                        const config::Success& success,
                                         const RewardInput<T>& in) {
   const bool standard = c.variant() == config::REWARD_STANDARD;
   const bool truav = c.variant() == config::REWARD_TRUAV;
@@ -72,10 +78,20 @@ std::array<T, kRewardTerms> RewardTerms(const config::Reward& c, const config::T
     t[kRewardPositionHold] = c.k_position() * Exp(dp2 * (-1.0 / (sp * sp)));
     t[kRewardSpeedHold] = c.k_speed() * Exp(dv * dv * (-1.0 / (sv * sv)));
     t[kRewardAttitudeHold] = c.k_attitude() * Exp(e2 * (-1.0 / (sa * sa)));
+    // sim.success at this state, as 1 or 0 (eval::IsSuccess's bounds).
+    const T one = Broadcast(1.0, in.y);
+    const double ea = success.euler_max_abs_rad();
+    const T ok = Select(Abs(e.x) <= ea, one, zero) * Select(Abs(e.y) <= ea, one, zero) *
+                 Select(Abs(e.z) <= ea, one, zero) *
+                 Select(Abs(dz) <= success.z_max_dev_m(), one, zero) *
+                 Select(Abs(dy) <= success.y_max_abs_m(), one, zero) *
+                 Select(in.vx_W >= success.speed_min_m_s(), one, zero);
+    t[kRewardTransitionSuccess] = c.k_transition_success() * in.transition_end * ok;
   } else {
     t[kRewardPositionHold] = zero;
     t[kRewardSpeedHold] = zero;
     t[kRewardAttitudeHold] = zero;
+    t[kRewardTransitionSuccess] = zero;
   }
   return t;
 }

@@ -62,6 +62,32 @@ TEST_F(ConfigFiles, PaperConfigLoadsWithTable2And3Values) {
   EXPECT_NEAR(s.episode().initial().euler_max_abs_rad() * 180 / 3.14159265358979323846, 30.0, 1e-12);
 }
 
+// Every shipped config loads whole, and the paper's experiments keep Table 3's reward exactly.
+TEST_F(ConfigFiles, EveryShippedConfigLoads) {
+  int n = 0;
+  for (const auto& e : fs::recursive_directory_iterator("configs")) {
+    if (e.path().extension() != ".pbtxt") continue;
+    ++n;
+    auto c = LoadRunConfig(e.path().string(), {"sim", "learn", "dist"});
+    ASSERT_TRUE(c.ok()) << c.message();
+    const Reward& r = c.value().sim().reward();
+    const std::string name = e.path().lexically_relative("configs").string();
+    const bool truav = name == "default.pbtxt" || name == "compare/truav.pbtxt";
+    EXPECT_EQ(r.variant() == REWARD_TRUAV, truav) << name;
+    if (!truav) {
+      EXPECT_EQ(r.d(), 0.1) << name;
+      EXPECT_EQ(r.c_p(), -0.002) << name;
+      EXPECT_EQ(r.c_vx(), 0.0009) << name;
+      EXPECT_EQ(r.c_vyz(), -0.0003) << name;
+      EXPECT_EQ(r.c_psi(), -0.067) << name;
+      EXPECT_EQ(r.c_omega(), -0.0002) << name;
+      EXPECT_EQ(r.c_a(), -0.0002) << name;
+      EXPECT_EQ(r.c_da(), name == "compare/no_jitter.pbtxt" ? 0.0 : -0.00002) << name;
+    }
+  }
+  EXPECT_GE(n, 10);
+}
+
 TEST_F(ConfigFiles, MissingFileIsNamed) {
   auto c = LoadRunConfig((dir_ / "nope.pbtxt").string());
   ASSERT_FALSE(c.ok());
@@ -156,7 +182,20 @@ INSTANTIATE_TEST_SUITE_P(
         BadValue{"variant: REWARD_PROPOSED", "variant: 0", "sim.reward.variant"},
         BadValue{"wing_area_m2: 0.50", "wing_area_m2: -0.5", "sim.aero.wing_area_m2: must be > 0"},
         BadValue{"z_max_m: 15", "z_max_m: -1", "sim.episode.bounds.z_max_m"},
-        BadValue{"max_steps: 200", "max_steps: 0", "sim.episode.max_steps"}),
+        BadValue{"max_steps: 200", "max_steps: 0", "sim.episode.max_steps"},
+        // The hold terms belong to REWARD_TRUAV: the paper's variants keep Table 3's reward.
+        BadValue{"k_position: 0", "k_position: 0.1", "sim.reward.k_position: must be 0 unless"},
+        BadValue{"k_speed: 0", "k_speed: 0.1", "sim.reward.k_speed: must be 0 unless"},
+        BadValue{"k_attitude: 0", "k_attitude: 0.1", "sim.reward.k_attitude: must be 0 unless"},
+        BadValue{"k_transition_success: 0", "k_transition_success: 1",
+                 "sim.reward.k_transition_success: must be 0 unless"},
+        BadValue{"k_position: 0", "k_position: -0.1", "sim.reward.k_position: must be >= 0"},
+        BadValue{"position_scale_m: 1", "position_scale_m: 0",
+                 "sim.reward.position_scale_m: must be > 0"},
+        BadValue{"speed_scale_m_s: 1", "speed_scale_m_s: -1",
+                 "sim.reward.speed_scale_m_s: must be > 0"},
+        BadValue{"attitude_scale_rad: 1", "attitude_scale_rad: 0",
+                 "sim.reward.attitude_scale_rad: must be > 0"}),
     [](const ::testing::TestParamInfo<BadValue>& info) {
       std::string name;
       for (const char* c = info.param.to; *c; ++c) {

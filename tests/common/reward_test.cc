@@ -24,12 +24,15 @@ RewardInput<double> HandState() {
   in.tilt = kPi / 2;
   in.action = {0.5, -0.5, 1.0, 0.0};
   in.prev_action = {0.0, -0.5, 0.5, 0.5};
+  in.transition_end = 0;
   return in;
 }
 
+const config::Success& Success() { return testing::PaperConfig().sim().success(); }
+
 TEST(Reward, ProposedTermsMatchHandComputation) {
   const config::SimConfig& sim = testing::PaperConfig().sim();
-  const auto t = RewardTerms(sim.reward(), sim.episode().target(), HandState());
+  const auto t = RewardTerms(sim.reward(), sim.episode().target(), sim.success(), HandState());
   EXPECT_DOUBLE_EQ(t[kRewardSurvival], 0.1);
   EXPECT_DOUBLE_EQ(t[kRewardPosition], -0.002 * (0.25 + 1.0));
   EXPECT_DOUBLE_EQ(t[kRewardForward], 0.0009 * 10.0);
@@ -44,6 +47,7 @@ TEST(Reward, ProposedTermsMatchHandComputation) {
   EXPECT_EQ(t[kRewardPositionHold], 0.0);
   EXPECT_EQ(t[kRewardSpeedHold], 0.0);
   EXPECT_EQ(t[kRewardAttitudeHold], 0.0);
+  EXPECT_EQ(t[kRewardTransitionSuccess], 0.0);
 }
 
 TEST(Reward, EnergyTermIsZeroAtZeroThrustAndFullAtFullThrust) {
@@ -51,11 +55,11 @@ TEST(Reward, EnergyTermIsZeroAtZeroThrustAndFullAtFullThrust) {
   RewardInput<double> in = HandState();
   in.action = {-1, -1, -1, -1};
   in.prev_action = {-1, -1, -1, -1};
-  auto t = RewardTerms(sim.reward(), sim.episode().target(), in);
+  auto t = RewardTerms(sim.reward(), sim.episode().target(), sim.success(), in);
   EXPECT_EQ(t[kRewardAction], 0.0);
   EXPECT_EQ(t[kRewardActionChange], 0.0);
   in.action = {1, 1, 1, 1};  // from no thrust to full thrust: every throttle changes by 1
-  t = RewardTerms(sim.reward(), sim.episode().target(), in);
+  t = RewardTerms(sim.reward(), sim.episode().target(), sim.success(), in);
   EXPECT_DOUBLE_EQ(t[kRewardAction], -0.0002 * 4);
   EXPECT_DOUBLE_EQ(t[kRewardActionChange], -0.00002 * 4);
 }
@@ -69,11 +73,12 @@ config::Reward TruavReward() {
   r.set_speed_scale_m_s(2.0);
   r.set_k_attitude(0.04);
   r.set_attitude_scale_rad(0.2);
+  r.set_k_transition_success(3.0);
   return r;
 }
 
 TEST(Reward, TruavHoldTermsMatchHandComputation) {
-  const auto t = RewardTerms(TruavReward(), testing::PaperConfig().sim().episode().target(),
+  const auto t = RewardTerms(TruavReward(), testing::PaperConfig().sim().episode().target(), Success(),
                              HandState());
   // ||(0.5, -1)||^2 = 1.25 over 0.5^2; (12 - 10)^2 over 2^2; 0.01 + 0.04 + 0.09 over 0.2^2.
   EXPECT_DOUBLE_EQ(t[kRewardPositionHold], 0.05 * std::exp(-5.0));
@@ -85,16 +90,46 @@ TEST(Reward, TruavHoldTermsMatchHandComputation) {
   EXPECT_DOUBLE_EQ(t[kRewardForward], 0.0009 * 10.0);
 }
 
+// A state that meets sim.success (5 deg, 1 m, 1 m, 8 m/s) and one that misses each bound in turn.
+TEST(Reward, TruavTransitionSuccessIsPaidOnceAtTheEndOfTheTransitionWhenTheCriterionHolds) {
+  const config::Target& target = testing::PaperConfig().sim().episode().target();
+  RewardInput<double> in = HandState();
+  in.y = 0.9;
+  in.z = 5.9;
+  in.vx_W = 8.1;
+  in.euler = {0.08, -0.08, 0.08};  // 4.6 deg
+  in.transition_end = 1;
+  EXPECT_EQ(RewardTerms(TruavReward(), target, Success(), in)[kRewardTransitionSuccess], 3.0);
+  in.transition_end = 0;  // any other step
+  EXPECT_EQ(RewardTerms(TruavReward(), target, Success(), in)[kRewardTransitionSuccess], 0.0);
+  in.transition_end = 1;
+  auto miss = [&](auto change) {
+    RewardInput<double> m = in;
+    change(m);
+    return RewardTerms(TruavReward(), target, Success(), m)[kRewardTransitionSuccess];
+  };
+  EXPECT_EQ(miss([](auto& m) { m.euler.x = 0.09; }), 0.0);
+  EXPECT_EQ(miss([](auto& m) { m.euler.y = -0.09; }), 0.0);
+  EXPECT_EQ(miss([](auto& m) { m.euler.z = 0.09; }), 0.0);
+  EXPECT_EQ(miss([](auto& m) { m.y = -1.1; }), 0.0);
+  EXPECT_EQ(miss([](auto& m) { m.z = 3.9; }), 0.0);
+  EXPECT_EQ(miss([](auto& m) { m.vx_W = 7.9; }), 0.0);
+  // The paper's variants never pay it.
+  config::Reward proposed = TruavReward();
+  proposed.set_variant(config::REWARD_PROPOSED);
+  EXPECT_EQ(RewardTerms(proposed, target, Success(), in)[kRewardTransitionSuccess], 0.0);
+}
+
 TEST(Reward, TruavSpeedHoldPenalisesSpeedAboveTheTargetAsMuchAsBelow) {
   const config::Target& target = testing::PaperConfig().sim().episode().target();
   RewardInput<double> in = HandState();
   in.vx_W = 10.0;
-  const double at = RewardTerms(TruavReward(), target, in)[kRewardSpeedHold];
+  const double at = RewardTerms(TruavReward(), target, Success(), in)[kRewardSpeedHold];
   EXPECT_DOUBLE_EQ(at, 0.03);
   in.vx_W = 13.0;
-  const double above = RewardTerms(TruavReward(), target, in)[kRewardSpeedHold];
+  const double above = RewardTerms(TruavReward(), target, Success(), in)[kRewardSpeedHold];
   in.vx_W = 7.0;
-  const double below = RewardTerms(TruavReward(), target, in)[kRewardSpeedHold];
+  const double below = RewardTerms(TruavReward(), target, Success(), in)[kRewardSpeedHold];
   EXPECT_DOUBLE_EQ(above, below);
   EXPECT_DOUBLE_EQ(above, 0.03 * std::exp(-9.0 / 4.0));
 }
@@ -107,8 +142,9 @@ TEST(Reward, TruavSurvivingStepIsAlwaysWorthMoreThanTheHoldTermsAlone) {
     in.y = far;
     in.vx_W = 10 + far;
     in.euler = {far, far, far};
-    const auto t = RewardTerms(TruavReward(), target, in);
-    for (int k : {kRewardPositionHold, kRewardSpeedHold, kRewardAttitudeHold}) {
+    const auto t = RewardTerms(TruavReward(), target, Success(), in);
+    for (int k : {kRewardPositionHold, kRewardSpeedHold, kRewardAttitudeHold,
+                  kRewardTransitionSuccess}) {
       EXPECT_GE(t[k], 0.0) << RewardTermName(k) << " at " << far;
     }
   }
@@ -117,7 +153,7 @@ TEST(Reward, TruavSurvivingStepIsAlwaysWorthMoreThanTheHoldTermsAlone) {
 TEST(Reward, StandardVariantDropsTiltCoefficientAndJitterCost) {
   config::Reward r = testing::PaperConfig().sim().reward();
   r.set_variant(config::REWARD_STANDARD);
-  const auto t = RewardTerms(r, testing::PaperConfig().sim().episode().target(), HandState());
+  const auto t = RewardTerms(r, testing::PaperConfig().sim().episode().target(), testing::PaperConfig().sim().success(), HandState());
   EXPECT_DOUBLE_EQ(t[kRewardAttitude], -0.067 * (0.01 + 0.04 + 0.09));
   EXPECT_DOUBLE_EQ(t[kRewardActionChange], 0.0);
   EXPECT_DOUBLE_EQ(t[kRewardAction], -0.0002 * 1.875);
@@ -127,10 +163,10 @@ TEST(Reward, ForwardTermRewardsSpeedBelowTheCap) {
   const config::SimConfig& sim = testing::PaperConfig().sim();
   RewardInput<double> in = HandState();
   in.vx_W = 4.0;
-  EXPECT_DOUBLE_EQ(RewardTerms(sim.reward(), sim.episode().target(), in)[kRewardForward],
+  EXPECT_DOUBLE_EQ(RewardTerms(sim.reward(), sim.episode().target(), sim.success(), in)[kRewardForward],
                    0.0009 * 4.0);
   in.vx_W = -3.0;  // flying backwards is penalised
-  EXPECT_DOUBLE_EQ(RewardTerms(sim.reward(), sim.episode().target(), in)[kRewardForward],
+  EXPECT_DOUBLE_EQ(RewardTerms(sim.reward(), sim.episode().target(), sim.success(), in)[kRewardForward],
                    0.0009 * -3.0);
 }
 

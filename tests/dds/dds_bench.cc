@@ -1,4 +1,4 @@
-// Segment and weights throughput of truav_dds, to budget the learner's DDS time (issue 4: DDS
+// Segment and weights throughput of truav_dds, to budget the learner's DDS time (target: DDS
 // under 5 % of learner wall time).
 //   BM_SegmentLoopback/T: a peer process streams T-step segments over loopback
 //     (deploy/cyclonedds-local.xml) as fast as flow control allows; each iteration takes one.
