@@ -12,6 +12,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "common/atomic_file.h"
 #include "common/config/load.h"
 #include "common/proc/supervisor.h"
 #include "learner/dist/learner_process.h"
@@ -87,6 +88,10 @@ int RunLaunch(const LaunchOptions& o) {
     spdlog::error("{}", run.message());
     return 1;
   }
+  if (o.run_dir.empty()) {
+    spdlog::error("--run-dir: must not be empty (it would write into the current directory)");
+    return 1;
+  }
   if (o.actors < 0) {
     spdlog::error("--actors: must be >= 1 (got {})", o.actors);
     return 1;
@@ -107,17 +112,23 @@ int RunLaunch(const LaunchOptions& o) {
                              "continue it or use a new run directory");
     return 1;
   }
-  // The config used, merged over its base chain, next to the results.
-  const std::string config_copy = (dir / "config.pbtxt").string();
-  {
-    std::ofstream out(config_copy, std::ios::trunc);
-    out << "# The merged config of this run (written by truav-launch from " << o.config_path
-        << ").\n"
-        << config::ToText(config.value());
-    if (!out) {
-      spdlog::error("{}: cannot write", config_copy);
+  if (o.resume) {
+    // Refuse a checkpoint the learner would refuse before anything in the run dir changes.
+    StatusOr<learner::Learner> l = dist::OpenLearner(config.value(), o.run_dir, true);
+    if (!l.ok()) {
+      spdlog::error("{}", l.message());
       return 1;
     }
+  }
+  // The config used, merged over its base chain, next to the results; written atomically, so a
+  // full disk or a crash leaves the previous copy whole.
+  const std::string config_copy = (dir / "config.pbtxt").string();
+  Status written = WriteFileAtomically(
+      config_copy, "# The merged config of this run (written by truav-launch from " +
+                       o.config_path + ").\n" + config::ToText(config.value()));
+  if (!written.ok()) {
+    spdlog::error("{}", written.message());
+    return 1;
   }
 
   sigset_t stop_signals;

@@ -83,6 +83,12 @@ int main(int argc, char** argv) {
                             actors > 0 && view.num_actor_status() >= static_cast<size_t>(actors);
       if (complete || now >= deadline) {
         std::printf("%s\n", view.Json(now).c_str());
+        if (!view.has_metrics() && view.participants_with_role("learner") == 0 &&
+            view.participants_with_role("actor") == 0) {
+          // Nothing answered: a wrong domain or tag, or no run. Say so, for scripts too.
+          return dist::Fail("no run found on domain " + std::to_string(domain) + " tag " + tag +
+                            " within the wait");
+        }
         return 0;
       }
       continue;

@@ -2,6 +2,7 @@ add_subdirectory(proto)
 
 # truav_common: configuration and the simulator.
 add_library(truav_common STATIC
+  atomic_file.cc
   config/load.cc
   config/sim_rules.cc
   config/learn_rules.cc

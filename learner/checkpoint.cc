@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/atomic_file.h"
+
 namespace truav::learner {
 namespace {
 
@@ -40,18 +42,7 @@ StatusOr<std::string> Unwrap(const std::string& bytes, const std::string& kind,
 }
 
 Status WriteFile(const std::string& bytes, const std::string& path) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Status::Error(path + ": cannot open for writing");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) return Status::Error(path + ": write error");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return Status::Error(path + ": cannot rename temporary file: " + ec.message());
-  return Status::Ok();
+  return WriteFileAtomically(path, bytes);
 }
 
 StatusOr<std::string> ReadFile(const std::string& path) {

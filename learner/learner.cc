@@ -217,6 +217,12 @@ StatusOr<UpdateStats> Learner::Update(const SegmentBatch& b) {
     return Status::Error("learner: batch of " + std::to_string(N) + " rows is smaller than " +
                          "learn.num_minibatches (" + std::to_string(mbs) + ")");
   }
+  // The state before the update, restored if the update goes non-finite (a learning rate far too
+  // high, say): the learner never holds, broadcasts or checkpoints non-finite parameters.
+  const ParamVector params_before = params_;
+  const Adam adam_before = adam_;
+  const Rng rng_before = rng_;
+  const RewardScaler scaler_before = reward_scaler_;
   Prepare(b, &stats);
   index_.resize(N);
   std::iota(index_.begin(), index_.end(), 0);
@@ -234,6 +240,29 @@ StatusOr<UpdateStats> Learner::Update(const SegmentBatch& b) {
     mean.AddScaled(stats.loss, 1.0 / g);
     stats.loss = mean;
     stats.grad_norm /= g;
+  }
+  const char* bad = nullptr;
+  if (!std::isfinite(stats.grad_norm)) bad = "gradient norm";
+  if (!std::isfinite(stats.loss.policy_loss) || !std::isfinite(stats.loss.value_loss) ||
+      !std::isfinite(stats.loss.entropy)) {
+    bad = "loss";
+  }
+  for (float w : params_) {
+    if (!std::isfinite(w)) {
+      bad = "parameters";
+      break;
+    }
+  }
+  if (bad != nullptr) {
+    params_ = params_before;
+    adam_ = adam_before;
+    rng_ = rng_before;
+    reward_scaler_ = scaler_before;
+    return Status::Error("learner: the update of iteration " + std::to_string(iteration_ + 1) +
+                         " gave a non-finite " + bad + " (learning rate " +
+                         std::to_string(stats.learning_rate) +
+                         " too high?); the learner keeps the state of iteration " +
+                         std::to_string(iteration_));
   }
   normalizer_.Update(b.obs.data(), N);
   ++iteration_;

@@ -61,6 +61,30 @@ RuleSet SimRules() {
   r.NonNegative("sim.success.euler_max_abs_rad", G(s.success().euler_max_abs_rad()));
   r.NonNegative("sim.success.z_max_dev_m", G(s.success().z_max_dev_m()));
   r.NonNegative("sim.success.y_max_abs_m", G(s.success().y_max_abs_m()));
+  // Plausible ranges for a small UAV model, far beyond any airframe truav is meant for: finite but
+  // absurd values (a mass of 1e300 kg, a step of 1e6 s) would only give NaN results.
+  r.InRange("sim.airframe.mass_kg", G(s.airframe().mass_kg()), 1e-3, 1e4);
+  // (Positive definiteness of the inertia tensor is checked with the tensor as a whole.)
+  for (const auto& [field, get] :
+       {std::pair<const char*, Getter>{"sim.airframe.ixx_kg_m2", G(s.airframe().ixx_kg_m2())},
+        {"sim.airframe.iyy_kg_m2", G(s.airframe().iyy_kg_m2())},
+        {"sim.airframe.izz_kg_m2", G(s.airframe().izz_kg_m2())}}) {
+    r.Add(field, get, [get](const RunConfig& c) { return std::abs(get(c)) <= 1e4; },
+          "must be at most 10000 in magnitude");
+  }
+  r.InRange("sim.airframe.lx_m", G(s.airframe().lx_m()), 1e-3, 100);
+  r.InRange("sim.airframe.ly_m", G(s.airframe().ly_m()), 1e-3, 100);
+  r.InRange("sim.airframe.k_m", G(s.airframe().k_m()), 0, 10);
+  r.InRange("sim.airframe.gravity_m_s2", G(s.airframe().gravity_m_s2()), 0.1, 100);
+  r.InRange("sim.aero.air_density_kg_m3", G(s.aero().air_density_kg_m3()), 0, 100);
+  r.InRange("sim.aero.wing_area_m2", G(s.aero().wing_area_m2()), 1e-4, 1e3);
+  r.InRange("sim.aero.wing_span_m", G(s.aero().wing_span_m()), 1e-3, 100);
+  r.InRange("sim.aero.wing_chord_m", G(s.aero().wing_chord_m()), 1e-3, 100);
+  r.InRange("sim.motors.max_thrust_fraction_of_weight",
+            G(s.motors().max_thrust_fraction_of_weight()), 1e-3, 100);
+  r.InRange("sim.motors.time_constant_s", G(s.motors().time_constant_s()), 0, 10);
+  r.InRange("sim.integration.control_step_s", G(s.integration().control_step_s()), 1e-5, 1);
+  r.InRange("sim.episode.tilt_duration_s", G(s.episode().tilt_duration_s()), 1e-3, 1e4);
   // REWARD_TRUAV's hold terms: bounded and >= 0; the paper's variants keep Table 3's reward.
   r.Positive("sim.reward.position_scale_m", G(s.reward().position_scale_m()));
   r.Positive("sim.reward.speed_scale_m_s", G(s.reward().speed_scale_m_s()));

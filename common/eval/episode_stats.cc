@@ -59,13 +59,22 @@ EpisodeRecord EpisodeAccumulator::Finish(uint64_t episode_id, bool terminated,
   r.final_lateral_error_m = last_.position_W.y() - p.episode.target().y_m();
   const int n = std::max(steps_, 1);
   r.rms_attitude_error_rad = std::sqrt(sum_euler2_ / n);
+  r.non_finite = !(last_.position_W.allFinite() && last_.velocity_W.allFinite() &&
+                   last_.euler_rad.allFinite() && last_.rates_B.allFinite());
   r.mean_abs_action = sum_abs_a_ / n;
   r.mean_action_jitter = steps_ > 1 ? sum_jitter_ / (steps_ - 1) : 0.0;
   return r;
 }
 
-Stat MakeStat(const std::vector<double>& xs) {
+Stat MakeStat(const std::vector<double>& all) {
   Stat s;
+  // A simulation that went non-finite ends its episode as a crash (counted in Summary.non_finite);
+  // its NaN values are left out of the statistics rather than poisoning them.
+  std::vector<double> xs;
+  xs.reserve(all.size());
+  for (double x : all) {
+    if (std::isfinite(x)) xs.push_back(x);
+  }
   if (xs.empty()) return s;
   double sum = 0, sum_abs = 0, max_abs = 0;
   for (double x : xs) {
@@ -86,6 +95,7 @@ Stat MakeStat(const std::vector<double>& xs) {
 Summary Summarize(const std::vector<EpisodeRecord>& records) {
   Summary out;
   const size_t n = records.size();
+  int non_finite = 0;
   int successes = 0, terminated = 0, f_att = 0, f_alt = 0, f_lat = 0, f_speed = 0;
   std::vector<std::vector<double>> v(11, std::vector<double>(n));
   for (size_t i = 0; i < n; ++i) {
@@ -107,6 +117,7 @@ Summary Summarize(const std::vector<EpisodeRecord>& records) {
     f_alt += r.failed_altitude;
     f_lat += r.failed_lateral;
     f_speed += r.failed_speed;
+    non_finite += r.non_finite;
   }
   out.set_episodes(static_cast<int>(n));
   out.set_successes(successes);
@@ -115,6 +126,7 @@ Summary Summarize(const std::vector<EpisodeRecord>& records) {
   out.set_failed_altitude(f_alt);
   out.set_failed_lateral(f_lat);
   out.set_failed_speed(f_speed);
+  out.set_non_finite(non_finite);
   out.set_success_rate(n > 0 ? static_cast<double>(successes) / n : 0.0);
   *out.mutable_final_roll_deg() = MakeStat(v[0]);
   *out.mutable_final_pitch_deg() = MakeStat(v[1]);

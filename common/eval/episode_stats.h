@@ -18,6 +18,7 @@ struct EpisodeRecord {
   // Survived max_steps but missed this bound of the criterion at the last step.
   bool failed_attitude = false, failed_altitude = false, failed_lateral = false,
        failed_speed = false;
+  bool non_finite = false;        // the simulation went non-finite (ended as a crash)
   int length_steps = 0;
   std::array<double, 3> final_euler_rad{};
   double final_speed_m_s = 0;     // world forward speed vx at the last step
@@ -48,7 +49,8 @@ class EpisodeAccumulator {
   sim::Snapshot last_;
 };
 
-// Mean, population std, max |x| and mean |x| of xs; all zero when xs is empty.
+// Mean, population std, max |x| and mean |x| of the finite values of xs; all zero when there
+// are none.
 Stat MakeStat(const std::vector<double>& xs);
 
 // Counts, success rate and statistics of `records` (run metadata is left to the caller).

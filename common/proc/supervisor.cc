@@ -1,6 +1,7 @@
 #include "common/proc/supervisor.h"
 
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -51,6 +52,7 @@ StatusOr<pid_t> Supervisor::Spawn(Child& child) {
   std::vector<char*> argv;
   for (const std::string& a : spec.argv) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     const int err = errno;
@@ -58,7 +60,11 @@ StatusOr<pid_t> Supervisor::Spawn(Child& child) {
     return Status::Error(spec.name + ": fork: " + std::strerror(err));
   }
   if (pid == 0) {
-    // Child: only async-signal-safe calls until exec.
+    // Child: only async-signal-safe calls until exec. It dies with the supervisor: SIGTERM
+    // (the learner checkpoints on it) when the supervising thread dies, even by SIGKILL, and at
+    // once if that already happened between fork and here.
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(127);
     ::dup2(fd, STDOUT_FILENO);
     ::dup2(fd, STDERR_FILENO);
     sigset_t none;

@@ -1,6 +1,12 @@
 #include "learner/dist/learner_process.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +15,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "common/atomic_file.h"
 #include "common/sim/params.h"
 #include "learner/checkpoint.h"
 #include "learner/dist/metrics_csv.h"
@@ -76,32 +83,19 @@ class ActorRoster {
 Status WriteCriterionJson(const std::filesystem::path& dir, const config::StopAtCriterion& c,
                           const CriterionResult& r, int64_t iteration, int64_t env_steps,
                           double wall_s, double check_s, bool resumed) {
-  const bool met = r.met;
-  const std::filesystem::path path = dir / "criterion.json";
-  const std::filesystem::path tmp = dir / "criterion.json.tmp";
-  FILE* f = std::fopen(tmp.string().c_str(), "w");
-  if (f == nullptr) return Status::Error(tmp.string() + ": cannot write");
-  std::fprintf(f,
-               "{\n  \"met\": %s,\n  \"iteration\": %lld,\n  \"env_steps\": %lld,\n"
-               "  \"wall_time_s\": %.3f,\n  \"resumed\": %s,\n  \"check_time_s\": %.3f,\n"
-               "  \"validation\": {\"seed\": %llu, \"episodes\": %d, \"success_rate\": %.6f, "
-               "\"mean_abs_final_roll_deg\": %.4f, \"mean_abs_final_pitch_deg\": %.4f, "
-               "\"mean_abs_final_yaw_deg\": %.4f, \"mean_final_speed_m_s\": %.4f},\n"
-               "  \"criterion\": {\"min_success_rate\": %.6g, \"max_mean_abs_angle_deg\": %.6g, "
-               "\"min_mean_speed_m_s\": %.6g, \"max_mean_speed_m_s\": %.6g}\n}\n",
-               met ? "true" : "false", static_cast<long long>(iteration),
-               static_cast<long long>(env_steps), wall_s,
-               resumed ? "true" : "false", check_s, static_cast<unsigned long long>(c.seed()),
-               r.episodes, r.success_rate, r.mean_abs_final_angle_deg[0],
-               r.mean_abs_final_angle_deg[1], r.mean_abs_final_angle_deg[2],
-               r.mean_final_speed_m_s, c.min_success_rate(), c.max_mean_abs_angle_deg(),
-               c.min_mean_speed_m_s(), c.max_mean_speed_m_s());
-  const bool ok = std::fflush(f) == 0 && std::ferror(f) == 0;
-  if (std::fclose(f) != 0 || !ok) return Status::Error(tmp.string() + ": write failed");
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return Status::Error(path.string() + ": cannot rename into place: " + ec.message());
-  return Status::Ok();
+  const auto& a = r.mean_abs_final_angle_deg;
+  const std::string json = fmt::format(
+      "{{\n  \"met\": {},\n  \"iteration\": {},\n  \"env_steps\": {},\n"
+      "  \"wall_time_s\": {:.3f},\n  \"resumed\": {},\n  \"check_time_s\": {:.3f},\n"
+      "  \"validation\": {{\"seed\": {}, \"episodes\": {}, \"success_rate\": {:.6f}, "
+      "\"mean_abs_final_roll_deg\": {:.4f}, \"mean_abs_final_pitch_deg\": {:.4f}, "
+      "\"mean_abs_final_yaw_deg\": {:.4f}, \"mean_final_speed_m_s\": {:.4f}}},\n"
+      "  \"criterion\": {{\"min_success_rate\": {}, \"max_mean_abs_angle_deg\": {}, "
+      "\"min_mean_speed_m_s\": {}, \"max_mean_speed_m_s\": {}}}\n}}\n",
+      r.met, iteration, env_steps, wall_s, resumed, check_s, c.seed(), r.episodes,
+      r.success_rate, a[0], a[1], a[2], r.mean_final_speed_m_s, c.min_success_rate(),
+      c.max_mean_abs_angle_deg(), c.min_mean_speed_m_s(), c.max_mean_speed_m_s());
+  return WriteFileAtomically((dir / "criterion.json").string(), json);
 }
 
 }  // namespace
@@ -127,6 +121,36 @@ LearnerProcessOptions OptionsFromConfig(const config::RunConfig& config, const s
                                                    d.stop_at_criterion());
   }
   return o;
+}
+
+StatusOr<RunDirLock> RunDirLock::Acquire(const std::string& run_dir) {
+  const std::string path = (std::filesystem::path(run_dir) / "learner.lock").string();
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) return Status::Error(path + ": cannot open: " + std::strerror(errno));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    char buf[32] = {0};
+    const ssize_t n = ::pread(fd, buf, sizeof(buf) - 1, 0);
+    ::close(fd);
+    if (err == EWOULDBLOCK) {
+      std::string pid = n > 0 ? std::string(buf, static_cast<size_t>(n)) : "unknown";
+      while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+      return Status::Error(run_dir + ": the run directory is in use by another learner (pid " +
+                           pid + ", lock " + path + "); stop it first, or use another run dir");
+    }
+    return Status::Error(path + ": cannot lock: " + std::strerror(err));
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
+    const int err = errno;
+    ::close(fd);
+    return Status::Error(path + ": cannot record this process's pid: " + std::strerror(err));
+  }
+  return RunDirLock(fd);
+}
+
+RunDirLock::~RunDirLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the lock
 }
 
 std::string CheckpointPath(const std::string& run_dir) {
@@ -161,7 +185,8 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
                   const LearnerIo& io, const std::atomic<bool>& stop) {
   const dds::Clock& clock = io.clock ? *io.clock : dds::SystemClock::Instance();
   const std::filesystem::path dir(options.run_dir);
-  StatusOr<MetricsCsv> csv = MetricsCsv::Open((dir / "metrics.csv").string());
+  // A resumed learner redoes the iterations after its checkpoint: their old rows go.
+  StatusOr<MetricsCsv> csv = MetricsCsv::Open((dir / "metrics.csv").string(), learner.iteration());
   if (!csv.ok()) return csv.status();
   if (options.keep_policy_every > 0) {
     std::error_code ec;
@@ -222,6 +247,8 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
   FILE* validation = nullptr;
   if (options.criterion != nullptr) {
     const std::filesystem::path vpath = dir / "validation.csv";
+    Status t = TruncateCsvAfterIteration(vpath.string(), learner.iteration());
+    if (!t.ok()) return t;
     const bool fresh = !std::filesystem::exists(vpath);
     validation = std::fopen(vpath.string().c_str(), "a");
     if (validation == nullptr) return Status::Error(vpath.string() + ": cannot open");

@@ -55,6 +55,22 @@ struct LearnerIo {
   const dds::Clock* clock = nullptr;  // nullptr = SystemClock
 };
 
+// An exclusive lock (flock) on <run-dir>/learner.lock, held while the object lives: one learner
+// writes a run directory at a time. The file holds the holder's pid.
+class RunDirLock {
+ public:
+  // Refuses a directory another process holds, naming that process's pid.
+  static StatusOr<RunDirLock> Acquire(const std::string& run_dir);
+  RunDirLock(RunDirLock&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
+  RunDirLock& operator=(RunDirLock&&) = delete;
+  RunDirLock(const RunDirLock&) = delete;
+  ~RunDirLock();
+
+ private:
+  explicit RunDirLock(int fd) : fd_(fd) {}
+  int fd_ = -1;
+};
+
 // <run-dir>/checkpoint.bin.
 std::string CheckpointPath(const std::string& run_dir);
 

@@ -33,6 +33,9 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
   CLI11_PARSE(app, argc, argv);
 
+  if (run_dir.empty()) {
+    return dist::Fail("--run-dir: must not be empty (it would write into the current directory)");
+  }
   Status s = dist::SetLogLevel(log_level);
   if (!s.ok()) return dist::Fail(s.message());
   const std::atomic<bool>& stop = dist::InstallStopSignals();
@@ -49,6 +52,8 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(run_dir, ec);
   if (ec) return dist::Fail(run_dir + ": cannot create run directory: " + ec.message());
 
+  StatusOr<dist::RunDirLock> lock = dist::RunDirLock::Acquire(run_dir);
+  if (!lock.ok()) return dist::Fail(lock.message());
   StatusOr<learner::Learner> learner = dist::OpenLearner(config.value(), run_dir, resume);
   if (!learner.ok()) return dist::Fail(learner.message());
 

@@ -1,6 +1,12 @@
 #include "learner/dist/metrics_csv.h"
 
 #include <cinttypes>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "common/atomic_file.h"
 
 namespace truav::dist {
 
@@ -12,7 +18,43 @@ std::string MetricsCsv::Header() {
          "timestamp_ns";
 }
 
-StatusOr<MetricsCsv> MetricsCsv::Open(const std::string& path) {
+Status TruncateCsvAfterIteration(const std::string& path, int64_t iteration) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return Status::Ok();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::Error(path + ": cannot open for reading");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  std::string kept;
+  size_t pos = 0;
+  bool header = true, changed = false;
+  while (pos < text.size()) {
+    const size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) {  // a torn last line
+      changed = true;
+      break;
+    }
+    const std::string line = text.substr(pos, nl - pos + 1);
+    pos = nl + 1;
+    if (header) {
+      kept += line;
+      header = false;
+      continue;
+    }
+    char* end = nullptr;
+    const long long it = std::strtoll(line.c_str(), &end, 10);
+    if (end == line.c_str() || *end != ',' || it > iteration) {
+      changed = true;
+      continue;
+    }
+    kept += line;
+  }
+  if (!changed) return Status::Ok();
+  return WriteFileAtomically(path, kept);
+}
+
+StatusOr<MetricsCsv> MetricsCsv::Open(const std::string& path, int64_t keep_through_iteration) {
+  Status t = TruncateCsvAfterIteration(path, keep_through_iteration);
+  if (!t.ok()) return t;
   FILE* f = std::fopen(path.c_str(), "a");
   if (f == nullptr) return Status::Error(path + ": cannot open for appending");
   std::fseek(f, 0, SEEK_END);

@@ -1,7 +1,9 @@
 // <run-dir>/metrics.csv: one row of LearnerMetrics per iteration. The header is written when the
-// file is new or empty; an existing file (a resumed run) is appended to.
+// file is new or empty; an existing file (a resumed run) is appended to, after the rows of the
+// iterations the resumed learner will redo have been dropped.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
 
@@ -10,10 +12,17 @@
 
 namespace truav::dist {
 
+// Drops the rows of a CSV with a header whose first column, an iteration, is above `iteration`,
+// and a torn last line (a learner killed mid-write), rewriting it atomically. A missing file is
+// left missing.
+Status TruncateCsvAfterIteration(const std::string& path, int64_t iteration);
+
 class MetricsCsv {
  public:
-  // Opens (creates) path for appending. Error when it cannot be opened.
-  static StatusOr<MetricsCsv> Open(const std::string& path);
+  // Opens (creates) path for appending, first dropping every row whose iteration (the first
+  // column) is above `keep_through_iteration` and any torn last line. Error when it cannot be
+  // opened or rewritten.
+  static StatusOr<MetricsCsv> Open(const std::string& path, int64_t keep_through_iteration);
   MetricsCsv(MetricsCsv&& other) noexcept : path_(std::move(other.path_)), f_(other.f_) {
     other.f_ = nullptr;
   }

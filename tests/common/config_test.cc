@@ -183,6 +183,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadValue{"wing_area_m2: 0.50", "wing_area_m2: -0.5", "sim.aero.wing_area_m2: must be > 0"},
         BadValue{"z_max_m: 15", "z_max_m: -1", "sim.episode.bounds.z_max_m"},
         BadValue{"max_steps: 200", "max_steps: 0", "sim.episode.max_steps"},
+        // Finite but absurd physics is refused too (it would only give NaN results).
+        BadValue{"mass_kg: 2.0", "mass_kg: 1e300", "sim.airframe.mass_kg: must be in [0.001, 10000]"},
+        BadValue{"mass_kg: 2.0", "mass_kg: 1e-300", "sim.airframe.mass_kg: must be in"},
+        BadValue{"control_step_s: 0.02", "control_step_s: 1e6",
+                 "sim.integration.control_step_s: must be in"},
+        BadValue{"ixx_kg_m2: 0.13", "ixx_kg_m2: 1e5", "sim.airframe.ixx_kg_m2: must be at most 10000"},
+        BadValue{"wing_area_m2: 0.50", "wing_area_m2: 1e9", "sim.aero.wing_area_m2: must be in"},
         // The hold terms belong to REWARD_TRUAV: the paper's variants keep Table 3's reward.
         BadValue{"k_position: 0", "k_position: 0.1", "sim.reward.k_position: must be 0 unless"},
         BadValue{"k_speed: 0", "k_speed: 0.1", "sim.reward.k_speed: must be 0 unless"},

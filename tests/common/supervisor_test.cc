@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -118,6 +119,49 @@ TEST_F(SupervisorTest, ExecFailureExits127) {
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0].exit_code, 127);
   EXPECT_NE(Read(Log("bad")).find("exec failed"), std::string::npos);
+}
+
+// A child must not outlive its supervisor: when the supervising process is SIGKILLed (as a
+// killed truav-launch would be), the kernel sends the child SIGTERM.
+bool Alive(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return false;
+  const size_t close = line.rfind(')');
+  return close != std::string::npos && close + 2 < line.size() && line[close + 2] != 'Z';
+}
+
+TEST_F(SupervisorTest, ChildDiesWithItsSupervisor) {
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const std::string log = Log("orphan");
+  const pid_t helper = ::fork();
+  ASSERT_GE(helper, 0);
+  if (helper == 0) {
+    ::close(fds[0]);
+    Supervisor s;
+    auto pid = s.Start({"orphan", {"/bin/sleep", "60"}, log});
+    const pid_t child = pid.ok() ? pid.value() : -1;
+    if (::write(fds[1], &child, sizeof child) != sizeof child) ::_exit(2);
+    ::pause();
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  pid_t child = -1;
+  ASSERT_EQ(::read(fds[0], &child, sizeof child), static_cast<ssize_t>(sizeof child));
+  ::close(fds[0]);
+  ASSERT_GT(child, 0);
+  EXPECT_TRUE(Alive(child));
+  ASSERT_EQ(::kill(helper, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(helper, &status, 0), helper);
+  bool gone = false;
+  for (int i = 0; i < 1000 && !gone; ++i) {  // up to 10 s
+    gone = !Alive(child);
+    if (!gone) std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_TRUE(gone) << "child " << child << " outlived its supervisor";
+  if (!gone) ::kill(child, SIGKILL);
 }
 
 }  // namespace

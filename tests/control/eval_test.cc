@@ -87,6 +87,33 @@ TEST(SummarizeTest, HandMadeEpisodes) {
   EXPECT_NEAR(s.episode_length_steps().std(), std::sqrt((2500.0 + 2500.0 + 10000.0) / 3.0), 1e-9);
 }
 
+// Failure reasons are counted per bound; a simulation that went non-finite is counted and its
+// NaN values stay out of the statistics (a summary never reports NaN).
+TEST(SummarizeTest, CountsFailureReasonsAndKeepsNonFiniteEpisodesOutOfTheStatistics) {
+  std::vector<EpisodeRecord> r = HandMadeRecords();
+  r[1].failed_attitude = true;  // yaw -6 deg
+  r[0].failed_lateral = true;
+  r[0].failed_altitude = true;
+  EpisodeRecord nan = r[2];
+  nan.episode_id = 3;
+  nan.non_finite = true;
+  nan.final_euler_rad = {std::nan(""), 0.0, 0.0};
+  nan.final_speed_m_s = std::nan("");
+  r.push_back(nan);
+  const Summary s = Summarize(r);
+  EXPECT_EQ(s.failed_attitude(), 1);
+  EXPECT_EQ(s.failed_lateral(), 1);
+  EXPECT_EQ(s.failed_altitude(), 1);
+  EXPECT_EQ(s.failed_speed(), 0);
+  EXPECT_EQ(s.non_finite(), 1);
+  EXPECT_EQ(s.terminated(), 2);
+  EXPECT_NEAR(s.final_speed_m_s().mean(), 7.0, 1e-12);  // the three finite episodes
+  EXPECT_NEAR(s.final_roll_deg().mean(), 4.0 / 3.0, 1e-12);
+  EXPECT_TRUE(std::isfinite(s.final_roll_deg().std()));
+  // The throttle jitter is half the action jitter (u = (a + 1) / 2).
+  EXPECT_NEAR(s.mean_throttle_jitter().mean(), 0.5 * s.mean_action_jitter().mean(), 1e-15);
+}
+
 TEST(SummarizeTest, JsonRoundTripsThroughProtobufParser) {
   Summary s = Summarize(HandMadeRecords());
   s.set_controller("pid");

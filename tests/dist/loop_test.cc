@@ -270,6 +270,14 @@ TEST(LearnerProcessTest, TrainsCheckpointsAndResumesWithoutUsingASegmentTwice) {
   // Without --resume an existing checkpoint is refused.
   EXPECT_FALSE(OpenLearner(c, dir.path(), false).ok());
 
+  // Rows of iterations past the checkpoint (a learner killed after writing them but before its
+  // next checkpoint) and a torn line: the resumed learner redoes those iterations, once each.
+  {
+    const std::string rows3 = testing::ReadText(dir / "metrics.csv");
+    const std::string row3 = rows3.substr(rows3.rfind('\n', rows3.size() - 2) + 1);
+    std::ofstream(dir / "metrics.csv", std::ios::app)
+        << "4" << row3.substr(1) << "5" << row3.substr(1) << "6,1,2,3";
+  }
   StatusOr<learner::Learner> resumed = OpenLearner(c, dir.path(), true);
   ASSERT_TRUE(resumed.ok()) << resumed.message();
   EXPECT_EQ(resumed.value().iteration(), 3);
@@ -358,6 +366,23 @@ TEST(LearnerProcessTest, CorruptCheckpointIsRefusedAndLeftUntouched) {
   EXPECT_NE(l.message().find("checkpoint left untouched"), std::string::npos) << l.message();
   EXPECT_EQ(testing::ReadText(path), bytes);
   EXPECT_FALSE(OpenLearner(c, (dir / "empty"), true).ok());  // --resume without a checkpoint
+}
+
+// One learner writes a run directory: a second is refused and told which pid holds it; the lock
+// goes with its holder.
+TEST(LearnerProcessTest, RunDirectoryIsLockedByOneLearner) {
+  TempDir dir("lock");
+  StatusOr<RunDirLock> first = RunDirLock::Acquire(dir.path());
+  ASSERT_TRUE(first.ok()) << first.message();
+  {
+    StatusOr<RunDirLock> second = RunDirLock::Acquire(dir.path());
+    ASSERT_FALSE(second.ok());
+    EXPECT_NE(second.message().find("in use by another learner (pid " + std::to_string(getpid())),
+              std::string::npos)
+        << second.message();
+  }
+  { RunDirLock released = std::move(first.value()); }
+  EXPECT_TRUE(RunDirLock::Acquire(dir.path()).ok());
 }
 
 TEST(DistConfigTest, RulesRefuseBadValues) {

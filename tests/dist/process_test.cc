@@ -210,6 +210,76 @@ TEST(DistProcessTest, KilledActorIsRestartedByLauncherAndNoSegmentIsUsedTwice) {
   ExpectAuditClean(run + "/segments.csv", 4);
 }
 
+bool ProcessAlive(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return false;
+  const size_t close = line.rfind(')');
+  return close != std::string::npos && close + 2 < line.size() && line[close + 2] != 'Z';
+}
+
+// A SIGKILLed truav-launch leaves no learner or actor behind to keep training (and a second
+// learner on the same run dir would be refused by its lock).
+TEST(DistProcessTest, KilledLauncherTakesItsLearnerAndActorsAlong) {
+  const int domain = 207;
+  const std::string tag = "t207_" + std::to_string(getpid());
+  TempDir dir("kill_launch");
+  const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
+  const std::string run = dir / "run";
+  proc::Supervisor sup;
+  ASSERT_TRUE(sup.Start({"launch",
+                         {TRUAV_LAUNCH_BIN, "--config", config, "--run-dir", run, "--actors",
+                          "1", "--domain", std::to_string(domain), "--tag", tag},
+                         dir / "launch.log", false}).ok());
+  auto p = Join(domain, tag);
+  ASSERT_TRUE(p);
+  auto status = dds::ActorStatusSubscriber::Create(p);
+  ASSERT_TRUE(status.ok());
+  ASSERT_TRUE(WaitFor([&] { return ReadCsv(run + "/metrics.csv").size() >= 2; }, 30s))
+      << testing::ReadText(dir / "launch.log");
+  int32_t actor = 0;
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        std::vector<dds::ActorStatus> st;
+        (void)status.value()->Take(&st, 100, 100ms);
+        for (const auto& s : st) actor = s.pid;
+        return actor > 0;
+      },
+      10s));
+  const pid_t learner = std::stoi(testing::ReadText(run + "/learner.lock"));
+  ASSERT_GT(learner, 0);
+  ASSERT_TRUE(ProcessAlive(learner));
+  EXPECT_EQ(sup.Stop({"launch"}, SIGKILL, 10s).size(), 1u);
+  EXPECT_TRUE(WaitFor([&] { return !ProcessAlive(learner) && !ProcessAlive(actor); }, 30s))
+      << "learner alive " << ProcessAlive(learner) << ", actor alive " << ProcessAlive(actor);
+  // The learner got SIGTERM, so it left a checkpoint to resume from.
+  EXPECT_TRUE(learner::LoadLearner(run + "/checkpoint.bin").ok());
+  if (ProcessAlive(learner)) kill(learner, SIGKILL);
+  if (ProcessAlive(actor)) kill(actor, SIGKILL);
+}
+
+// A refused --resume (a corrupt checkpoint) leaves the run directory as it was: the run's
+// config.pbtxt is not rewritten with the refused config.
+TEST(DistProcessTest, RefusedResumeLeavesTheRunConfigUntouched) {
+  TempDir dir("refused_resume");
+  const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 3 }");
+  const std::string run = dir / "run";
+  std::filesystem::create_directories(run);
+  std::ofstream(run + "/config.pbtxt") << "# the config of the first start\n";
+  std::ofstream(run + "/checkpoint.bin") << "not a checkpoint";
+  proc::Supervisor sup;
+  ASSERT_TRUE(sup.Start({"launch",
+                         {TRUAV_LAUNCH_BIN, "--config", config, "--run-dir", run, "--actors",
+                          "1", "--domain", "208", "--tag", "t208_" + std::to_string(getpid()),
+                          "--resume"},
+                         dir / "launch.log", false}).ok());
+  EXPECT_EQ(testing::WaitExit(sup, "launch", 30s), 1);
+  EXPECT_EQ(testing::ReadText(run + "/config.pbtxt"), "# the config of the first start\n");
+  EXPECT_EQ(testing::ReadText(run + "/checkpoint.bin"), "not a checkpoint");
+  EXPECT_NE(testing::ReadText(dir / "launch.log").find("cannot resume"), std::string::npos)
+      << testing::ReadText(dir / "launch.log");
+}
+
 TEST(DistProcessTest, KilledLearnerResumesFromCheckpointAndActorFollowsWithoutRestart) {
   const int domain = 203;
   const std::string tag = "t203_" + std::to_string(getpid());
@@ -239,10 +309,11 @@ TEST(DistProcessTest, KilledLearnerResumesFromCheckpointAndActorFollowsWithoutRe
   EXPECT_EQ(sup.pid("actor"), actor_pid) << "the actor must not have been restarted";
   EXPECT_EQ(testing::Terminate(sup, "learner2"), 0);
   const auto rows = ReadCsv(dir / "metrics.csv");
-  // Rows of the killed learner, then the resumed one's from c + 1 on.
-  EXPECT_EQ(std::stoll(rows[killed_at].at("iteration")), c + 1);
-  for (size_t i = killed_at + 1; i < rows.size(); ++i) {
-    EXPECT_EQ(std::stoll(rows[i].at("iteration")), std::stoll(rows[i - 1].at("iteration")) + 1);
+  // The killed learner's rows up to its checkpoint, then the resumed one's from c + 1 on: the
+  // iterations it redid appear once.
+  ASSERT_GE(rows.size(), killed_at);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(std::stoll(rows[i].at("iteration")), static_cast<long long>(i + 1)) << i;
   }
   EXPECT_NE(testing::ReadText(dir / "learner2.log").find("learner at iteration " + std::to_string(c)),
             std::string::npos);

@@ -59,6 +59,23 @@ TEST(Checkpoint, LearnerRoundTripIsExact) {
   EXPECT_EQ(b.value().normalizer().mean(), a.normalizer().mean());
 }
 
+// A learning rate far too high makes the first update non-finite: the update is refused and the
+// learner keeps its state exactly, so what it broadcasts or checkpoints stays loadable.
+TEST(Checkpoint, NonFiniteUpdateIsRefusedAndTheStateKept) {
+  config::LearnConfig c = SmallLearn();
+  c.set_learning_rate(1e30);
+  Learner l(c);
+  const std::string before = EncodeLearner(l);
+  StatusOr<UpdateStats> u = l.Update(Batch(3));
+  ASSERT_FALSE(u.ok());
+  EXPECT_NE(u.message().find("non-finite"), std::string::npos) << u.message();
+  EXPECT_NE(u.message().find("iteration 1"), std::string::npos) << u.message();
+  EXPECT_EQ(l.iteration(), 0);
+  EXPECT_EQ(EncodeLearner(l), before);
+  StatusOr<Learner> reloaded = DecodeLearner(EncodeLearner(l), "mem");
+  EXPECT_TRUE(reloaded.ok()) << reloaded.message();
+}
+
 TEST(Checkpoint, ResumedLearnerContinuesExactly) {
   Learner a = Trained();
   StatusOr<Learner> b = DecodeLearner(EncodeLearner(a), "mem");
