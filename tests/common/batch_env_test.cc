@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -199,6 +200,42 @@ TEST(BatchEnv, ScenarioKnobsScaleMassAndWheelbaseButNotMotors) {
   EXPECT_DOUBLE_EQ(s.max_thrust_n, base.max_thrust_n);
   const SimParams q = PaperParams({.tilt_schedule = config::TILT_QUADRATIC});
   EXPECT_EQ(q.tilt_schedule, config::TILT_QUADRATIC);
+}
+
+// What the environment passes to Eq. 11: one step from a level start, every term recomputed by
+// hand from the state after the step and the action, with the throttle u = (a + 1) / 2 in the
+// energy and jitter terms and the hover throttle as the "previous action" of the first step.
+TEST(BatchEnv, StepRewardTermsAreEq11OfTheStateAndTheThrottle) {
+  const SimParams p = MakeParams(PaperConfig().sim());
+  BatchEnv env(p, {.num_envs = 1, .seed = 3, .initial = InitialMode::kLevel});
+  const double a[kActDim] = {0.9, 0.3, -0.2, 0.5};
+  StepResult r;
+  env.Step(a, &r);
+  const Snapshot s = env.snapshot(0);
+  const config::Reward& c = PaperConfig().sim().reward();
+  const double dy = s.position_W.y(), dz = s.position_W.z() - 5.0;
+  const double f = 1.0 + 0.5 * s.tilt_rad / kPi;
+  const double hover_u = (p.hover_action() + 1) / 2;
+  double u2 = 0, du2 = 0;
+  for (double ai : a) {
+    const double u = (ai + 1) / 2;
+    u2 += u * u;
+    du2 += (u - hover_u) * (u - hover_u);
+  }
+  const double* t = r.reward_terms.data();
+  EXPECT_DOUBLE_EQ(t[kRewardSurvival], 0.1);
+  EXPECT_NEAR(t[kRewardPosition], c.c_p() * (dy * dy + dz * dz), 1e-15);
+  EXPECT_NEAR(t[kRewardForward], c.c_vx() * std::min(s.velocity_W.x(), 10.0), 1e-15);
+  EXPECT_NEAR(t[kRewardVelocityYZ],
+              c.c_vyz() * (s.velocity_W.y() * s.velocity_W.y() + s.velocity_W.z() * s.velocity_W.z()),
+              1e-15);
+  EXPECT_NEAR(t[kRewardAttitude], f * c.c_psi() * s.euler_rad.squaredNorm(), 1e-15);
+  EXPECT_NEAR(t[kRewardRates], c.c_omega() * s.rates_B.squaredNorm(), 1e-15);
+  EXPECT_NEAR(t[kRewardAction], c.c_a() * u2, 1e-15);
+  EXPECT_NEAR(t[kRewardActionChange], c.c_da() * du2, 1e-15);
+  double total = 0;
+  for (int k = 0; k < kRewardTerms; ++k) total += t[k];
+  EXPECT_NEAR(r.reward[0], total, 1e-15);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 # DDS transport tests: real Cyclone DDS on loopback (deploy/cyclonedds-local.xml), each test with
-# its own domain id (160-199; 180-183 with a peer process) and run tag.
+# its own domain id and run tag. Domains 20-52 (40-43 with a peer process): Cyclone maps domain d
+# to UDP ports from 7400 + 250 d, so these stay below Linux's ephemeral range (32768-60999).
 add_executable(truav_dds_test_peer peer.cc)
 target_link_libraries(truav_dds_test_peer PRIVATE truav_dds)
 

@@ -21,10 +21,10 @@ using testing::UniqueTag;
 
 TEST(DdsCrossProcessTest, LateJoiningActorGetsCurrentWeightsAtOnce) {
   const std::string tag = UniqueTag("xw");
-  Child learner({TRUAV_DDS_TEST_PEER, "weights", "180", tag, "3"});
+  Child learner({TRUAV_DDS_TEST_PEER, "weights", "40", tag, "3"});
   ASSERT_TRUE(learner.started());
   ASSERT_EQ(learner.ReadLine(20s), "ready");  // versions 1..3 published, nobody listening yet
-  auto p = MakeParticipant(180, tag);
+  auto p = MakeParticipant(40, tag);
   ASSERT_TRUE(p);
   auto sub = Must(WeightsSubscriber::Create(p));
   ASSERT_TRUE(sub);
@@ -42,11 +42,11 @@ TEST(DdsCrossProcessTest, LateJoiningActorGetsCurrentWeightsAtOnce) {
 
 TEST(DdsCrossProcessTest, SegmentsStreamInOrderOverLoopback) {
   const std::string tag = UniqueTag("xs");
-  auto p = MakeParticipant(181, tag);
+  auto p = MakeParticipant(41, tag);
   ASSERT_TRUE(p);
   auto sub = Must(SegmentSubscriber::Create(p));
   ASSERT_TRUE(sub);
-  Child actor({TRUAV_DDS_TEST_PEER, "segments", "181", tag, "300", "200"});
+  Child actor({TRUAV_DDS_TEST_PEER, "segments", "41", tag, "300", "200"});
   ASSERT_TRUE(actor.started());
   ASSERT_EQ(actor.ReadLine(20s), "matched");
   std::vector<Segment> got;
@@ -67,12 +67,12 @@ TEST(DdsCrossProcessTest, SegmentsStreamInOrderOverLoopback) {
 
 TEST(DdsCrossProcessTest, OtherDomainOrRunTagIsNotSeen) {
   const std::string tag = UniqueTag("xi");
-  Child learner({TRUAV_DDS_TEST_PEER, "weights", "182", tag, "1"});
+  Child learner({TRUAV_DDS_TEST_PEER, "weights", "42", tag, "1"});
   ASSERT_TRUE(learner.started());
   ASSERT_EQ(learner.ReadLine(20s), "ready");
-  auto other_domain = MakeParticipant(183, tag);
-  auto other_tag = MakeParticipant(182, UniqueTag("xi_other"));
-  auto same = MakeParticipant(182, tag);
+  auto other_domain = MakeParticipant(43, tag);
+  auto other_tag = MakeParticipant(42, UniqueTag("xi_other"));
+  auto same = MakeParticipant(42, tag);
   ASSERT_TRUE(other_domain && other_tag && same);
   auto sub_domain = Must(WeightsSubscriber::Create(other_domain));
   auto sub_tag = Must(WeightsSubscriber::Create(other_tag));

@@ -46,9 +46,9 @@ double SegmentBytes(uint32_t T) { return T * (kObsDim + kActDim + 2) * 8.0 + T +
 void BM_SegmentLoopback(benchmark::State& state) {
   const uint32_t T = static_cast<uint32_t>(state.range(0));
   const std::string tag = "bench_loop_" + std::to_string(getpid()) + "_" + std::to_string(T);
-  auto p = MakeParticipant(190, tag);
+  auto p = MakeParticipant(50, tag);
   auto sub = std::move(SegmentSubscriber::Create(p)).value();
-  testing::Child peer({TRUAV_DDS_TEST_PEER, "segments", "190", tag, "0", std::to_string(T)});
+  testing::Child peer({TRUAV_DDS_TEST_PEER, "segments", "50", tag, "0", std::to_string(T)});
   if (peer.ReadLine(20s) != "matched") {
     state.SkipWithError("peer did not match");
     return;
@@ -80,7 +80,7 @@ BENCHMARK(BM_SegmentLoopback)->Arg(200)->Arg(1000)->UseRealTime()->MinTime(2.0);
 void BM_SegmentInProcess(benchmark::State& state) {
   const uint32_t T = static_cast<uint32_t>(state.range(0));
   const std::string tag = "bench_inproc_" + std::to_string(getpid()) + "_" + std::to_string(T);
-  auto pa = MakeParticipant(191, tag), pb = MakeParticipant(191, tag);
+  auto pa = MakeParticipant(51, tag), pb = MakeParticipant(51, tag);
   auto sub = std::move(SegmentSubscriber::Create(pb)).value();
   auto pub = std::move(SegmentPublisher::Create(pa)).value();
   (void)pub->WaitForSubscribers(1, 5s);
@@ -101,7 +101,7 @@ BENCHMARK(BM_SegmentInProcess)->Arg(200)->Arg(1000)->UseRealTime();
 
 void BM_WeightsInProcess(benchmark::State& state) {
   const std::string tag = "bench_w_" + std::to_string(getpid());
-  auto pa = MakeParticipant(192, tag), pb = MakeParticipant(192, tag);
+  auto pa = MakeParticipant(52, tag), pb = MakeParticipant(52, tag);
   auto sub = std::move(WeightsSubscriber::Create(pb)).value();
   auto pub = std::move(WeightsPublisher::Create(pa)).value();
   PolicyWeights w;

@@ -39,7 +39,7 @@ std::vector<Msg> TakeN(Subscriber<Msg>& sub, size_t n, Duration timeout = 5s) {
 
 TEST(DdsPubSubTest, SegmentRoundTripAllFields) {
   const std::string tag = UniqueTag("seg");
-  auto pa = MakeParticipant(160, tag), pb = MakeParticipant(160, tag);
+  auto pa = MakeParticipant(20, tag), pb = MakeParticipant(20, tag);
   ASSERT_TRUE(pa && pb);
   auto sub = Must(SegmentSubscriber::Create(pb));
   auto pub = Must(SegmentPublisher::Create(pa));
@@ -78,7 +78,7 @@ TEST(DdsPubSubTest, SegmentRoundTripAllFields) {
 
 TEST(DdsPubSubTest, WeightsRoundTripAndTimestamp) {
   const std::string tag = UniqueTag("w");
-  auto p = MakeParticipant(161, tag);
+  auto p = MakeParticipant(21, tag);
   ASSERT_TRUE(p);
   auto sub = Must(WeightsSubscriber::Create(p));
   auto pub = Must(WeightsPublisher::Create(p));
@@ -96,7 +96,7 @@ TEST(DdsPubSubTest, WeightsRoundTripAndTimestamp) {
 
 TEST(DdsPubSubTest, StatusAndMetricsRoundTripLatestPerKeyForLateMonitor) {
   const std::string tag = UniqueTag("mon");
-  auto p = MakeParticipant(162, tag);
+  auto p = MakeParticipant(22, tag);
   ASSERT_TRUE(p);
   auto spub = Must(ActorStatusPublisher::Create(p));
   auto mpub = Must(MetricsPublisher::Create(p));
@@ -154,7 +154,7 @@ TEST(DdsPubSubTest, StatusAndMetricsRoundTripLatestPerKeyForLateMonitor) {
     ASSERT_TRUE(mpub->Publish(m).ok());
   }
   // A monitor started afterwards gets the latest status of each actor and the latest metrics.
-  auto monitor = MakeParticipant(162, tag);
+  auto monitor = MakeParticipant(22, tag);
   auto ssub = Must(ActorStatusSubscriber::Create(monitor));
   auto msub = Must(MetricsSubscriber::Create(monitor));
   ASSERT_TRUE(ssub && msub);
@@ -213,12 +213,12 @@ TEST(DdsPubSubTest, StatusAndMetricsRoundTripLatestPerKeyForLateMonitor) {
 
 TEST(DdsPubSubTest, LateJoiningReaderGetsCurrentWeightsAtOnce) {
   const std::string tag = UniqueTag("late");
-  auto learner = MakeParticipant(163, tag);
+  auto learner = MakeParticipant(23, tag);
   ASSERT_TRUE(learner);
   auto pub = Must(WeightsPublisher::Create(learner));
   ASSERT_TRUE(pub);
   for (uint64_t v = 1; v <= 3; ++v) ASSERT_TRUE(pub->Publish(MakeWeights(v)).ok());
-  auto actor = MakeParticipant(163, tag);
+  auto actor = MakeParticipant(23, tag);
   auto sub = Must(WeightsSubscriber::Create(actor));
   ASSERT_TRUE(sub);
   const auto t0 = std::chrono::steady_clock::now();
@@ -245,7 +245,7 @@ dds_entity_t RawWriter(Participant& p, TopicKind kind, const dds_topic_descripto
 
 TEST(DdsPubSubTest, MalformedSegmentsAreRejectedAndCounted) {
   const std::string tag = UniqueTag("bad");
-  auto p = MakeParticipant(164, tag);
+  auto p = MakeParticipant(24, tag);
   ASSERT_TRUE(p);
   auto sub = Must(SegmentSubscriber::Create(p));
   ASSERT_TRUE(sub);
@@ -287,7 +287,7 @@ TEST(DdsPubSubTest, MalformedSegmentsAreRejectedAndCounted) {
 
 TEST(DdsPubSubTest, MalformedWeightsStatusMetricsAreRejected) {
   const std::string tag = UniqueTag("badw");
-  auto p = MakeParticipant(165, tag);
+  auto p = MakeParticipant(25, tag);
   ASSERT_TRUE(p);
   auto wsub = Must(WeightsSubscriber::Create(p));
   auto ssub = Must(ActorStatusSubscriber::Create(p));
@@ -336,7 +336,7 @@ TEST(DdsPubSubTest, MalformedWeightsStatusMetricsAreRejected) {
 
 TEST(DdsPubSubTest, PublisherRefusesInvalidMessages) {
   const std::string tag = UniqueTag("inv");
-  auto p = MakeParticipant(166, tag);
+  auto p = MakeParticipant(26, tag);
   ASSERT_TRUE(p);
   auto pub = Must(SegmentPublisher::Create(p));
   ASSERT_TRUE(pub);
@@ -351,7 +351,7 @@ TEST(DdsPubSubTest, PublisherRefusesInvalidMessages) {
 
 TEST(DdsPubSubTest, TwoRunTagsOnOneDomainDoNotMix) {
   const std::string tag_a = UniqueTag("runA"), tag_b = UniqueTag("runB");
-  auto pa = MakeParticipant(167, tag_a), pb = MakeParticipant(167, tag_b);
+  auto pa = MakeParticipant(27, tag_a), pb = MakeParticipant(27, tag_b);
   ASSERT_TRUE(pa && pb);
   auto sub_b = Must(SegmentSubscriber::Create(pb));
   auto wsub_b = Must(WeightsSubscriber::Create(pb));
@@ -374,7 +374,7 @@ TEST(DdsPubSubTest, TwoRunTagsOnOneDomainDoNotMix) {
 
 TEST(DdsPubSubTest, TwoDomainsDoNotMix) {
   const std::string tag = UniqueTag("dom");  // same tag, different domains
-  auto p1 = MakeParticipant(168, tag), p2 = MakeParticipant(169, tag);
+  auto p1 = MakeParticipant(28, tag), p2 = MakeParticipant(29, tag);
   ASSERT_TRUE(p1 && p2);
   auto sub2 = Must(WeightsSubscriber::Create(p2));
   auto sub1 = Must(WeightsSubscriber::Create(p1));
@@ -390,7 +390,7 @@ TEST(DdsPubSubTest, TwoDomainsDoNotMix) {
 
 TEST(DdsPubSubTest, TakeTimesOutPromptlyWithNothing) {
   const std::string tag = UniqueTag("to");
-  auto p = MakeParticipant(170, tag);
+  auto p = MakeParticipant(30, tag);
   ASSERT_TRUE(p);
   auto sub = Must(SegmentSubscriber::Create(p));
   ASSERT_TRUE(sub);
@@ -410,7 +410,7 @@ TEST(DdsPubSubTest, TakeTimesOutPromptlyWithNothing) {
 
 TEST(DdsPubSubTest, InterruptWakesABlockedTake) {
   const std::string tag = UniqueTag("intr");
-  auto p = MakeParticipant(171, tag);
+  auto p = MakeParticipant(31, tag);
   ASSERT_TRUE(p);
   auto sub = Must(SegmentSubscriber::Create(p));
   ASSERT_TRUE(sub);
@@ -427,7 +427,7 @@ TEST(DdsPubSubTest, InterruptWakesABlockedTake) {
 
 TEST(DdsPubSubTest, SegmentsAreFlowControlledByBoundedReader) {
   const std::string tag = UniqueTag("flow");
-  auto pa = MakeParticipant(172, tag), pb = MakeParticipant(172, tag);
+  auto pa = MakeParticipant(32, tag), pb = MakeParticipant(32, tag);
   ASSERT_TRUE(pa && pb);
   SubscriberOptions so;
   so.max_samples = 8;
@@ -458,7 +458,7 @@ TEST(DdsPubSubTest, SegmentsAreFlowControlledByBoundedReader) {
 
 TEST(DdsParticipantTest, ErrorsAreValues) {
   ParticipantOptions o;
-  o.domain_id = 173;
+  o.domain_id = 33;
   o.run_tag = "bad tag!";
   auto p = Participant::Create(o);
   EXPECT_FALSE(p.ok());
@@ -477,7 +477,7 @@ TEST(DdsParticipantTest, DeployConfigsAreAcceptedByCyclone) {
   auto local = ReadConfigFile(DefaultLocalConfigPath());
   ASSERT_TRUE(local.ok()) << local.message();
   ParticipantOptions o;
-  o.domain_id = 174;
+  o.domain_id = 34;
   o.run_tag = UniqueTag("cfgl");
   o.config = local.value();
   EXPECT_TRUE(Participant::Create(o).ok());
@@ -489,7 +489,7 @@ TEST(DdsParticipantTest, DeployConfigsAreAcceptedByCyclone) {
   std::string xml = mh.value();
   for (const char* ip : {"192.168.1.10", "192.168.1.11", "192.168.1.12"})
     for (size_t at; (at = xml.find(ip)) != std::string::npos;) xml.replace(at, strlen(ip), "127.0.0.1");
-  o.domain_id = 175;
+  o.domain_id = 35;
   o.config = xml;
   auto p = Participant::Create(o);
   EXPECT_TRUE(p.ok()) << p.message();
@@ -524,7 +524,7 @@ TEST(DdsDiscoveryTest, SeesParticipantsWithTheirUserData) {
   const std::string tag = UniqueTag("disc");
   auto make = [&](const std::string& ud) {
     ParticipantOptions o;
-    o.domain_id = 176;
+    o.domain_id = 36;
     o.run_tag = tag;
     o.config = LocalConfigUri();
     o.user_data = ud;
@@ -532,7 +532,7 @@ TEST(DdsDiscoveryTest, SeesParticipantsWithTheirUserData) {
   };
   auto learner = make("truav-learner " + tag), actor = make("truav-actor " + tag + " 0");
   ASSERT_TRUE(learner.ok() && actor.ok());
-  auto disc = Participant::Create(ParticipantOptions{176, tag, LocalConfigUri(), "monitor"});
+  auto disc = Participant::Create(ParticipantOptions{36, tag, LocalConfigUri(), "monitor"});
   ASSERT_TRUE(disc.ok());
   auto d = ParticipantDiscovery::Create(disc.value());
   ASSERT_TRUE(d.ok()) << d.message();
@@ -552,7 +552,7 @@ TEST(DdsDiscoveryTest, SeesParticipantsWithTheirUserData) {
 
 TEST(DdsPubSubTest, TakeWithInfiniteTimeoutReturnsAvailableData) {
   const std::string tag = UniqueTag("inf");
-  auto p = testing::MakeParticipant(177, tag);
+  auto p = testing::MakeParticipant(37, tag);
   ASSERT_TRUE(p);
   auto sub = testing::Must(WeightsSubscriber::Create(p));
   auto pub = testing::Must(WeightsPublisher::Create(p));

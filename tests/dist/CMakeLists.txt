@@ -1,5 +1,5 @@
 # Distributed-run tests: the actor and learner loops over in-memory channels (loop_test.cc) and
-# the programs as real processes over real DDS on loopback (process_test.cc, domains 200-230).
+# the programs as real processes over real DDS on loopback (process_test.cc, domains 60-70).
 set(TRUAV_DIST_TEST_DEFS
   TRUAV_DIST_TEST_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/small.pbtxt"
   TRUAV_LEARNER_BIN="$<TARGET_FILE:truav-learner>"

@@ -1,6 +1,6 @@
 // The distributed run as real processes over real DDS on loopback (deploy/cyclonedds-local.xml):
 // truav-learner, truav-actor, truav-launch and truav-monitor as built. Each test uses its own
-// domain id (200-230) and run tag, a small fast config (tests/dist/small.pbtxt), and kills its
+// domain id (60-70) and run tag, a small fast config (tests/dist/small.pbtxt), and kills its
 // processes on exit (proc::Supervisor's destructor).
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -79,7 +79,7 @@ int CountRole(const google::protobuf::Struct& s, const std::string& role) {
 }
 
 TEST(DistProcessTest, TrainsOverDdsAndMonitorSeesBothParticipants) {
-  const int domain = 200;
+  const int domain = 60;
   const std::string tag = "t200_" + std::to_string(getpid());
   TempDir dir("train");
   const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
@@ -115,7 +115,7 @@ TEST(DistProcessTest, TrainsOverDdsAndMonitorSeesBothParticipants) {
 }
 
 TEST(DistProcessTest, LateActorReceivesTheCurrentWeightsAtOnce) {
-  const int domain = 201;
+  const int domain = 61;
   const std::string tag = "t201_" + std::to_string(getpid());
   TempDir dir("late");
   const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
@@ -159,7 +159,7 @@ TEST(DistProcessTest, LateActorReceivesTheCurrentWeightsAtOnce) {
 }
 
 TEST(DistProcessTest, KilledActorIsRestartedByLauncherAndNoSegmentIsUsedTwice) {
-  const int domain = 202;
+  const int domain = 62;
   const std::string tag = "t202_" + std::to_string(getpid());
   TempDir dir("kill_actor");
   const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
@@ -221,7 +221,7 @@ bool ProcessAlive(pid_t pid) {
 // A SIGKILLed truav-launch leaves no learner or actor behind to keep training (and a second
 // learner on the same run dir would be refused by its lock).
 TEST(DistProcessTest, KilledLauncherTakesItsLearnerAndActorsAlong) {
-  const int domain = 207;
+  const int domain = 67;
   const std::string tag = "t207_" + std::to_string(getpid());
   TempDir dir("kill_launch");
   const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
@@ -270,7 +270,7 @@ TEST(DistProcessTest, RefusedResumeLeavesTheRunConfigUntouched) {
   proc::Supervisor sup;
   ASSERT_TRUE(sup.Start({"launch",
                          {TRUAV_LAUNCH_BIN, "--config", config, "--run-dir", run, "--actors",
-                          "1", "--domain", "208", "--tag", "t208_" + std::to_string(getpid()),
+                          "1", "--domain", "68", "--tag", "t208_" + std::to_string(getpid()),
                           "--resume"},
                          dir / "launch.log", false}).ok());
   EXPECT_EQ(testing::WaitExit(sup, "launch", 30s), 1);
@@ -281,7 +281,7 @@ TEST(DistProcessTest, RefusedResumeLeavesTheRunConfigUntouched) {
 }
 
 TEST(DistProcessTest, KilledLearnerResumesFromCheckpointAndActorFollowsWithoutRestart) {
-  const int domain = 203;
+  const int domain = 63;
   const std::string tag = "t203_" + std::to_string(getpid());
   TempDir dir("kill_learner");
   const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
@@ -361,7 +361,7 @@ dds::Segment ValidSegment(uint32_t steps, uint64_t version, uint64_t seq) {
 }
 
 TEST(DistProcessTest, MalformedAndMismatchedSegmentsAreRejectedCountedAndSurvived) {
-  const int domain = 204;
+  const int domain = 64;
   const std::string tag = "t204_" + std::to_string(getpid());
   TempDir dir("malformed");
   const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
@@ -410,16 +410,16 @@ TEST(DistProcessTest, RunsWithDifferentDomainsOrTagsDoNotSeeEachOther) {
   TempDir a("iso_a"), b("iso_b"), c("iso_c");
   const std::string config = testing::WriteConfig(a, "dist { max_iterations: 100000 }");
   proc::Supervisor sup;
-  // Run A: learner + actor on (205, tag). B: same domain, other tag. C: other domain, same tag.
-  ASSERT_TRUE(sup.Start({"la", testing::Learner(config, a.path(), 205, tag), a / "l.log",
+  // Run A: learner + actor on (65, tag). B: same domain, other tag. C: other domain, same tag.
+  ASSERT_TRUE(sup.Start({"la", testing::Learner(config, a.path(), 65, tag), a / "l.log",
                          false}).ok());
-  ASSERT_TRUE(sup.Start({"lb", testing::Learner(config, b.path(), 205, tag + "_b"), b / "l.log",
+  ASSERT_TRUE(sup.Start({"lb", testing::Learner(config, b.path(), 65, tag + "_b"), b / "l.log",
                          false}).ok());
-  ASSERT_TRUE(sup.Start({"lc", testing::Learner(config, c.path(), 206, tag), c / "l.log",
+  ASSERT_TRUE(sup.Start({"lc", testing::Learner(config, c.path(), 66, tag), c / "l.log",
                          false}).ok());
-  ASSERT_TRUE(sup.Start({"actor", testing::Actor(config, 0, 205, tag), a / "a.log", false}).ok());
+  ASSERT_TRUE(sup.Start({"actor", testing::Actor(config, 0, 65, tag), a / "a.log", false}).ok());
   ASSERT_TRUE(WaitFor([&] { return Rows(a) >= 5; }, 30s));
-  const google::protobuf::Struct snap_c = MonitorOnce(206, tag, c);
+  const google::protobuf::Struct snap_c = MonitorOnce(66, tag, c);
   EXPECT_EQ(CountRole(snap_c, "actor"), 0);
   EXPECT_EQ(CountRole(snap_c, "learner"), 1);  // only C's own learner
   EXPECT_EQ(snap_c.fields().at("actors").list_value().values_size(), 0);
