@@ -423,7 +423,7 @@ TEST(DistProcessTest, RunsWithDifferentDomainsOrTagsDoNotSeeEachOther) {
   EXPECT_EQ(CountRole(snap_c, "actor"), 0);
   EXPECT_EQ(CountRole(snap_c, "learner"), 1);  // only C's own learner
   EXPECT_EQ(snap_c.fields().at("actors").list_value().values_size(), 0);
-  for (const std::string& l : {"la", "lb", "lc", "actor"}) EXPECT_EQ(testing::Terminate(sup, l), 0);
+  for (const char* l : {"la", "lb", "lc", "actor"}) EXPECT_EQ(testing::Terminate(sup, l), 0);
   EXPECT_EQ(Rows(b), 0u);
   EXPECT_EQ(Rows(c), 0u);
   EXPECT_NE(testing::ReadText(b / "l.log").find("waiting for segments"), std::string::npos);
