@@ -4,7 +4,8 @@ test set, and how long did training take to meet it on the validation set?
 
 Reads RUN/criterion.json (written by the learner, dist.stop_at_criterion) and RUN/eval/summary.json
 (truav-eval on the test seed). Prints the test result, then one last line with the verdict.
-Exit 0 whether or not the criterion is met; 1 when a file is missing or malformed.
+Exit 0 whether or not the criterion is met (and when the run had no criterion: no
+criterion.json); 1 when a file is malformed or eval/summary.json is missing.
 
 Usage: deploy/verdict.py RUN_DIR
 """
@@ -29,12 +30,8 @@ def main():
     run = sys.argv[1]
     summary = load(os.path.join(run, "eval", "summary.json"))
     crit_path = os.path.join(run, "criterion.json")
-    if not os.path.exists(crit_path):
-        sys.exit(f"{crit_path}: missing (dist.stop_at_criterion.every_iterations is 0 in the run's "
-                 "config, so there is no criterion to judge by)")
-    crit = load(crit_path)
+    crit = load(crit_path) if os.path.exists(crit_path) else None
     try:
-        c = crit["criterion"]
         angles = [summary[f"final_{k}_deg"]["mean_abs"] for k in ("roll", "pitch", "yaw")]
         speed = summary["final_speed_m_s"]["mean"]
         success = summary["success_rate"]
@@ -47,6 +44,14 @@ def main():
     print(f"[run] test (seed {seed}, {episodes} episodes): success {100 * success:.1f} %; mean "
           f"|final roll| {angles[0]:.2f}, |pitch| {angles[1]:.2f}, |yaw| {angles[2]:.2f} deg; "
           f"speed {speed:.2f} m/s; mean |z - 5| {z:.2f} m, |y| {y:.2f} m")
+    if crit is None:
+        print("[run] no success criterion to judge by: the run's config has "
+              "dist.stop_at_criterion.every_iterations 0 (no criterion.json)")
+        return
+    try:
+        c = crit["criterion"]
+    except KeyError as e:
+        sys.exit(f"{crit_path}: lacks {e}")
     bar = (f">= {100 * c['min_success_rate']:g} % success, mean |final angle| < "
            f"{c['max_mean_abs_angle_deg']:g} deg, mean speed in [{c['min_mean_speed_m_s']:g}, "
            f"{c['max_mean_speed_m_s']:g}] m/s")
