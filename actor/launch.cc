@@ -83,6 +83,20 @@ int RunLaunch(const LaunchOptions& o) {
     spdlog::error("{}", config.message());
     return 1;
   }
+  if (!o.tag && config.value().dist().run_tag() == dist::kAutoRunTag) {
+    // A tag of this run's own, kept in its config.pbtxt below. A resume keeps the tag the run
+    // already has, so that actors started for it elsewhere find the learner again.
+    std::string tag = dist::DeriveRunTag(o.run_dir);
+    const fs::path kept = fs::path(o.run_dir) / "config.pbtxt";
+    std::error_code ec;
+    if (o.resume && fs::exists(kept, ec)) {
+      StatusOr<config::RunConfig> before = config::LoadRunConfig(kept.string(), {"dist"});
+      if (before.ok() && before.value().dist().run_tag() != dist::kAutoRunTag) {
+        tag = before.value().dist().run_tag();
+      }
+    }
+    config.value().mutable_dist()->set_run_tag(tag);
+  }
   StatusOr<dist::RunIdentity> run = dist::ResolveRun(config.value().dist(), o.domain, o.tag);
   if (!run.ok()) {
     spdlog::error("{}", run.message());

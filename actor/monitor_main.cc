@@ -6,12 +6,14 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <thread>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include "actor/monitor.h"
+#include "common/config/load.h"
 #include "common/dds/dds.h"
 #include "learner/dist/process.h"
 
@@ -20,11 +22,15 @@ using namespace truav;
 int main(int argc, char** argv) {
   CLI::App app{"truav-monitor: watches a distributed truav run over DDS"};
   int domain = 0;
-  std::string tag = "truav", log_level = "warn";
+  std::string tag = "truav", log_level = "warn", run_dir;
   bool once = false;
   double wait_s = 5, refresh_s = 1, actor_timeout_s = 10;
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--tag", tag, "run tag");
+  auto* tag_opt = app.add_option("--tag", tag, "run tag");
+  auto* domain_opt = app.get_option("--domain");
+  app.add_option("--run-dir", run_dir,
+                 "a run directory of truav-launch: domain and tag from its config.pbtxt (the "
+                 "flags override them)");
   app.add_flag("--once", once, "print one JSON snapshot and exit");
   app.add_option("--wait-s", wait_s,
                  "--once: listen at most this long (stops early once the learner's metrics and "
@@ -40,6 +46,13 @@ int main(int argc, char** argv) {
   Status s = dist::SetLogLevel(log_level);
   if (!s.ok()) return dist::Fail(s.message());
   const std::atomic<bool>& stop = dist::InstallStopSignals();
+  if (!run_dir.empty()) {
+    const std::string path = (std::filesystem::path(run_dir) / "config.pbtxt").string();
+    StatusOr<config::RunConfig> c = config::LoadRunConfig(path, {"dist"});
+    if (!c.ok()) return dist::Fail(c.message());
+    if (domain_opt->count() == 0) domain = static_cast<int>(c.value().dist().domain_id());
+    if (tag_opt->count() == 0) tag = c.value().dist().run_tag();
+  }
   config::DistConfig none;
   StatusOr<dist::RunIdentity> run = dist::ResolveRun(none, domain, tag);
   if (!run.ok()) return dist::Fail(run.message());

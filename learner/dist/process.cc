@@ -3,6 +3,11 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cctype>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <random>
 #include <sstream>
 
 #include <spdlog/spdlog.h>
@@ -63,6 +68,23 @@ StatusOr<RunIdentity> ResolveRun(const config::DistConfig& dist, std::optional<i
   Status s = dds::CheckRunTag(run.run_tag);
   if (!s.ok()) return Status::Error("--tag: " + s.message());
   return run;
+}
+
+std::string DeriveRunTag(const std::string& run_dir) {
+  std::filesystem::path p(run_dir);
+  while (!p.empty() && p.filename().empty()) p = p.parent_path();  // "runs/x/" -> "runs/x"
+  std::string base;
+  for (char c : p.filename().string()) {
+    if (base.size() >= 40) break;
+    base += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  }
+  if (base.empty()) base = "run";
+  std::random_device rd;
+  const uint64_t r = (static_cast<uint64_t>(rd()) << 32) ^ rd() ^
+                     static_cast<uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+  char hex[16];
+  std::snprintf(hex, sizeof hex, "%012llx", static_cast<unsigned long long>(r & 0xffffffffffffULL));
+  return base + "_" + hex;
 }
 
 std::string HostName() {

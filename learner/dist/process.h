@@ -37,6 +37,13 @@ struct RunIdentity {
 StatusOr<RunIdentity> ResolveRun(const config::DistConfig& dist, std::optional<int> domain_flag,
                                  std::optional<std::string> tag_flag);
 
+// The run tag dist.run_tag "auto" asks truav-launch for (kAutoRunTag): the run directory's name
+// reduced to [A-Za-z0-9_] (at most 40 characters) plus "_" and 12 random hex digits, so that two
+// runs started with the same settings never share a tag. truav-launch keeps it in the run's
+// config.pbtxt, so a resume from that config finds its actors again.
+inline constexpr char kAutoRunTag[] = "auto";
+std::string DeriveRunTag(const std::string& run_dir);
+
 // "role=<role> tag=<tag> pid=<pid> host=<host>[ <extra>]": the DCPSParticipant user_data truav
 // processes announce themselves with (truav-monitor parses it with ParseUserData).
 std::string MakeUserData(const std::string& role, const RunIdentity& run,

@@ -13,6 +13,7 @@
 #include "learner/checkpoint.h"
 #include "learner/dist/dds_experience_source.h"
 #include "learner/dist/learner_process.h"
+#include "learner/dist/process.h"
 
 namespace truav::dist {
 namespace {
@@ -383,6 +384,18 @@ TEST(LearnerProcessTest, RunDirectoryIsLockedByOneLearner) {
   }
   { RunDirLock released = std::move(first.value()); }
   EXPECT_TRUE(RunDirLock::Acquire(dir.path()).ok());
+}
+
+TEST(DistConfigTest, DerivedRunTagsAreValidAndDifferEveryTime) {
+  const std::string a = DeriveRunTag("runs/default-20261216-170000/");
+  const std::string b = DeriveRunTag("runs/default-20261216-170000");
+  EXPECT_EQ(a.rfind("default_20261216_170000_", 0), 0u) << a;
+  EXPECT_EQ(a.size(), std::string("default_20261216_170000_").size() + 12) << a;
+  EXPECT_NE(a, b);
+  EXPECT_TRUE(dds::CheckRunTag(a).ok()) << a;
+  const std::string long_name = DeriveRunTag("/tmp/" + std::string(200, 'x') + ".run");
+  EXPECT_TRUE(dds::CheckRunTag(long_name).ok()) << long_name;
+  EXPECT_TRUE(dds::CheckRunTag(DeriveRunTag("")).ok());
 }
 
 TEST(DistConfigTest, RulesRefuseBadValues) {

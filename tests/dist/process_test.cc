@@ -11,6 +11,7 @@
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
 
+#include "common/config/load.h"
 #include "common/dds/dds.h"
 #include "dist_test_util.h"
 #include "learner/checkpoint.h"
@@ -256,6 +257,26 @@ TEST(DistProcessTest, KilledLauncherTakesItsLearnerAndActorsAlong) {
   EXPECT_TRUE(learner::LoadLearner(run + "/checkpoint.bin").ok());
   if (ProcessAlive(learner)) kill(learner, SIGKILL);
   if (ProcessAlive(actor)) kill(actor, SIGKILL);
+}
+
+// Without --tag, truav-launch gives the run a tag of its own (dist.run_tag "auto") and keeps it
+// in the run's config.pbtxt, so two runs started alike never share one.
+TEST(DistProcessTest, LaunchDerivesARunTagOfItsOwn) {
+  TempDir dir("auto_tag");
+  const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 2 }");
+  const std::string run = dir / "my-run";
+  proc::Supervisor sup;
+  ASSERT_TRUE(sup.Start({"launch",
+                         {TRUAV_LAUNCH_BIN, "--config", config, "--run-dir", run, "--actors",
+                          "1", "--domain", "68"},
+                         dir / "launch.log", false}).ok());
+  EXPECT_EQ(testing::WaitExit(sup, "launch", 60s), 0) << testing::ReadText(dir / "launch.log");
+  StatusOr<config::RunConfig> kept = config::LoadRunConfig(run + "/config.pbtxt", {"dist"});
+  ASSERT_TRUE(kept.ok()) << kept.message();
+  const std::string tag = kept.value().dist().run_tag();
+  EXPECT_EQ(tag.rfind("my_run_", 0), 0u) << tag;
+  EXPECT_NE(testing::ReadText(run + "/logs/learner.log").find("tag " + tag), std::string::npos);
+  EXPECT_TRUE(learner::LoadLearner(run + "/checkpoint.bin").ok());
 }
 
 // A refused --resume (a corrupt checkpoint) leaves the run directory as it was: the run's
