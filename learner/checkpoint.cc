@@ -41,10 +41,6 @@ StatusOr<std::string> Unwrap(const std::string& bytes, const std::string& kind,
   return std::move(*e.mutable_payload());
 }
 
-Status WriteFile(const std::string& bytes, const std::string& path) {
-  return WriteFileAtomically(path, bytes);
-}
-
 StatusOr<std::string> ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status::Error(path + ": cannot open");
@@ -94,11 +90,11 @@ StatusOr<Learner> DecodeLearner(const std::string& bytes, const std::string& nam
 }
 
 Status SavePolicy(const Policy& policy, const std::string& path) {
-  return WriteFile(EncodePolicy(policy), path);
+  return WriteFileAtomically(path, EncodePolicy(policy));
 }
 
 Status SaveLearner(const Learner& learner, const std::string& path) {
-  return WriteFile(EncodeLearner(learner), path);
+  return WriteFileAtomically(path, EncodeLearner(learner));
 }
 
 StatusOr<Policy> LoadPolicy(const std::string& path) {

@@ -3,20 +3,26 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/sim/success.h"
+
 namespace truav::eval {
 namespace {
+
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
+
+sim::SuccessMisses<double> Misses(const config::Success& c, const config::Target& target,
+                                  const sim::Snapshot& last) {
+  const sim::Vec3<double> e{last.euler_rad.x(), last.euler_rad.y(), last.euler_rad.z()};
+  return sim::MissedSuccessBounds(c, target, e, last.position_W.y(), last.position_W.z(),
+                                  last.velocity_W.x());
 }
+
+}  // namespace
 
 bool IsSuccess(const config::Success& c, const config::Target& target, int max_steps,
                bool terminated, const sim::Snapshot& last) {
   if (terminated || last.step < max_steps) return false;
-  for (int k = 0; k < 3; ++k) {
-    if (!(std::abs(last.euler_rad[k]) <= c.euler_max_abs_rad())) return false;
-  }
-  return std::abs(last.position_W.z() - target.z_m()) <= c.z_max_dev_m() &&
-         std::abs(last.position_W.y() - target.y_m()) <= c.y_max_abs_m() &&
-         last.velocity_W.x() >= c.speed_min_m_s();
+  return Misses(c, target, last).any() == 0;
 }
 
 void EpisodeAccumulator::Clear() { *this = EpisodeAccumulator(); }
@@ -44,15 +50,11 @@ EpisodeRecord EpisodeAccumulator::Finish(uint64_t episode_id, bool terminated,
   r.success = IsSuccess(p.success, p.episode.target(), p.max_steps, terminated, last_);
   for (int k = 0; k < 3; ++k) r.final_euler_rad[k] = last_.euler_rad[k];
   if (!terminated && last_.step >= p.max_steps) {
-    const config::Success& c = p.success;
-    for (int k = 0; k < 3; ++k) {
-      r.failed_attitude = r.failed_attitude || !(std::abs(last_.euler_rad[k]) <= c.euler_max_abs_rad());
-    }
-    r.failed_altitude =
-        !(std::abs(last_.position_W.z() - p.episode.target().z_m()) <= c.z_max_dev_m());
-    r.failed_lateral =
-        !(std::abs(last_.position_W.y() - p.episode.target().y_m()) <= c.y_max_abs_m());
-    r.failed_speed = !(last_.velocity_W.x() >= c.speed_min_m_s());
+    const sim::SuccessMisses<double> m = Misses(p.success, p.episode.target(), last_);
+    r.failed_attitude = m.attitude != 0;
+    r.failed_altitude = m.altitude != 0;
+    r.failed_lateral = m.lateral != 0;
+    r.failed_speed = m.speed != 0;
   }
   r.final_speed_m_s = last_.velocity_W.x();
   r.final_altitude_error_m = last_.position_W.z() - p.episode.target().z_m();

@@ -206,8 +206,10 @@ void BatchEnv::StepPacket(int base, const double* actions, StepResult* out) {
   in.tilt = tilt_now;
   in.action = a;
   in.prev_action = prev;
-  for (int l = 0; l < kLanes; ++l) {
-    in.transition_end[l] = step_[base + l] + 1 == p_.episode.max_steps() ? 1.0 : 0.0;
+  if (p_.reward.k_transition_success() != 0) {
+    for (int l = 0; l < kLanes; ++l) {
+      in.transition_end[l] = step_[base + l] + 1 == p_.episode.max_steps() ? 1.0 : 0.0;
+    }
   }
   const std::array<Packet, kRewardTerms> terms =
       RewardTerms(p_.reward, p_.episode.target(), p_.success, in);

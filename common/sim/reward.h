@@ -4,6 +4,7 @@
 #include <array>
 
 #include "common/sim/dynamics.h"
+#include "common/sim/success.h"
 
 namespace truav::sim {
 
@@ -36,7 +37,8 @@ struct RewardInput {
   T tilt;                 // i_t (rad)
   std::array<T, 4> action, prev_action;  // network outputs after clipping, in [-1, 1]
   // 1 at the step that ends the evaluation episode (step sim.episode.max_steps: the end of the
-  // transition, where sim.success is judged), else 0. Training episodes may go on past it.
+  // transition, where sim.success is judged), else 0. Training episodes may go on past it. Read
+  // only when k_transition_success is not 0.
   T transition_end;
 };
 
@@ -78,15 +80,13 @@ std::array<T, kRewardTerms> RewardTerms(const config::Reward& c, const config::T
     t[kRewardPositionHold] = c.k_position() * Exp(dp2 * (-1.0 / (sp * sp)));
     t[kRewardSpeedHold] = c.k_speed() * Exp(dv * dv * (-1.0 / (sv * sv)));
     t[kRewardAttitudeHold] = c.k_attitude() * Exp(e2 * (-1.0 / (sa * sa)));
-    // sim.success at this state, as 1 or 0 (eval::IsSuccess's bounds).
-    const T one = Broadcast(1.0, in.y);
-    const double ea = success.euler_max_abs_rad();
-    const T ok = Select(Abs(e.x) <= ea, one, zero) * Select(Abs(e.y) <= ea, one, zero) *
-                 Select(Abs(e.z) <= ea, one, zero) *
-                 Select(Abs(dz) <= success.z_max_dev_m(), one, zero) *
-                 Select(Abs(dy) <= success.y_max_abs_m(), one, zero) *
-                 Select(in.vx_W >= success.speed_min_m_s(), one, zero);
-    t[kRewardTransitionSuccess] = c.k_transition_success() * in.transition_end * ok;
+    // Paid only at the end of the transition, and only when it is configured (the success
+    // check is skipped on the hot path otherwise).
+    t[kRewardTransitionSuccess] = zero;
+    if (c.k_transition_success() != 0) {
+      const T miss = MissedSuccessBounds(success, target, e, in.y, in.z, in.vx_W).any();
+      t[kRewardTransitionSuccess] = c.k_transition_success() * in.transition_end * (1.0 - miss);
+    }
   } else {
     t[kRewardPositionHold] = zero;
     t[kRewardSpeedHold] = zero;

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "common/eval/episode_stats.h"
 #include "common/eval/evaluate.h"
 #include "learner/policy_controller.h"
 
@@ -28,21 +29,15 @@ CriterionResult CriterionCheck::Check(const learner::Policy& policy) const {
   };
   const std::vector<eval::EpisodeRecord> records = eval::RunEpisodes(params_, controller, o, nullptr);
 
+  // The same statistics truav-eval reports (angles in degrees).
+  const eval::Summary sum = eval::Summarize(records);
   CriterionResult r;
-  r.episodes = static_cast<int>(records.size());
+  r.episodes = sum.episodes();
   r.gave_up_early = r.episodes < criterion_.episodes();
-  int successes = 0;
-  std::array<double, 3> angle{};
-  double speed = 0;
-  for (const eval::EpisodeRecord& e : records) {
-    successes += e.success;
-    for (int k = 0; k < 3; ++k) angle[k] += std::abs(e.final_euler_rad[k]);
-    speed += e.final_speed_m_s;
-  }
-  const double n = r.episodes > 0 ? r.episodes : 1;
-  r.success_rate = successes / n;
-  for (int k = 0; k < 3; ++k) r.mean_abs_final_angle_deg[k] = angle[k] / n * 180.0 / M_PI;
-  r.mean_final_speed_m_s = speed / n;
+  r.success_rate = sum.success_rate();
+  r.mean_abs_final_angle_deg = {sum.final_roll_deg().mean_abs(), sum.final_pitch_deg().mean_abs(),
+                                sum.final_yaw_deg().mean_abs()};
+  r.mean_final_speed_m_s = sum.final_speed_m_s().mean();
   bool angles_ok = true;
   for (double a : r.mean_abs_final_angle_deg) {
     angles_ok = angles_ok && a < criterion_.max_mean_abs_angle_deg();

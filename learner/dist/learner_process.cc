@@ -78,11 +78,18 @@ class ActorRoster {
   std::map<uint32_t, Clock::time_point> last_;
 };
 
-// <run-dir>/criterion.json: whether the criterion was met, when, and with what (r: the check that
+// One criterion check and when it ran.
+struct CheckRecord {
+  CriterionResult r;
+  int64_t iteration = 0, env_steps = 0;
+  double wall_s = 0;
+};
+
+// <run-dir>/criterion.json: whether the criterion was met, when, and with what (the check that
 // met it, or the last check when none did).
 Status WriteCriterionJson(const std::filesystem::path& dir, const config::StopAtCriterion& c,
-                          const CriterionResult& r, int64_t iteration, int64_t env_steps,
-                          double wall_s, double check_s, bool resumed) {
+                          const CheckRecord& check, double check_s, bool resumed) {
+  const CriterionResult& r = check.r;
   const auto& a = r.mean_abs_final_angle_deg;
   const std::string json = fmt::format(
       "{{\n  \"met\": {},\n  \"iteration\": {},\n  \"env_steps\": {},\n"
@@ -92,7 +99,7 @@ Status WriteCriterionJson(const std::filesystem::path& dir, const config::StopAt
       "\"mean_abs_final_yaw_deg\": {:.4f}, \"mean_final_speed_m_s\": {:.4f}}},\n"
       "  \"criterion\": {{\"min_success_rate\": {}, \"max_mean_abs_angle_deg\": {}, "
       "\"min_mean_speed_m_s\": {}, \"max_mean_speed_m_s\": {}}}\n}}\n",
-      r.met, iteration, env_steps, wall_s, resumed, check_s, c.seed(), r.episodes,
+      r.met, check.iteration, check.env_steps, check.wall_s, resumed, check_s, c.seed(), r.episodes,
       r.success_rate, a[0], a[1], a[2], r.mean_final_speed_m_s, c.min_success_rate(),
       c.max_mean_abs_angle_deg(), c.min_mean_speed_m_s(), c.max_mean_speed_m_s());
   return WriteFileAtomically((dir / "criterion.json").string(), json);
@@ -259,11 +266,8 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
     }
   }
   double check_seconds = 0;
-  bool criterion_met = false;
-  std::optional<CriterionResult> last_check;
-  int64_t last_check_iteration = 0, last_check_env_steps = 0;
-  double last_check_wall_s = 0;
-  while (result.ok() && !criterion_met) {
+  std::optional<CheckRecord> last_check;
+  while (result.ok() && !(last_check.has_value() && last_check->r.met)) {
     const int64_t it = learner.iteration();
     const double elapsed = Seconds(clock.Now() - start);
     if (options.max_iterations > 0 && it >= options.max_iterations) {
@@ -371,13 +375,11 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
     if (options.criterion != nullptr && options.criterion_every > 0 &&
         learner.iteration() % options.criterion_every == 0) {
       // The actors already run the new weights, so the check overlaps their next rollout.
-      const CriterionResult r = options.criterion->Check(learner.policy());
+      last_check = CheckRecord{options.criterion->Check(learner.policy()), learner.iteration(),
+                               static_cast<int64_t>(m.env_steps), 0};
+      const CriterionResult& r = last_check->r;
       check_seconds += r.seconds;
-      const double wall_s = Seconds(clock.Now() - start);
-      last_check = r;
-      last_check_iteration = learner.iteration();
-      last_check_env_steps = static_cast<int64_t>(m.env_steps);
-      last_check_wall_s = wall_s;
+      const double wall_s = last_check->wall_s = Seconds(clock.Now() - start);
       const auto& a = r.mean_abs_final_angle_deg;
       std::fprintf(validation, "%lld,%lld,%.3f,%d,%d,%.6f,%.4f,%.4f,%.4f,%.4f,%d,%.4f\n",
                    static_cast<long long>(learner.iteration()),
@@ -393,12 +395,10 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
                    r.mean_final_speed_m_s, r.met ? "MET" : "not met", r.seconds,
                    wall_s > 0 ? 100 * check_seconds / wall_s : 0.0);
       if (r.met) {
-        criterion_met = true;
         result = learner::SavePolicy(learner.policy(), (dir / "policy.bin").string());
         if (!result.ok()) break;
-        result = WriteCriterionJson(dir, options.criterion->criterion(), r, learner.iteration(),
-                                    static_cast<int64_t>(m.env_steps), wall_s, check_seconds,
-                                    first_iteration > 0);
+        result = WriteCriterionJson(dir, options.criterion->criterion(), *last_check,
+                                    check_seconds, first_iteration > 0);
         if (!result.ok()) break;
         spdlog::info("stop: the success criterion is met at iteration {} ({} env steps, {:.1f} s "
                      "of training); its policy is {}", learner.iteration(), m.env_steps, wall_s,
@@ -409,13 +409,12 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
   if (validation != nullptr) {
     std::fclose(validation);
     const double total = Seconds(clock.Now() - start);
-    if (!criterion_met && last_check.has_value()) {
+    if (last_check.has_value() && !last_check->r.met) {
       Status w = WriteCriterionJson(dir, options.criterion->criterion(), *last_check,
-                                    last_check_iteration, last_check_env_steps, last_check_wall_s,
                                     check_seconds, first_iteration > 0);
       if (!w.ok()) spdlog::warn("{}", w.message());
       spdlog::info("the success criterion was not met (last check at iteration {})",
-                   last_check_iteration);
+                   last_check->iteration);
     }
     spdlog::info("criterion checks took {:.1f} s of {:.1f} s ({:.1f}%)", check_seconds, total,
                  total > 0 ? 100 * check_seconds / total : 0.0);

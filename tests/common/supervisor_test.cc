@@ -10,6 +10,8 @@
 #include <fstream>
 #include <thread>
 
+#include "tests/common/process_util.h"
+
 namespace truav::proc {
 namespace {
 
@@ -123,14 +125,6 @@ TEST_F(SupervisorTest, ExecFailureExits127) {
 
 // A child must not outlive its supervisor: when the supervising process is SIGKILLed (as a
 // killed truav-launch would be), the kernel sends the child SIGTERM.
-bool Alive(pid_t pid) {
-  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-  std::string line;
-  if (!std::getline(stat, line)) return false;
-  const size_t close = line.rfind(')');
-  return close != std::string::npos && close + 2 < line.size() && line[close + 2] != 'Z';
-}
-
 TEST_F(SupervisorTest, ChildDiesWithItsSupervisor) {
   int fds[2];
   ASSERT_EQ(::pipe(fds), 0);
@@ -151,13 +145,13 @@ TEST_F(SupervisorTest, ChildDiesWithItsSupervisor) {
   ASSERT_EQ(::read(fds[0], &child, sizeof child), static_cast<ssize_t>(sizeof child));
   ::close(fds[0]);
   ASSERT_GT(child, 0);
-  EXPECT_TRUE(Alive(child));
+  EXPECT_TRUE(truav::testing::ProcessAlive(child));
   ASSERT_EQ(::kill(helper, SIGKILL), 0);
   int status = 0;
   ASSERT_EQ(::waitpid(helper, &status, 0), helper);
   bool gone = false;
   for (int i = 0; i < 1000 && !gone; ++i) {  // up to 10 s
-    gone = !Alive(child);
+    gone = !truav::testing::ProcessAlive(child);
     if (!gone) std::this_thread::sleep_for(10ms);
   }
   EXPECT_TRUE(gone) << "child " << child << " outlived its supervisor";

@@ -14,12 +14,14 @@
 #include "common/config/load.h"
 #include "common/dds/dds.h"
 #include "dist_test_util.h"
+#include "tests/common/process_util.h"
 #include "learner/checkpoint.h"
 
 namespace truav::dist {
 namespace {
 
 using namespace std::chrono_literals;
+using truav::testing::ProcessAlive;
 using testing::ReadAudit;
 using testing::ReadCsv;
 using testing::TempDir;
@@ -159,6 +161,31 @@ TEST(DistProcessTest, LateActorReceivesTheCurrentWeightsAtOnce) {
   ExpectAuditClean(dir / "segments.csv", 4);
 }
 
+// truav-launch with one actor on (domain, tag) for `config` into `run`.
+std::vector<std::string> LaunchArgs(const std::string& config, const std::string& run, int domain,
+                                    const std::string& tag) {
+  return {TRUAV_LAUNCH_BIN, "--config", config, "--run-dir", run, "--actors", "1",
+          "--domain", std::to_string(domain), "--tag", tag};
+}
+
+// The pid of the first actor whose status arrives with a pid other than `other` (0: any), or 0
+// when none does within the timeout.
+int32_t ActorPid(dds::ActorStatusSubscriber& status, int32_t other,
+                 std::chrono::milliseconds timeout) {
+  int32_t pid = 0;
+  WaitFor(
+      [&] {
+        std::vector<dds::ActorStatus> st;
+        (void)status.Take(&st, 100, 100ms);
+        for (const auto& s : st) {
+          if (s.pid != other) pid = s.pid;
+        }
+        return pid > 0;
+      },
+      timeout);
+  return pid;
+}
+
 TEST(DistProcessTest, KilledActorIsRestartedByLauncherAndNoSegmentIsUsedTwice) {
   const int domain = 62;
   const std::string tag = "t202_" + std::to_string(getpid());
@@ -166,11 +193,9 @@ TEST(DistProcessTest, KilledActorIsRestartedByLauncherAndNoSegmentIsUsedTwice) {
   const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
   const std::string run = dir / "run";
   proc::Supervisor sup;
-  ASSERT_TRUE(sup.Start({"launch",
-                         {TRUAV_LAUNCH_BIN, "--config", config, "--run-dir", run, "--actors",
-                          "1", "--domain", std::to_string(domain), "--tag", tag,
-                          "--record-segments"},
-                         dir / "launch.log", false}).ok());
+  std::vector<std::string> launch = LaunchArgs(config, run, domain, tag);
+  launch.push_back("--record-segments");
+  ASSERT_TRUE(sup.Start({"launch", launch, dir / "launch.log", false}).ok());
   auto p = Join(domain, tag);
   ASSERT_TRUE(p);
   auto status = dds::ActorStatusSubscriber::Create(p);
@@ -178,29 +203,11 @@ TEST(DistProcessTest, KilledActorIsRestartedByLauncherAndNoSegmentIsUsedTwice) {
   auto rows = [&] { return ReadCsv(run + "/metrics.csv").size(); };
   ASSERT_TRUE(WaitFor([&] { return rows() >= 3; }, 30s)) << testing::ReadText(dir / "launch.log");
   // The actor's pid from its status.
-  int32_t pid = 0;
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        std::vector<dds::ActorStatus> st;
-        (void)status.value()->Take(&st, 100, 100ms);
-        for (const auto& s : st) pid = s.pid;
-        return pid > 0;
-      },
-      10s));
+  const int32_t pid = ActorPid(*status.value(), 0, 10s);
+  ASSERT_GT(pid, 0);
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   const size_t before = rows();
-  int32_t new_pid = 0;
-  EXPECT_TRUE(WaitFor(
-      [&] {
-        std::vector<dds::ActorStatus> st;
-        (void)status.value()->Take(&st, 100, 100ms);
-        for (const auto& s : st) {
-          if (s.pid != pid) new_pid = s.pid;
-        }
-        return new_pid > 0;
-      },
-      20s))
-      << "no restarted actor";
+  EXPECT_GT(ActorPid(*status.value(), pid, 20s), 0) << "no restarted actor";
   EXPECT_TRUE(WaitFor([&] { return rows() >= before + 3; }, 30s)) << "training did not resume";
   EXPECT_EQ(testing::Terminate(sup, "launch", 40s), 0);
   const std::string log = testing::ReadText(dir / "launch.log");
@@ -209,14 +216,6 @@ TEST(DistProcessTest, KilledActorIsRestartedByLauncherAndNoSegmentIsUsedTwice) {
   EXPECT_TRUE(learner::LoadLearner(run + "/checkpoint.bin").ok());
   EXPECT_NE(testing::ReadText(run + "/config.pbtxt").find("envs_per_actor: 4"), std::string::npos);
   ExpectAuditClean(run + "/segments.csv", 4);
-}
-
-bool ProcessAlive(pid_t pid) {
-  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-  std::string line;
-  if (!std::getline(stat, line)) return false;
-  const size_t close = line.rfind(')');
-  return close != std::string::npos && close + 2 < line.size() && line[close + 2] != 'Z';
 }
 
 // A SIGKILLed truav-launch leaves no learner or actor behind to keep training (and a second
@@ -228,25 +227,16 @@ TEST(DistProcessTest, KilledLauncherTakesItsLearnerAndActorsAlong) {
   const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
   const std::string run = dir / "run";
   proc::Supervisor sup;
-  ASSERT_TRUE(sup.Start({"launch",
-                         {TRUAV_LAUNCH_BIN, "--config", config, "--run-dir", run, "--actors",
-                          "1", "--domain", std::to_string(domain), "--tag", tag},
-                         dir / "launch.log", false}).ok());
+  ASSERT_TRUE(sup.Start({"launch", LaunchArgs(config, run, domain, tag), dir / "launch.log",
+                         false}).ok());
   auto p = Join(domain, tag);
   ASSERT_TRUE(p);
   auto status = dds::ActorStatusSubscriber::Create(p);
   ASSERT_TRUE(status.ok());
   ASSERT_TRUE(WaitFor([&] { return ReadCsv(run + "/metrics.csv").size() >= 2; }, 30s))
       << testing::ReadText(dir / "launch.log");
-  int32_t actor = 0;
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        std::vector<dds::ActorStatus> st;
-        (void)status.value()->Take(&st, 100, 100ms);
-        for (const auto& s : st) actor = s.pid;
-        return actor > 0;
-      },
-      10s));
+  const int32_t actor = ActorPid(*status.value(), 0, 10s);
+  ASSERT_GT(actor, 0);
   const pid_t learner = std::stoi(testing::ReadText(run + "/learner.lock"));
   ASSERT_GT(learner, 0);
   ASSERT_TRUE(ProcessAlive(learner));
@@ -289,11 +279,9 @@ TEST(DistProcessTest, RefusedResumeLeavesTheRunConfigUntouched) {
   std::ofstream(run + "/config.pbtxt") << "# the config of the first start\n";
   std::ofstream(run + "/checkpoint.bin") << "not a checkpoint";
   proc::Supervisor sup;
-  ASSERT_TRUE(sup.Start({"launch",
-                         {TRUAV_LAUNCH_BIN, "--config", config, "--run-dir", run, "--actors",
-                          "1", "--domain", "68", "--tag", "t208_" + std::to_string(getpid()),
-                          "--resume"},
-                         dir / "launch.log", false}).ok());
+  std::vector<std::string> launch = LaunchArgs(config, run, 68, "t208_" + std::to_string(getpid()));
+  launch.push_back("--resume");
+  ASSERT_TRUE(sup.Start({"launch", launch, dir / "launch.log", false}).ok());
   EXPECT_EQ(testing::WaitExit(sup, "launch", 30s), 1);
   EXPECT_EQ(testing::ReadText(run + "/config.pbtxt"), "# the config of the first start\n");
   EXPECT_EQ(testing::ReadText(run + "/checkpoint.bin"), "not a checkpoint");
