@@ -329,15 +329,6 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
       }
       std::fflush(audit);
     }
-    if (options.checkpoint_every > 0 && learner.iteration() % options.checkpoint_every == 0) {
-      result = learner::SaveLearner(learner, CheckpointPath(options.run_dir));
-      if (!result.ok()) break;
-    }
-    if (options.keep_policy_every > 0 && learner.iteration() % options.keep_policy_every == 0) {
-      result = learner::SavePolicy(learner.policy(),
-                                   PolicySnapshotPath(options.run_dir, learner.iteration()));
-      if (!result.ok()) break;
-    }
     const auto t3 = clock.Now();
     const double wall = Seconds(t3 - t0);
     // DDS time of the metrics sample itself is counted in the next iteration.
@@ -348,6 +339,18 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
     if (!ms.ok()) spdlog::warn("publishing metrics: {}", ms.message());
     result = csv.value().Append(m);
     if (!result.ok()) break;
+    // The row goes to metrics.csv before the checkpoint: a learner killed in between leaves a
+    // row past its checkpoint, which the resume truncates, never a checkpoint without its row.
+    // The checkpoint's own time is counted in the next iteration's wall time.
+    if (options.checkpoint_every > 0 && learner.iteration() % options.checkpoint_every == 0) {
+      result = learner::SaveLearner(learner, CheckpointPath(options.run_dir));
+      if (!result.ok()) break;
+    }
+    if (options.keep_policy_every > 0 && learner.iteration() % options.keep_policy_every == 0) {
+      result = learner::SavePolicy(learner.policy(),
+                                   PolicySnapshotPath(options.run_dir, learner.iteration()));
+      if (!result.ok()) break;
+    }
 
     // Progress: remaining time from the mean iteration time of this process.
     const double per_it = m.wall_time_s / static_cast<double>(learner.iteration() - first_iteration);
