@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <set>
+#include <thread>
 
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
@@ -128,8 +129,16 @@ TEST(DistProcessTest, LateActorReceivesTheCurrentWeightsAtOnce) {
   ASSERT_TRUE(sup.Start({"actor-0", testing::Actor(config, 0, domain, tag), dir / "a0.log",
                          false}).ok());
   ASSERT_TRUE(WaitFor([&] { return Rows(dir) >= 3; }, 30s));
-  EXPECT_EQ(testing::Terminate(sup, "actor-0"), 0);  // the learner now waits at version V
-  const size_t v = Rows(dir);
+  EXPECT_EQ(testing::Terminate(sup, "actor-0"), 0);
+  // The learner may still finish an iteration from segments already received; V is the version
+  // it then waits at, once metrics.csv has stopped growing.
+  size_t v = Rows(dir);
+  for (int i = 0; i < 20; ++i) {
+    std::this_thread::sleep_for(500ms);
+    const size_t now = Rows(dir);
+    if (now == v) break;
+    v = now;
+  }
   auto p = Join(domain, tag);
   ASSERT_TRUE(p);
   auto status = dds::ActorStatusSubscriber::Create(p);
