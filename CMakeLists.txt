@@ -15,6 +15,13 @@ if(TRUAV_NATIVE)
   add_compile_options(-march=native)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# GCC 12 reports "'__Y' is (may be) used uninitialized" inside its own AVX-512 intrinsics when it
+# inlines Eigen's packet code (avx512fintrin.h: _mm512_unpacklo_pd, _mm512_max_pd, ...): a false
+# positive of the intrinsics' undefined-vector idiom, not of truav's code. With -march=native on
+# an AVX-512 machine only; a TRUAV_NATIVE=OFF build keeps both warnings.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND TRUAV_NATIVE)
+  add_compile_options(-Wno-maybe-uninitialized -Wno-uninitialized)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Protobuf 3.21 REQUIRED)

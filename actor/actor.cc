@@ -56,7 +56,6 @@ Actor::Actor(const sim::SimParams& params, const ActorOptions& options,
                                           sim::InitialMode::kRandom}),
       weights_(weights), segments_(segments), status_(status), clock_(clock),
       rejected_messages_(std::move(rejected_messages)), rng_(options.action_seed),
-      next_seq_(options.first_seq),
       actions_(static_cast<size_t>(options.num_envs) * sim::kActDim),
       log_prob_(options.num_envs), episode_return_(options.num_envs, 0.0),
       episode_length_(options.num_envs, 0), out_(options.num_envs) {
@@ -67,23 +66,56 @@ Status Actor::TakeWeights(dds::Duration timeout) {
   taken_.clear();
   StatusOr<size_t> n = weights_->Take(&taken_, 16, timeout);
   if (!n.ok()) return Status::Error("taking weights: " + n.message());
-  // Newest first: the first one that decodes wins.
+  // Newest first: the first one that is adopted wins.
+  constexpr size_t kMaxSessions = 1024;
   for (auto it = taken_.rbegin(); it != taken_.rend(); ++it) {
     ++counters_.weights_received;
+    const dds::PolicyWeights& w = *it;
+    const bool same_session = has_policy_ && w.learner_session == session_;
+    if (same_session && w.version == policy_.version() && w.checksum == checksum_) {
+      rollouts_left_ = options_.max_policy_lag + 1;  // the learner asks again for this version
+      break;
+    }
+    auto refuse = [&](const std::string& why) {
+      ++counters_.weights_not_newer;
+      if (counters_.weights_not_newer <= 5 || counters_.weights_not_newer % 1000 == 0)
+        spdlog::warn("actor {}: refused weights version {}: {} ({} so far)", options_.actor_id,
+                     w.version, why, counters_.weights_not_newer);
+    };
+    if (same_session && w.version <= policy_.version()) {
+      refuse("not newer than the current version " + std::to_string(policy_.version()));
+      continue;
+    }
+    if (!same_session && std::find(sessions_seen_.begin(), sessions_seen_.end(),
+                                    w.learner_session) != sessions_seen_.end()) {
+      refuse("from an earlier learner session");
+      continue;
+    }
     StatusOr<learner::Policy> p =
-        learner::DecodePolicy(it->policy, "weights version " + std::to_string(it->version));
+        learner::DecodePolicy(w.policy, "weights version " + std::to_string(w.version));
     if (!p.ok()) {
       ++counters_.weights_refused;
       spdlog::error("actor {}: refused weights: {}", options_.actor_id, p.message());
       continue;
     }
-    // The first policy and a version going down (a resumed learner) are worth a line.
-    const bool notable = !has_policy_ || p.value().version() < policy_.version();
+    if (p.value().version() != w.version) {
+      refuse("its policy payload says version " + std::to_string(p.value().version()));
+      continue;
+    }
+    // The first policy and a new learner session (a resumed learner) are worth a line.
+    const bool notable = !same_session;
     spdlog::log(notable ? spdlog::level::info : spdlog::level::debug,
-                "actor {}: policy version {}{}", options_.actor_id, p.value().version(),
-                has_policy_ ? " (was " + std::to_string(policy_.version()) + ")" : "");
+                "actor {}: policy version {}{}{}", options_.actor_id, p.value().version(),
+                has_policy_ ? " (was " + std::to_string(policy_.version()) + ")" : "",
+                has_policy_ && !same_session ? ", a new learner session" : "");
+    if (!same_session) {
+      sessions_seen_.push_back(w.learner_session);
+      if (sessions_seen_.size() > kMaxSessions) sessions_seen_.pop_front();
+    }
     policy_ = std::move(p).value();
     has_policy_ = true;
+    session_ = w.learner_session;
+    checksum_ = w.checksum;
     rollouts_left_ = options_.max_policy_lag + 1;
     break;
   }
@@ -127,6 +159,7 @@ void Actor::Rollout() {
     m.env_instance = static_cast<uint32_t>(s);
     m.policy_version = policy_.version();
     m.seq = next_seq_;
+    m.incarnation = options_.incarnation;
     m.num_steps = static_cast<uint32_t>(T);
     m.obs.resize(static_cast<size_t>(T) * kObsDim);
     m.actions.resize(static_cast<size_t>(T) * kActDim);
@@ -243,7 +276,11 @@ void Actor::PublishStatus() {
     st.episode_length_mean = len / k;
     st.success_rate = ok / k;
   }
-  st.messages_rejected = (rejected_messages_ ? rejected_messages_() : 0) + counters_.weights_refused;
+  st.weights_invalid = rejected_messages_ ? rejected_messages_() : 0;
+  st.weights_undecodable = counters_.weights_refused;
+  st.weights_not_newer = counters_.weights_not_newer;
+  st.segments_failed = counters_.segments_failed;
+  st.messages_rejected = st.weights_invalid + st.weights_undecodable + st.weights_not_newer;
   Status s = status_->Publish(st);
   if (!s.ok()) spdlog::debug("actor {}: status not published: {}", options_.actor_id, s.message());
 }

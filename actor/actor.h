@@ -1,8 +1,11 @@
 // The actor's loop (truav-actor): num_envs simulator instances stepped together with batched
 // policy inference; per policy version up to max_policy_lag + 1 rollouts of `steps` steps on
 // every instance (instances continue across rollouts and auto-reset inside them), one Segment
-// per instance and rollout; then it waits for newer weights. Any weights sample that arrives is
-// taken as the policy to run (its version may go down after a learner --resume). Status is
+// per instance and rollout; then it waits for newer weights. A weights sample is adopted only
+// when its version equals the one inside its policy payload and it either advances the version
+// of the current learner session, or opens a session never seen before (a resumed learner,
+// whose versions start again from its checkpoint); a repeat of the current sample grants another
+// lag + 1 rollouts; anything else (a replay, an old session) is refused and counted. Status is
 // published every status_period. The transport reaches it through dds::Sink/Source, so it runs
 // over DDS (main.cc) or InMemoryChannel (tests). Not thread-safe.
 #pragma once
@@ -36,9 +39,10 @@ struct ActorOptions {
   dds::Duration status_period = std::chrono::seconds(1);  // dist.status_period_s
   uint64_t env_seed = 0;     // initial states of the instances
   uint64_t action_seed = 0;  // action sampling
-  // seq of every instance's first segment; later ones count up by 1. A restarted actor must
-  // not reuse a (actor_id, instance, seq) key: main.cc passes the start time in microseconds.
-  uint64_t first_seq = 0;
+  // Names this process's segment streams: random and non-zero (main.cc draws it), so a
+  // restarted actor, whose seqs start again from 0, never repeats a (actor, instance,
+  // incarnation, seq) key.
+  uint64_t incarnation = 1;
   std::string host;
   int32_t pid = 0;
   int return_window = 100;   // episodes in the status's return statistics
@@ -57,6 +61,8 @@ struct ActorCounters {
   uint64_t segments_failed = 0;   // Publish failed (e.g. learner gone): dropped
   uint64_t weights_received = 0;
   uint64_t weights_refused = 0;   // did not decode into a policy
+  uint64_t weights_not_newer = 0; // version not advancing, disagreeing with the payload, or of
+                                  // a session seen before
   uint64_t env_steps = 0;
   uint64_t episodes = 0;
 };
@@ -100,9 +106,12 @@ class Actor {
 
   learner::Policy policy_;
   bool has_policy_ = false;
+  uint64_t session_ = 0;              // learner_session of the current policy
+  uint64_t checksum_ = 0;             // of the current policy's sample
+  std::deque<uint64_t> sessions_seen_;  // the most recent kMaxSessions, current last
   int rollouts_left_ = 0;  // with the current weights
   learner::Rng rng_;
-  uint64_t next_seq_;
+  uint64_t next_seq_ = 0;
   ActorCounters counters_;
 
   // Rollout buffers.

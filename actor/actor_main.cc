@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <optional>
+#include <random>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -56,10 +57,9 @@ int main(int argc, char** argv) {
   actor::ActorOptions options = actor::OptionsFromConfig(config.value(), actor_id);
   options.host = dist::HostName();
   options.pid = static_cast<int32_t>(getpid());
-  options.first_seq = static_cast<uint64_t>(
-      std::chrono::duration_cast<std::chrono::microseconds>(
-          std::chrono::system_clock::now().time_since_epoch())
-          .count());
+  options.incarnation = 0;
+  while (options.incarnation == 0)
+    options.incarnation = (uint64_t{std::random_device{}()} << 32) | std::random_device{}();
   const dds::WeightsSubscriber* w = weights.value().get();
   actor::Actor a(actor::TrainingParams(config.value()), options, weights.value().get(),
                  segments.value().get(), status.value().get(), &dds::SystemClock::Instance(),

@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -111,6 +112,20 @@ int RunLaunch(const LaunchOptions& o) {
     return 1;
   }
   const int actors = o.actors > 0 ? o.actors : DefaultActorCount();
+  {
+    // Each actor makes envs_per_actor segments per policy version; an iteration uses num_envs.
+    const int64_t made = int64_t{actors} * config.value().dist().envs_per_actor();
+    const int64_t used = config.value().learn().num_envs();
+    if (made > used) {
+      const int64_t fit = std::max<int64_t>(1, used / config.value().dist().envs_per_actor());
+      spdlog::warn("{} actors x {} environments (dist.envs_per_actor) make {} segments per policy "
+                   "version, but an iteration uses learn.num_envs = {}: about {:.0f}% of them "
+                   "will be dropped as stale. Use --actors {} or raise learn.num_envs to {}.",
+                   actors, config.value().dist().envs_per_actor(), made, used,
+                   100.0 * static_cast<double>(made - used) / static_cast<double>(made), fit,
+                   made);
+    }
+  }
   const fs::path dir(o.run_dir), logs = dir / "logs";
   std::error_code ec;
   fs::create_directories(logs, ec);

@@ -160,6 +160,10 @@ std::string MonitorView::Json(TimePoint now) const {
     Put(s, "episode_length_mean", st.episode_length_mean);
     Put(s, "success_rate", st.success_rate);
     Put(s, "messages_rejected", static_cast<double>(st.messages_rejected));
+    Put(s, "weights_invalid", static_cast<double>(st.weights_invalid));
+    Put(s, "weights_undecodable", static_cast<double>(st.weights_undecodable));
+    Put(s, "weights_not_newer", static_cast<double>(st.weights_not_newer));
+    Put(s, "segments_failed", static_cast<double>(st.segments_failed));
   }
   Put(&root, "actors_alive", alive);
   Put(&root, "env_steps_per_s", rate);
@@ -191,6 +195,14 @@ std::string MonitorView::Json(TimePoint now) const {
     Put(s, "actors_alive", m.actors_alive);
     Put(s, "segments_used", static_cast<double>(m.segments_used));
     Put(s, "segments_dropped", static_cast<double>(m.segments_dropped));
+    Put(s, "segments_invalid", static_cast<double>(m.segments_invalid));
+    Put(s, "segments_stale", static_cast<double>(m.segments_stale));
+    Put(s, "segments_ahead", static_cast<double>(m.segments_ahead));
+    Put(s, "segments_duplicate", static_cast<double>(m.segments_duplicate));
+    Put(s, "segments_seq_jump", static_cast<double>(m.segments_seq_jump));
+    Put(s, "segments_wrong_shape", static_cast<double>(m.segments_wrong_shape));
+    Put(s, "segments_logprob_mismatch", static_cast<double>(m.segments_logprob_mismatch));
+    Put(s, "status_invalid", static_cast<double>(m.status_invalid));
     Put(s, "age_s", Age(now, metrics_received_));
   } else {
     (*root.mutable_fields())["learner"].set_null_value(pb::NULL_VALUE);

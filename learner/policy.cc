@@ -48,6 +48,18 @@ void Policy::Act(const double* obs, int n, Rng& rng, double* actions, double* lo
   lp = (-0.5f * eps_.array().square().colwise().sum()).cast<double>().transpose() + constant;
 }
 
+void Policy::LogProb(const double* obs, int n, const double* actions, double* log_prob) {
+  Forward(obs, n);
+  Eigen::Map<const Eigen::Array<float, kActDim, 1>> log_std(log_std_.data());
+  const Eigen::Array<double, kActDim, 1> inv_sigma = (-log_std.cast<double>()).exp();
+  Eigen::Map<const Eigen::Matrix<double, kActDim, Eigen::Dynamic>> a(actions, kActDim, n);
+  const Eigen::ArrayXXd z =
+      (a - ws_.output().cast<double>()).array().colwise() * inv_sigma;
+  const double constant = -log_std.cast<double>().sum() - kActDim * kHalfLog2Pi;
+  Eigen::Map<Eigen::VectorXd> lp(log_prob, n);
+  lp = (-0.5 * z.square().colwise().sum()).transpose() + constant;
+}
+
 void Policy::Mean(const double* obs, int n, double* actions) {
   Forward(obs, n);
   Eigen::Map<Eigen::Matrix<double, kActDim, Eigen::Dynamic>> a(actions, kActDim, n);
@@ -102,7 +114,10 @@ StatusOr<std::vector<float>> MlpFromProto(const learn::Mlp& p, int in, int out,
                                           const std::string& where, MlpShape* shape) {
   if (p.sizes_size() < 2 || p.sizes(0) != in || p.sizes(p.sizes_size() - 1) != out) {
     std::string got;
-    for (int s : p.sizes()) got += (got.empty() ? "" : ",") + std::to_string(s);
+    for (int s : p.sizes()) {
+      if (!got.empty()) got += ',';
+      got += std::to_string(s);
+    }
     return Status::Error(where + ": network sizes [" + got + "] do not go from " +
                          std::to_string(in) + " inputs to " + std::to_string(out) + " outputs");
   }

@@ -27,6 +27,9 @@ class Policy {
   // n x kActDim, NOT clipped; the environment clips) and their log-densities log_prob[0, n).
   // Allocates only when n changes from the previous call.
   void Act(const double* obs, int n, Rng& rng, double* actions, double* log_prob);
+  // The log-densities log_prob[0, n) of given actions (row-major n x kActDim, unclipped) under
+  // this policy: what Act returned for them if it drew them (up to float rounding, ~1e-5).
+  void LogProb(const double* obs, int n, const double* actions, double* log_prob);
   // Deterministic mode for evaluation: the means mu(s), clipped to [-1, 1].
   void Mean(const double* obs, int n, double* actions);
 

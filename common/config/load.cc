@@ -84,12 +84,43 @@ class Locator {
 };
 
 StatusOr<std::string> ReadFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    return Status::Error(path + ": is a directory, not a config file");
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status::Error(path + ": cannot open config file");
   std::stringstream ss;
   ss << in.rdbuf();
   if (in.bad()) return Status::Error(path + ": read error");
   return ss.str();
+}
+
+// A '{' that is never closed (outside comments and strings) as "<line>: ...", or "". The parser
+// itself would report a missing '}' only where the next block's name is read as an unknown
+// field of the unclosed one.
+std::string UnbalancedBrace(const std::string& text) {
+  std::vector<int> open;  // 1-based lines of the '{' not yet closed
+  int line = 1;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char ch = text[i];
+    if (ch == '\n') {
+      ++line;
+    } else if (ch == '#') {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+    } else if (ch == '"' || ch == '\'') {
+      for (++i; i < text.size() && text[i] != ch && text[i] != '\n'; ++i) {
+        if (text[i] == '\\') ++i;
+      }
+      if (i < text.size() && text[i] == '\n') ++line;
+    } else if (ch == '{') {
+      open.push_back(line);
+    } else if (ch == '}') {
+      if (open.empty()) return "";  // a stray '}': the parser reports it where it stands
+      open.pop_back();
+    }
+  }
+  if (open.empty()) return "";
+  return std::to_string(open.back()) + ": this '{' is never closed (a '}' is missing)";
 }
 
 Status ParseOne(const std::string& text, ParsedFile& out) {
@@ -101,6 +132,17 @@ Status ParseOne(const std::string& text, ParsedFile& out) {
   parser.AllowUnknownField(false);
   parser.AllowUnknownExtension(false);
   if (!parser.ParseFromString(text, &out.message)) {
+    if (const std::string brace = UnbalancedBrace(text); !brace.empty()) {
+      const int at = std::stoi(brace) - 1;
+      std::istringstream lines(text);
+      std::string quoted;
+      for (int i = 0; i <= at && std::getline(lines, quoted); ++i) {
+      }
+      const size_t first = quoted.find_first_not_of(" \t");
+      return Status::Error(out.name + ":" + brace +
+                           (first != std::string::npos ? "  [in: " + quoted.substr(first) + "]"
+                                                       : ""));
+    }
     std::string message = out.name + ":" + (errors.error.empty() ? "parse error" : errors.error);
     // Quote the offending line, so the field is named even when the parser's message is
     // only about a token ("Expected double, got: ...").

@@ -33,7 +33,7 @@ struct Segment {
   uint32_t actor_id = 0;
   uint32_t env_instance = 0;
   uint64_t policy_version = 0;
-  uint64_t seq = 0;                     // per (actor_id, env_instance), consecutive from 0
+  uint64_t seq = 0;                     // per (actor_id, env_instance, incarnation): 0, 1, ...
   uint32_t num_steps = 0;               // T
   std::vector<double> obs;               // T x kObsDim: what the policy acted on
   std::vector<double> actions;           // T x kActDim: as sampled (before clipping)
@@ -46,6 +46,7 @@ struct Segment {
   std::vector<uint32_t> episode_lengths;
   std::vector<uint8_t> episode_success;  // 0 or 1
   int64_t timestamp_ns = 0;             // Unix ns; 0 = filled in by Publisher
+  uint64_t incarnation = 0;             // random, non-zero, per actor process
 };
 
 // Learner -> actors. policy is opaque bytes (a serialised Protobuf policy); checksum is
@@ -56,6 +57,7 @@ struct PolicyWeights {
   std::string policy;
   uint64_t checksum = 0;
   int64_t timestamp_ns = 0;
+  uint64_t learner_session = 0;  // random, non-zero, per learner process start
 };
 
 // Actor -> monitor (and learner), keyed by actor_id.
@@ -73,8 +75,10 @@ struct ActorStatus {
   double return_mean = 0, return_std = 0, return_min = 0, return_max = 0;
   double episode_length_mean = 0;
   double success_rate = 0;
-  uint64_t messages_rejected = 0;
+  uint64_t messages_rejected = 0;  // weights_invalid + weights_undecodable + weights_not_newer
   int64_t timestamp_ns = 0;
+  uint64_t weights_invalid = 0, weights_undecodable = 0, weights_not_newer = 0;
+  uint64_t segments_failed = 0;
 };
 
 // Learner -> monitor, one per iteration, keyed by run tag. All values must be finite.
@@ -94,9 +98,15 @@ struct LearnerMetrics {
   double wall_time_s = 0;
   uint32_t actors_alive = 0;
   uint64_t segments_used = 0;
-  uint64_t segments_dropped = 0;
+  uint64_t segments_dropped = 0;  // the sum of the segments_* counts below
   int64_t timestamp_ns = 0;
+  uint64_t segments_invalid = 0, segments_stale = 0, segments_ahead = 0, segments_duplicate = 0,
+           segments_seq_jump = 0, segments_wrong_shape = 0, segments_logprob_mismatch = 0;
+  uint64_t status_invalid = 0;
 };
+
+// A stream's seq may advance by at most this much from one accepted segment to the next.
+inline constexpr uint64_t kMaxSeqStep = 1024;  // == truav_msg_MAX_SEQ_STEP
 
 // FNV-1a 64 of bytes: PolicyWeights.checksum.
 uint64_t Checksum64(std::string_view bytes);

@@ -1,6 +1,7 @@
 #include "common/dds/pubsub.h"
 
 #include <algorithm>
+#include <type_traits>
 
 #include <spdlog/spdlog.h>
 
@@ -36,9 +37,16 @@ dds_qos_t* MakeQos(TopicKind kind, bool writer, const PublisherOptions& pub,
       break;
     case TopicKind::kSegments: {
       dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
-      dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
+      // The writer keeps the last max_samples (Cyclone never blocks a keep-last writer on a
+      // reader that does not acknowledge), so a reader that stops reading cannot stall the
+      // actors; the reader keeps all it has received, up to max_samples.
       const int32_t n = std::max<int32_t>(1, writer ? pub.max_samples : sub.max_samples);
-      dds_qset_resource_limits(q, n, DDS_LENGTH_UNLIMITED, n);
+      if (writer) {
+        dds_qset_history(q, DDS_HISTORY_KEEP_LAST, n);
+      } else {
+        dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
+        dds_qset_resource_limits(q, n, DDS_LENGTH_UNLIMITED, n);
+      }
       break;
     }
     case TopicKind::kActorStatus:
@@ -166,6 +174,18 @@ StatusOr<std::unique_ptr<Subscriber<Msg>>> Subscriber<Msg>::Create(
   s->topic_ = dds_create_topic(pp, Wire<Msg>::Descriptor(), s->topic_name_.c_str(), nullptr,
                                nullptr);
   if (s->topic_ < 0) return DdsError("creating DDS topic " + s->topic_name_, s->topic_);
+  if constexpr (std::is_same_v<Msg, Segment> || std::is_same_v<Msg, PolicyWeights>) {
+    // Validation as a topic filter: an invalid sample never enters the reader's cache, so a
+    // flood of bad samples cannot push out a good one (weights keep only the latest sample) or
+    // fill the cache and hold back the real writers (segments). These topics are keyless; the
+    // filter sees only samples with data.
+    dds_topic_filter filter{};
+    filter.mode = DDS_TOPIC_FILTER_SAMPLE_ARG;
+    filter.f.sample_arg = &Subscriber::Filter;
+    filter.arg = s.get();
+    const dds_return_t frc = dds_set_topic_filter_extended(s->topic_, &filter);
+    if (frc < 0) return DdsError("setting the validation filter on " + s->topic_name_, frc);
+  }
   dds_qos_t* qos = MakeQos(Wire<Msg>::kKind, false, PublisherOptions{}, options);
   s->reader_ = dds_create_reader(pp, s->topic_, qos, nullptr);
   dds_delete_qos(qos);
@@ -195,6 +215,17 @@ Subscriber<Msg>::~Subscriber() {
   if (guard_ > 0) dds_delete(guard_);
   if (reader_ > 0) dds_delete(reader_);  // also deletes the read condition
   if (topic_ > 0) dds_delete(topic_);
+}
+
+template <class Msg>
+bool Subscriber<Msg>::Filter(const void* sample, void* arg) {
+  auto* self = static_cast<Subscriber*>(arg);
+  const auto& c = *static_cast<const typename Wire<Msg>::C*>(sample);
+  if (auto rej = Wire<Msg>::Validate(c, self->participant_->run_tag())) {
+    self->CountRejection(*rej);
+    return false;
+  }
+  return true;
 }
 
 template <class Msg>

@@ -2,14 +2,17 @@
 //
 //   topic                      reliability  durability       history           resources
 //   truav/<tag>/weights        reliable     transient-local  keep-last 1       -
-//   truav/<tag>/segments       reliable     volatile         keep-all          bounded (options)
+//   truav/<tag>/segments       reliable     volatile         writer keep-last N, reader keep-all, bounded (options)
 //   truav/<tag>/actor_status   reliable     transient-local  keep-last 1/key   - (key actor_id)
 //   truav/<tag>/learner_metrics reliable    transient-local  keep-last 1/key   - (key run_tag)
 //
 // Weights: a late-joining actor receives the current policy at once. Segments: nothing is lost
-// while the learner keeps up; when its reader cache (SubscriberOptions::max_samples) is full the
-// writers block (flow control) for at most PublisherOptions::max_blocking and Publish then fails
-// with a timeout, so memory stays bounded on both sides. Status/metrics: a monitor started at any
+// while the learner keeps up; a writer never blocks on a reader that does not read (a stalled
+// third-party reader cannot stall the run): a reader whose cache (SubscriberOptions::max_samples)
+// stays full loses what the writer's last PublisherOptions::max_samples no longer hold, so memory
+// stays bounded on both sides. (A reader in the writer's own process is served synchronously by
+// Cyclone and can hold a write back for up to max_blocking.) Segments and weights are validated by a topic filter before they
+// enter the reader's cache, so a flood of invalid samples pushes nothing out. Status/metrics: a monitor started at any
 // time sees the latest sample of every actor and the learner's latest metrics.
 //
 // Subscriber::Take waits on a DDS waitset (never sleep-polls), skips samples without valid data,
@@ -39,10 +42,11 @@
 namespace truav::dds {
 
 struct PublisherOptions {
-  // A reliable write blocks at most this long when the writer's history or a reader's cache is
-  // full, then fails (Publisher::stats().timeouts counts these).
+  // A reliable write blocks at most this long when the writer cannot take it, then fails
+  // (Publisher::stats().timeouts counts these). The keep-last writers of all four topics do not
+  // wait for slow readers.
   Duration max_blocking = std::chrono::seconds(1);
-  // Segments only: at most this many samples in the writer's history (unacknowledged).
+  // Segments only: the writer keeps the last this many samples for retransmission.
   int32_t max_samples = 256;
   // Stamps timestamp_ns when a message leaves it 0. nullptr = SystemClock.
   const Clock* clock = nullptr;
@@ -128,6 +132,8 @@ class Subscriber final : public Source<Msg> {
   // Takes what is available without waiting; *taken counts all samples taken (valid or not).
   StatusOr<size_t> TakeAvailable(std::vector<Msg>* out, size_t max, size_t* taken);
   void CountRejection(const Rejection& r);
+  // The topic filter (called on Cyclone's receive thread): validates, counts rejections.
+  static bool Filter(const void* sample, void* arg);
 
   std::shared_ptr<Participant> participant_;
   std::string topic_name_;

@@ -15,6 +15,7 @@ static_assert(truav_msg_HOST_MAX == kMaxHostLength, "host length mismatch");
 static_assert(truav_msg_STEP_TERMINATED == kStepTerminated && truav_msg_STEP_TRUNCATED == kStepTruncated);
 static_assert(sizeof(truav_msg_Segment::run_tag) == kMaxRunTagLength + 1);
 static_assert(sizeof(truav_msg_ActorStatus::host) == kMaxHostLength + 1);
+static_assert(truav_msg_MAX_SEQ_STEP == kMaxSeqStep, "idl/truav_msgs.idl MAX_SEQ_STEP != kMaxSeqStep");
 
 const char* RejectReasonName(RejectReason reason) {
   switch (reason) {
@@ -134,6 +135,7 @@ void Wire<Segment>::ToWire(const Segment& m, std::string_view run_tag, int64_t n
   c->episode_lengths = Borrow<dds_sequence_unsigned_long>(m.episode_lengths);
   c->episode_success = Borrow<dds_sequence_octet>(m.episode_success);
   c->timestamp_ns = m.timestamp_ns != 0 ? m.timestamp_ns : now_ns;
+  c->incarnation = m.incarnation;
 }
 
 std::optional<Rejection> Wire<Segment>::Validate(const C& c, std::string_view run_tag) {
@@ -142,6 +144,7 @@ std::optional<Rejection> Wire<Segment>::Validate(const C& c, std::string_view ru
       !SeqOk(c.step_flags) || !SeqOk(c.final_obs) || !SeqOk(c.next_obs) ||
       !SeqOk(c.episode_returns) || !SeqOk(c.episode_lengths) || !SeqOk(c.episode_success))
     return Reject(RejectReason::kSizes, "sequence without buffer");
+  if (c.incarnation == 0) return Reject(RejectReason::kInvalidValue, "incarnation 0");
   const uint64_t T = c.num_steps;
   if (T < 1 || T > kMaxSegmentSteps)
     return Reject(RejectReason::kSizes, "num_steps " + std::to_string(T) + " outside [1, " +
@@ -199,6 +202,7 @@ void Wire<Segment>::FromWire(const C& c, Segment* m) {
   CopySeq(c.episode_lengths, &m->episode_lengths);
   CopySeq(c.episode_success, &m->episode_success);
   m->timestamp_ns = c.timestamp_ns;
+  m->incarnation = c.incarnation;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -218,11 +222,13 @@ void Wire<PolicyWeights>::ToWire(const PolicyWeights& m, std::string_view run_ta
   c->policy._release = false;
   c->checksum = m.checksum != 0 ? m.checksum : Checksum64(m.policy);
   c->timestamp_ns = m.timestamp_ns != 0 ? m.timestamp_ns : now_ns;
+  c->learner_session = m.learner_session;
 }
 
 std::optional<Rejection> Wire<PolicyWeights>::Validate(const C& c, std::string_view run_tag) {
   if (auto r = CheckHeader(c, run_tag)) return r;
   if (!SeqOk(c.policy)) return Reject(RejectReason::kSizes, "sequence without buffer");
+  if (c.learner_session == 0) return Reject(RejectReason::kInvalidValue, "learner_session 0");
   if (c.policy._length == 0 || c.policy._length > kMaxPolicyBytes)
     return Reject(RejectReason::kSizes, "policy of " + std::to_string(c.policy._length) +
                                             " bytes outside [1, " + std::to_string(kMaxPolicyBytes) +
@@ -241,6 +247,7 @@ void Wire<PolicyWeights>::FromWire(const C& c, PolicyWeights* m) {
   m->policy.assign(reinterpret_cast<const char*>(c.policy._buffer), c.policy._length);
   m->checksum = c.checksum;
   m->timestamp_ns = c.timestamp_ns;
+  m->learner_session = c.learner_session;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -251,7 +258,8 @@ void Wire<PolicyWeights>::FromWire(const C& c, PolicyWeights* m) {
   X(episode_length_mean) X(success_rate)
 #define TRUAV_STATUS_OTHERS(X) \
   X(actor_id) X(pid) X(num_envs) X(env_steps) X(episodes) X(segments_sent) X(policy_version) \
-  X(return_count) X(messages_rejected)
+  X(return_count) X(messages_rejected) X(weights_invalid) X(weights_undecodable) \
+  X(weights_not_newer) X(segments_failed)
 
 void Wire<ActorStatus>::ToWire(const ActorStatus& m, std::string_view run_tag, int64_t now_ns,
                                C* c) {
@@ -301,7 +309,9 @@ void Wire<ActorStatus>::FromWire(const C& c, ActorStatus* m) {
   X(time_dds_s) X(wall_time_s)
 #define TRUAV_METRICS_OTHERS(X) \
   X(iteration) X(env_steps) X(policy_version) X(episodes) X(actors_alive) X(segments_used) \
-  X(segments_dropped)
+  X(segments_dropped) X(segments_invalid) X(segments_stale) X(segments_ahead) \
+  X(segments_duplicate) X(segments_seq_jump) X(segments_wrong_shape) X(segments_logprob_mismatch) \
+  X(status_invalid)
 
 void Wire<LearnerMetrics>::ToWire(const LearnerMetrics& m, std::string_view run_tag,
                                   int64_t now_ns, C* c) {

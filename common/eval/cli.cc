@@ -63,6 +63,13 @@ Status ValidateEvalArgs(const EvalArgs& a) {
   }
   if (a.config_path.empty()) return bad("--config", "must name a file");
   if (a.episodes < 1) return bad("--episodes", "must be >= 1 (got " + std::to_string(a.episodes) + ")");
+  // Every episode's record is kept in memory until the summary is written.
+  constexpr long long kMaxEpisodes = 10'000'000;
+  if (a.episodes > kMaxEpisodes) {
+    return bad("--episodes", "must be <= " + std::to_string(kMaxEpisodes) + " (got " +
+                                 std::to_string(a.episodes) +
+                                 "); for more, run several evaluations with different --seed");
+  }
   if (a.initial != "random" && a.initial != "level") {
     return bad("--initial", "must be 'random' or 'level' (got '" + a.initial + "')");
   }

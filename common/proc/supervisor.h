@@ -61,7 +61,7 @@ class Supervisor {
     ChildSpec spec;
     pid_t pid = -1;
     bool stopping = false;
-    std::vector<std::chrono::steady_clock::time_point> restarts;
+    std::vector<std::chrono::steady_clock::time_point> restarts = {};
   };
   Child* Find(const std::string& name);
   const Child* Find(const std::string& name) const;

@@ -1,6 +1,7 @@
 #include "learner/dist/dds_experience_source.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <spdlog/spdlog.h>
 
@@ -19,13 +20,94 @@ DdsExperienceSource::DdsExperienceSource(dds::Source<dds::Segment>* segments,
     : source_(segments), options_(options), clock_(clock), stop_(stop),
       on_wait_(std::move(on_wait)) {}
 
+bool DdsExperienceSource::AdvanceStream(const dds::Segment& msg) {
+  const auto key = std::make_tuple(msg.actor_id, msg.env_instance, msg.incarnation);
+  auto it = streams_.find(key);
+  if (it == streams_.end()) {
+    if (streams_.size() >= kMaxStreams) {
+      auto oldest = streams_.begin();
+      for (auto j = streams_.begin(); j != streams_.end(); ++j) {
+        if (j->second.last_heard < oldest->second.last_heard) oldest = j;
+      }
+      streams_.erase(oldest);
+    }
+    streams_[key] = Stream{msg.seq, admitted_};
+    return true;
+  }
+  Stream& st = it->second;
+  if (msg.seq <= st.last_seq) {
+    ++counters_.duplicate;
+    spdlog::warn("dropped duplicate segment: actor {} instance {} seq {} (last seen {})",
+                 msg.actor_id, msg.env_instance, msg.seq, st.last_seq);
+    return false;
+  }
+  if (msg.seq - st.last_seq > dds::kMaxSeqStep) {
+    const uint64_t n = ++counters_.seq_jump;
+    if (n <= 5 || n % 1000 == 0)
+      spdlog::warn("dropped segment of actor {} instance {}: seq {} jumps {} past the stream's "
+                   "last {} (at most {} allowed; {} so far)", msg.actor_id, msg.env_instance,
+                   msg.seq, msg.seq - st.last_seq, st.last_seq, dds::kMaxSeqStep, n);
+    return false;
+  }
+  st.last_seq = msg.seq;
+  st.last_heard = admitted_;
+  return true;
+}
+
+bool DdsExperienceSource::LogProbsAgree(const dds::Segment& msg) {
+  learner::Policy* policy = nullptr;
+  for (learner::Policy& p : recent_) {
+    if (p.version() == msg.policy_version) policy = &p;
+  }
+  if (policy == nullptr) {
+    ++counters_.stale;
+    spdlog::debug("dropped segment of actor {}: policy version {} is not one this learner "
+                  "published", msg.actor_id, msg.policy_version);
+    return false;
+  }
+  using learner::kActDim;
+  using learner::kObsDim;
+  const int T = static_cast<int>(msg.num_steps);
+  const int n = std::min(T, kCheckedSteps);
+  check_obs_.resize(static_cast<size_t>(n) * kObsDim);
+  check_act_.resize(static_cast<size_t>(n) * kActDim);
+  check_lp_.resize(n);
+  std::vector<int> steps(n);
+  const double stride = static_cast<double>(T) / n;
+  const double offset = std::uniform_real_distribution<double>(0, stride)(pick_);
+  for (int i = 0; i < n; ++i) {
+    const int t = std::min(T - 1, static_cast<int>(offset + i * stride));
+    steps[i] = t;
+    std::copy_n(msg.obs.begin() + static_cast<size_t>(t) * kObsDim, kObsDim,
+                check_obs_.begin() + static_cast<size_t>(i) * kObsDim);
+    std::copy_n(msg.actions.begin() + static_cast<size_t>(t) * kActDim, kActDim,
+                check_act_.begin() + static_cast<size_t>(i) * kActDim);
+  }
+  policy->LogProb(check_obs_.data(), n, check_act_.data(), check_lp_.data());
+  for (int i = 0; i < n; ++i) {
+    const double claimed = msg.log_probs[steps[i]];
+    if (!(std::abs(check_lp_[i] - claimed) <= kLogProbTolerance)) {
+      const uint64_t k = ++counters_.logprob_mismatch;
+      if (k <= 5 || k % 1000 == 0)
+        spdlog::warn("dropped segment of actor {} instance {} seq {}: its log_probs disagree with "
+                     "policy version {} (step {}: {:.6g}, the policy gives {:.6g}; {} so far)",
+                     msg.actor_id, msg.env_instance, msg.seq, msg.policy_version, steps[i],
+                     claimed, check_lp_[i], k);
+      return false;
+    }
+  }
+  return true;
+}
+
 void DdsExperienceSource::Admit(dds::Segment&& msg, uint64_t v) {
+  ++admitted_;
   if (msg.num_steps != static_cast<uint32_t>(options_.steps)) {
     ++counters_.wrong_shape;
     spdlog::warn("dropped segment of actor {} instance {}: {} steps, this run uses {}",
                  msg.actor_id, msg.env_instance, msg.num_steps, options_.steps);
     return;
   }
+  if (!AdvanceStream(msg)) return;
   const uint64_t lag = static_cast<uint64_t>(options_.max_policy_lag);
   if (msg.policy_version > v) {
     ++counters_.ahead;
@@ -39,15 +121,7 @@ void DdsExperienceSource::Admit(dds::Segment&& msg, uint64_t v) {
                   "than {}", msg.actor_id, msg.policy_version, v, lag);
     return;
   }
-  const auto key = std::make_pair(msg.actor_id, msg.env_instance);
-  auto it = last_seq_.find(key);
-  if (it != last_seq_.end() && msg.seq <= it->second) {
-    ++counters_.duplicate;
-    spdlog::warn("dropped duplicate segment: actor {} instance {} seq {} (last used {})",
-                 msg.actor_id, msg.env_instance, msg.seq, it->second);
-    return;
-  }
-  last_seq_[key] = msg.seq;
+  if (!LogProbsAgree(msg)) return;
   pending_.push_back(std::move(msg));
 }
 
@@ -55,6 +129,10 @@ Status DdsExperienceSource::Collect(const learner::Policy& policy, learner::Segm
   const uint64_t v = policy.version();
   const int need = options_.num_segments;
   const uint64_t lag = static_cast<uint64_t>(options_.max_policy_lag);
+  // The policies segments may come from: the last lag + 1 versions this learner published.
+  if (!recent_.empty() && recent_.back().version() > v) recent_.clear();
+  if (recent_.empty() || recent_.back().version() != v) recent_.push_back(policy);
+  while (!recent_.empty() && recent_.front().version() + lag < v) recent_.pop_front();
   // Kept segments that have become stale under the new version.
   std::deque<dds::Segment> kept;
   for (dds::Segment& m : pending_) {
@@ -100,7 +178,7 @@ Status DdsExperienceSource::Collect(const learner::Policy& policy, learner::Segm
   for (int s = 0; s < need; ++s) {
     const dds::Segment& m = pending_.front();
     ExpandSegment(m, s, out);
-    last_batch_.push_back({m.actor_id, m.env_instance, m.seq, m.policy_version});
+    last_batch_.push_back({m.actor_id, m.env_instance, m.seq, m.policy_version, m.incarnation});
     pending_.pop_front();
   }
   counters_.used += need;

@@ -6,8 +6,16 @@
 //   - policy_version within [v - max_policy_lag, v] of the learner's policy version v, else
 //     dropped as stale (older) or ahead (newer: produced by a policy of a previous learner
 //     process, e.g. before a --resume);
-//   - (actor_id, env_instance, seq) never seen before: per stream only a seq greater than the
-//     last one used is accepted, else dropped as duplicate.
+//   - per stream (actor_id, env_instance, incarnation) the seq advances: a seq at or below the
+//     stream's last one is dropped as duplicate, a seq more than dds::kMaxSeqStep above it as
+//     seq_jump (and does not move the stream's mark, so one forged segment cannot shut a real
+//     stream out); a stream's first segment may start anywhere (a resumed learner joins actors
+//     mid-stream). At most kMaxStreams streams are remembered (the least recently heard go);
+//   - its log_probs agree with the policy of its policy_version (recomputed on kCheckedSteps
+//     random steps, within kLogProbTolerance nats), else dropped as logprob_mismatch: a segment
+//     sampled by another policy than it claims (forged or replayed weights) never reaches PPO.
+//     A version inside the lag bound whose policy this process never had (before a resume)
+//     counts as stale.
 // Segments that fit but are not needed for this batch are kept for the next one (and dropped
 // there if they have become stale). Works over any dds::Source (Subscriber or InMemoryChannel).
 // Not thread-safe.
@@ -19,12 +27,15 @@
 #include <deque>
 #include <functional>
 #include <map>
+#include <random>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include "common/dds/messages.h"
 #include "common/dds/transport.h"
 #include "learner/experience_source.h"
+#include "learner/policy.h"
 
 namespace truav::dist {
 
@@ -43,8 +54,12 @@ struct GatherCounters {
   uint64_t stale = 0;
   uint64_t ahead = 0;
   uint64_t duplicate = 0;
+  uint64_t seq_jump = 0;
   uint64_t wrong_shape = 0;
-  uint64_t dropped() const { return stale + ahead + duplicate + wrong_shape; }
+  uint64_t logprob_mismatch = 0;
+  uint64_t dropped() const {
+    return stale + ahead + duplicate + seq_jump + wrong_shape + logprob_mismatch;
+  }
 };
 
 // Passed to on_wait while a batch is incomplete.
@@ -57,11 +72,15 @@ struct WaitReport {
 // Where a segment of the last batch came from.
 struct SegmentKey {
   uint32_t actor_id = 0, env_instance = 0;
-  uint64_t seq = 0, policy_version = 0;
+  uint64_t seq = 0, policy_version = 0, incarnation = 0;
 };
 
 class DdsExperienceSource final : public learner::ExperienceSource {
  public:
+  static constexpr size_t kMaxStreams = 65536;
+  static constexpr int kCheckedSteps = 16;
+  static constexpr double kLogProbTolerance = 1e-2;
+
   // `segments`, `clock` and `stop` must outlive this object. Collect returns an error (and
   // stopped() is true) as soon as *stop is set.
   DdsExperienceSource(dds::Source<dds::Segment>* segments, const GatherOptions& options,
@@ -85,6 +104,15 @@ class DdsExperienceSource final : public learner::ExperienceSource {
  private:
   // Drops or keeps msg for version v (moves it into pending_ when it fits).
   void Admit(dds::Segment&& msg, uint64_t v);
+  // False (and counted) when msg's seq does not advance its stream properly; else moves the mark.
+  bool AdvanceStream(const dds::Segment& msg);
+  // False when msg's log_probs disagree with the policy of its version (or it is unknown).
+  bool LogProbsAgree(const dds::Segment& msg);
+
+  struct Stream {
+    uint64_t last_seq = 0;
+    uint64_t last_heard = 0;  // admission counter, for eviction
+  };
 
   dds::Source<dds::Segment>* source_;
   GatherOptions options_;
@@ -94,7 +122,11 @@ class DdsExperienceSource final : public learner::ExperienceSource {
   bool stopped_ = false;
   GatherCounters counters_;
   std::deque<dds::Segment> pending_;  // fitting segments not yet used
-  std::map<std::pair<uint32_t, uint32_t>, uint64_t> last_seq_;  // per (actor, instance) used/pending
+  std::map<std::tuple<uint32_t, uint32_t, uint64_t>, Stream> streams_;
+  uint64_t admitted_ = 0;
+  std::deque<learner::Policy> recent_;  // the policies of the last max_policy_lag + 1 versions
+  std::mt19937_64 pick_{std::random_device{}()};
+  std::vector<double> check_obs_, check_act_, check_lp_;
   std::map<uint32_t, std::chrono::steady_clock::time_point> last_heard_;
   std::vector<SegmentKey> last_batch_;
   std::vector<dds::Segment> taken_;

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <random>
 #include <map>
 #include <optional>
 
@@ -209,9 +210,13 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
       static_cast<int64_t>(options.gather.num_segments) * options.gather.steps;
   auto busy = [&] { return io.transport_busy_ns ? io.transport_busy_ns() : int64_t{0}; };
 
-  // Weights of the current policy; version = iteration (it may go down after --resume).
+  // Weights of the current policy; version = iteration, which starts again from the checkpoint
+  // after a --resume: a session of its own tells actors that this is a new learner.
+  uint64_t session = 0;
+  while (session == 0) session = (uint64_t{std::random_device{}()} << 32) | std::random_device{}();
   auto publish_weights = [&]() -> Status {
     dds::PolicyWeights w;
+    w.learner_session = session;
     w.version = static_cast<uint64_t>(learner.iteration());
     w.iteration = w.version;
     w.policy = learner::EncodePolicy(learner.policy());
@@ -318,14 +323,24 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
     m.learning_rate = Finite(st.learning_rate);
     m.actors_alive = roster.Alive(clock.Now());
     m.segments_used = source.counters().used;
-    m.segments_dropped = source.counters().dropped();
+    const GatherCounters& gc = source.counters();
+    m.segments_invalid = io.segments_invalid ? io.segments_invalid() : 0;
+    m.status_invalid = io.status_invalid ? io.status_invalid() : 0;
+    m.segments_stale = gc.stale;
+    m.segments_ahead = gc.ahead;
+    m.segments_duplicate = gc.duplicate;
+    m.segments_seq_jump = gc.seq_jump;
+    m.segments_wrong_shape = gc.wrong_shape;
+    m.segments_logprob_mismatch = gc.logprob_mismatch;
+    m.segments_dropped = gc.dropped() + m.segments_invalid;
     m.time_wait_s = Seconds(t1 - t0);
     m.time_update_s = Seconds(t2 - t1);
     if (audit != nullptr) {
       for (const SegmentKey& k : source.last_batch()) {
-        std::fprintf(audit, "%lld,%u,%u,%llu,%llu\n", static_cast<long long>(m.iteration),
+        std::fprintf(audit, "%lld,%u,%u,%llu,%llu,%llu\n", static_cast<long long>(m.iteration),
                      k.actor_id, k.env_instance, static_cast<unsigned long long>(k.seq),
-                     static_cast<unsigned long long>(k.policy_version));
+                     static_cast<unsigned long long>(k.policy_version),
+                     static_cast<unsigned long long>(k.incarnation));
       }
       std::fflush(audit);
     }
@@ -364,7 +379,8 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
       const double r = options.max_wall_time_s - m.wall_time_s;
       remaining = remaining < 0 ? r : std::min(remaining, r);
     }
-    const std::string of = options.max_iterations > 0 ? "/" + std::to_string(options.max_iterations) : "";
+    const std::string of =
+        options.max_iterations > 0 ? fmt::format("/{}", options.max_iterations) : std::string();
     spdlog::info("iter {}{} | steps {} | return {:.3f} | length {:.1f} | survived {:.0f}% crashed "
                  "{:.0f}% ({} episodes) | {:.0f} steps/s | elapsed {} | remaining {} | wait "
                  "{:.0f}% update {:.0f}% dds {:.2f}% | actors {} | dropped {}",
@@ -425,8 +441,10 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
   if (audit != nullptr) std::fclose(audit);
   if (source.stopped()) spdlog::info("stop requested");
   const GatherCounters& c = source.counters();
-  spdlog::info("segments: {} received, {} used; dropped {} stale, {} ahead, {} duplicate, {} "
-               "wrong length", c.received, c.used, c.stale, c.ahead, c.duplicate, c.wrong_shape);
+  spdlog::info("segments: {} received, {} used; dropped {} invalid, {} stale, {} ahead, {} "
+               "duplicate, {} seq jumps, {} wrong length, {} log-prob mismatches",
+               c.received, c.used, io.segments_invalid ? io.segments_invalid() : 0, c.stale,
+               c.ahead, c.duplicate, c.seq_jump, c.wrong_shape, c.logprob_mismatch);
   Status saved = learner::SaveLearner(learner, CheckpointPath(options.run_dir));
   if (saved.ok()) {
     spdlog::info("checkpoint at iteration {}: {}", learner.iteration(),

@@ -30,7 +30,7 @@ struct LearnerProcessOptions {
   int64_t max_env_steps = 0;
   double max_wall_time_s = 0;
   double actor_timeout_s = 10;  // an actor not heard from for this long is not alive
-  // Append (iteration, actor_id, env_instance, seq, policy_version) of every segment used to
+  // Append (iteration, actor_id, env_instance, seq, policy_version, incarnation) of every segment used to
   // <run-dir>/segments.csv, to audit that none is used twice or beyond the lag bound.
   bool record_segments = false;
   // Stop at a success criterion (dist.stop_at_criterion): check the current policy every
@@ -52,6 +52,8 @@ struct LearnerIo {
   // Total time spent inside the transport so far (ns), e.g. the sum of the DDS entities'
   // stats().busy_ns; empty = 0 (no DDS).
   std::function<int64_t()> transport_busy_ns;
+  // Samples the transport's validation dropped so far (Subscriber::rejected_total); empty = 0.
+  std::function<uint64_t()> segments_invalid, status_invalid;
   const dds::Clock* clock = nullptr;  // nullptr = SystemClock
 };
 

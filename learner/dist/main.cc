@@ -60,6 +60,10 @@ int main(int argc, char** argv) {
   auto participant = dist::JoinRun(run.value(), dist::MakeUserData("learner", run.value()));
   if (!participant.ok()) return dist::Fail(participant.message());
   auto p = participant.value();
+  // Discovery on loopback or a LAN takes well under a second.
+  if (Status one = dist::RefuseSecondLearner(p, run.value(), std::chrono::milliseconds(1000));
+      !one.ok())
+    return dist::Fail(one.message());
   auto segments = dds::SegmentSubscriber::Create(p);
   if (!segments.ok()) return dist::Fail(segments.message());
   auto weights = dds::WeightsPublisher::Create(p);
@@ -78,6 +82,8 @@ int main(int argc, char** argv) {
     return segments.value()->stats().busy_ns + weights.value()->stats().busy_ns +
            metrics.value()->stats().busy_ns + status.value()->stats().busy_ns;
   };
+  io.segments_invalid = [&] { return segments.value()->rejected_total(); };
+  io.status_invalid = [&] { return status.value()->rejected_total(); };
   dist::LearnerProcessOptions options = dist::OptionsFromConfig(config.value(), run_dir);
   options.record_segments = record_segments;
   spdlog::info("truav-learner: domain {} tag {} run dir {}{}", run.value().domain_id,

@@ -3,12 +3,15 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include <spdlog/spdlog.h>
 
@@ -111,6 +114,35 @@ std::string UserDataField(const std::string& user_data, const std::string& key) 
     }
   }
   return "";
+}
+
+Status RefuseSecondLearner(const std::shared_ptr<dds::Participant>& self, const RunIdentity& run,
+                           std::chrono::milliseconds window) {
+  StatusOr<std::unique_ptr<dds::ParticipantDiscovery>> d = dds::ParticipantDiscovery::Create(self);
+  if (!d.ok()) return d.status();
+  const std::string host = HostName();
+  const auto deadline = std::chrono::steady_clock::now() + window;
+  for (;;) {
+    StatusOr<std::vector<dds::DiscoveredParticipant>> alive = d.value()->Alive();
+    if (!alive.ok()) return alive.status();
+    for (const dds::DiscoveredParticipant& p : alive.value()) {
+      if (p.self || UserDataField(p.user_data, "role") != "learner" ||
+          UserDataField(p.user_data, "tag") != run.run_tag)
+        continue;
+      const std::string pid = UserDataField(p.user_data, "pid");
+      const std::string other_host = UserDataField(p.user_data, "host");
+      if (other_host == host && !pid.empty() && std::all_of(pid.begin(), pid.end(), ::isdigit) &&
+          kill(static_cast<pid_t>(std::stol(pid)), 0) != 0 && errno == ESRCH)
+        continue;  // a dead predecessor, still within its lease
+      return Status::Error("another learner (pid " + pid + " on " + other_host +
+                           ") already runs on DDS domain " + std::to_string(run.domain_id) +
+                           " with run tag '" + run.run_tag +
+                           "'; two learners on one tag would train on each other's segments: "
+                           "stop it, or give this run another --tag or --domain");
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return Status::Ok();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
 }
 
 StatusOr<std::shared_ptr<dds::Participant>> JoinRun(const RunIdentity& run,

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -54,6 +55,13 @@ std::string UserDataField(const std::string& user_data, const std::string& key);
 // Points CYCLONEDDS_URI at deploy/cyclonedds-local.xml unless set, and creates the participant.
 StatusOr<std::shared_ptr<dds::Participant>> JoinRun(const RunIdentity& run,
                                                     const std::string& user_data);
+
+// Another learner on this run's domain and tag, seen in participant discovery within `window`:
+// an error naming its pid and host, so that two runs never train on each other's segments. A
+// learner of this host whose pid is gone (a killed predecessor whose lease has not run out yet)
+// does not count. Ok when there is none.
+Status RefuseSecondLearner(const std::shared_ptr<dds::Participant>& self, const RunIdentity& run,
+                           std::chrono::milliseconds window);
 
 // This machine's host name ("unknown" if it cannot be read).
 std::string HostName();

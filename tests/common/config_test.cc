@@ -113,7 +113,7 @@ TEST_F(ConfigFiles, UnknownFieldIsRefusedWithItsName) {
   auto c = LoadRunConfig(Write("bad.pbtxt", text));
   ASSERT_FALSE(c.ok());
   EXPECT_NE(c.message().find("wingspan_typo"), std::string::npos) << c.message();
-  EXPECT_NE(c.message().find(":" + std::to_string(LineOf(text, "wingspan_typo")) + ":"),
+  EXPECT_NE(c.message().find(std::string(":") + std::to_string(LineOf(text, "wingspan_typo")) + ":"),
             std::string::npos)
       << c.message();
 }
@@ -233,6 +233,29 @@ TEST_F(ConfigFiles, BaseChainOverridesFieldsAndLocatesErrorsInTheRightFile) {
   auto d = LoadRunConfig(bad);
   ASSERT_FALSE(d.ok());
   EXPECT_EQ(d.message().rfind(bad + ":4:", 0), 0u) << d.message();
+}
+
+// A missing '}' is named where the unclosed block opens, not as the next block being an unknown
+// field of this one.
+TEST_F(ConfigFiles, MissingClosingBraceNamesTheUnclosedBlock) {
+  const std::string text = "# learn { is not code\nsim {\n  airframe {\n    mass_kg: 2.0\n"
+                           "    name: \"a { b\"\n  \nlearn {\n  seed: 1\n}\n";
+  const std::string path = Write("unclosed.pbtxt", text);
+  auto c = LoadRunConfig(path);
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.message().rfind(path + ":3: this '{' is never closed", 0), 0u) << c.message();
+  EXPECT_NE(c.message().find("[in: airframe {]"), std::string::npos) << c.message();
+}
+
+TEST_F(ConfigFiles, ADirectoryIsNotAConfigFile) {
+  std::filesystem::create_directories(dir_ / "configs.d");
+  auto c = LoadRunConfig((dir_ / "configs.d").string());
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.message().find("configs.d: is a directory"), std::string::npos) << c.message();
+  const std::string child = Write("child.pbtxt", "base: \"configs.d\"\n");
+  auto b = LoadRunConfig(child);
+  ASSERT_FALSE(b.ok());
+  EXPECT_NE(b.message().find("is a directory"), std::string::npos) << b.message();
 }
 
 TEST_F(ConfigFiles, BaseCycleIsRefused) {

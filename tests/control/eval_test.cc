@@ -239,6 +239,7 @@ TEST(ValidateEvalArgsTest, NamesTheBadFlag) {
   const std::vector<Case> cases = {
       {[](EvalArgs& a) { a.controller = "lqr"; }, "--controller"},
       {[](EvalArgs& a) { a.episodes = 0; }, "--episodes"},
+      {[](EvalArgs& a) { a.episodes = 2000000000; }, "--episodes"},  // would not fit in memory
       {[](EvalArgs& a) { a.initial = "upside-down"; }, "--initial"},
       {[](EvalArgs& a) { a.mass_scale = 0.0; }, "--mass-scale"},
       {[](EvalArgs& a) { a.mass_scale = std::nan(""); }, "--mass-scale"},

@@ -65,6 +65,28 @@ TEST(DdsCrossProcessTest, SegmentsStreamInOrderOverLoopback) {
   EXPECT_EQ(actor.Finish(10s), 0);
 }
 
+// A reader in another process that stops reading (a stalled third-party tool with the contract's
+// QoS and a small cache) never blocks the segment writer: every one of its writes succeeds (a
+// blocked write would fail after 1 s, and the peer would exit with an error).
+TEST(DdsCrossProcessTest, AReaderThatDoesNotReadNeverBlocksTheSegmentWriter) {
+  const std::string tag = UniqueTag("xslow");
+  auto p = MakeParticipant(44, tag);
+  ASSERT_TRUE(p);
+  SubscriberOptions tiny;
+  tiny.max_samples = 8;
+  auto sub = Must(SegmentSubscriber::Create(p, tiny));
+  ASSERT_TRUE(sub);
+  Child actor({TRUAV_DDS_TEST_PEER, "segments", "44", tag, "300", "200"});
+  ASSERT_TRUE(actor.started());
+  ASSERT_EQ(actor.ReadLine(20s), "matched");
+  EXPECT_EQ(actor.ReadLine(30s), "done 300");
+  EXPECT_EQ(actor.Finish(10s), 0);
+  std::vector<Segment> got;
+  ASSERT_TRUE(sub->Take(&got, 300, 1s).ok());
+  EXPECT_GE(got.size(), 8u);
+  for (size_t i = 1; i < got.size(); ++i) EXPECT_GT(got[i].seq, got[i - 1].seq);  // in order
+}
+
 TEST(DdsCrossProcessTest, OtherDomainOrRunTagIsNotSeen) {
   const std::string tag = UniqueTag("xi");
   Child learner({TRUAV_DDS_TEST_PEER, "weights", "42", tag, "1"});

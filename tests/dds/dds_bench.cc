@@ -105,6 +105,7 @@ void BM_WeightsInProcess(benchmark::State& state) {
   auto sub = std::move(WeightsSubscriber::Create(pb)).value();
   auto pub = std::move(WeightsPublisher::Create(pa)).value();
   PolicyWeights w;
+  w.learner_session = 1;
   w.policy.assign(static_cast<size_t>(state.range(0)), 'x');
   std::vector<PolicyWeights> got;
   for (auto _ : state) {

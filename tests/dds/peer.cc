@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
       PolicyWeights pw;
       pw.version = v;
       pw.iteration = v;
+      pw.learner_session = 1;
       pw.policy.assign(100000, static_cast<char>(v));
       if (Status s = w.value()->Publish(pw); !s.ok()) return Fail(s.message());
     }

@@ -425,35 +425,30 @@ TEST(DdsPubSubTest, InterruptWakesABlockedTake) {
   t.join();
 }
 
-TEST(DdsPubSubTest, SegmentsAreFlowControlledByBoundedReader) {
-  const std::string tag = UniqueTag("flow");
-  auto pa = MakeParticipant(32, tag), pb = MakeParticipant(32, tag);
-  ASSERT_TRUE(pa && pb);
-  SubscriberOptions so;
-  so.max_samples = 8;
-  PublisherOptions po;
-  po.max_blocking = 100ms;
-  po.max_samples = 8;
-  auto sub = Must(SegmentSubscriber::Create(pb, so));
-  auto pub = Must(SegmentPublisher::Create(pa, po));
-  ASSERT_TRUE(sub && pub);
-  ASSERT_TRUE(pub->WaitForSubscribers(1, 5s).ok());
-  // Nobody takes: the reader holds at most 8; further writes eventually time out.
-  int ok = 0;
-  Status last = Status::Ok();
-  for (int i = 0; i < 40 && last.ok(); ++i) {
-    last = pub->Publish(MakeSegment(20, i));
-    ok += last.ok();
-  }
-  EXPECT_FALSE(last.ok());
-  EXPECT_NE(last.message().find("Timeout"), std::string::npos) << last.message();
-  EXPECT_GE(pub->stats().timeouts, 1u);
-  auto got = TakeN(*sub, static_cast<size_t>(ok), 2s);
-  EXPECT_GE(got.size(), 8u);
-  for (size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i].seq, i);  // in order, no gaps
-  // Once the learner has caught up, the actor can publish again.
-  ASSERT_TRUE(pub->WaitForAcknowledgements(2s).ok());
-  EXPECT_TRUE(pub->Publish(MakeSegment(20, 1000)).ok());
+// Validation happens before a sample enters the reader's cache: a flood of invalid weights (a
+// keep-last-1 topic) cannot push out the real sample.
+TEST(DdsPubSubTest, AFloodOfInvalidWeightsDoesNotPushOutTheRealSample) {
+  const std::string tag = UniqueTag("flood");
+  auto p = MakeParticipant(33, tag), q = MakeParticipant(33, tag);
+  ASSERT_TRUE(p && q);
+  auto wsub = Must(WeightsSubscriber::Create(q));
+  auto wpub = Must(WeightsPublisher::Create(p));
+  ASSERT_TRUE(wsub && wpub);
+  ASSERT_TRUE(wpub->WaitForSubscribers(1, 5s).ok());
+  const dds_entity_t raw = RawWriter<truav_msg_PolicyWeights>(*p, TopicKind::kWeights,
+                                                              &truav_msg_PolicyWeights_desc);
+  ASSERT_TRUE(wpub->Publish(MakeWeights(7, 5000)).ok());
+  ASSERT_TRUE(wpub->WaitForAcknowledgements(5s).ok());
+  PolicyWeights bad = MakeWeights(8, 5000);
+  truav_msg_PolicyWeights c;
+  Wire<PolicyWeights>::ToWire(bad, tag, 1, &c);
+  c.checksum ^= 1;
+  for (int i = 0; i < 200; ++i) ASSERT_EQ(dds_write(raw, &c), DDS_RETCODE_OK);
+  ASSERT_EQ(dds_wait_for_acks(raw, DDS_SECS(5)), DDS_RETCODE_OK);
+  std::vector<PolicyWeights> got;
+  ASSERT_EQ(wsub->Take(&got, 4, 1s).value(), 1u);
+  EXPECT_EQ(got[0].version, 7u);
+  EXPECT_EQ(wsub->rejected(RejectReason::kChecksum), 200u);
 }
 
 TEST(DdsParticipantTest, ErrorsAreValues) {

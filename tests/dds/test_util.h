@@ -54,6 +54,7 @@ std::unique_ptr<T> Must(StatusOr<std::unique_ptr<T>> v) {
 // (if T > 4); values are a function of (seed, index) so a receiver can check them.
 inline Segment MakeSegment(uint32_t T, uint64_t seq, uint32_t actor = 7, uint32_t env = 3) {
   Segment s;
+  s.incarnation = 7;
   s.actor_id = actor;
   s.env_instance = env;
   s.policy_version = 42;
@@ -84,6 +85,7 @@ inline Segment MakeSegment(uint32_t T, uint64_t seq, uint32_t actor = 7, uint32_
 
 inline PolicyWeights MakeWeights(uint64_t version, size_t bytes = 100000) {
   PolicyWeights w;
+  w.learner_session = 5;
   w.version = version;
   w.iteration = version * 10;
   w.policy.resize(bytes);

@@ -12,6 +12,7 @@ namespace truav::dds::testing {
 // measurements (the benchmark and the cross-process peer).
 inline Segment MakeUniformSegment(uint32_t T, uint64_t seq) {
   Segment s;
+  s.incarnation = 1;
   s.actor_id = 1;
   s.policy_version = 1;
   s.seq = seq;

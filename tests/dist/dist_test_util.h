@@ -83,7 +83,7 @@ inline std::vector<std::map<std::string, std::string>> ReadCsv(const std::string
 struct UsedSegment {
   long long iteration;
   unsigned actor_id, env_instance;
-  unsigned long long seq, policy_version;
+  unsigned long long seq, policy_version, incarnation;
 };
 inline std::vector<UsedSegment> ReadAudit(const std::string& path) {
   std::vector<UsedSegment> out;
@@ -91,7 +91,7 @@ inline std::vector<UsedSegment> ReadAudit(const std::string& path) {
   UsedSegment u;
   char c;
   while (in >> u.iteration >> c >> u.actor_id >> c >> u.env_instance >> c >> u.seq >> c >>
-         u.policy_version) {
+         u.policy_version >> c >> u.incarnation) {
     out.push_back(u);
   }
   return out;

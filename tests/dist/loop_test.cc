@@ -29,7 +29,8 @@ config::RunConfig SmallConfig() {
   return c.value();
 }
 
-dds::PolicyWeights WeightsOf(const learner::Policy& policy, uint64_t version) {
+dds::PolicyWeights WeightsOf(const learner::Policy& policy, uint64_t version,
+                             uint64_t session = 1) {
   learn::PolicyState p = policy.ToProto();
   p.set_version(version);
   StatusOr<learner::Policy> v = learner::Policy::FromProto(p);
@@ -38,6 +39,8 @@ dds::PolicyWeights WeightsOf(const learner::Policy& policy, uint64_t version) {
   w.version = version;
   w.iteration = version;
   w.policy = learner::EncodePolicy(v.value());
+  w.checksum = dds::Checksum64(w.policy);
+  w.learner_session = session;
   return w;
 }
 
@@ -48,9 +51,9 @@ learner::Policy PolicyWithVersion(const learner::Policy& policy, uint64_t versio
 }
 
 struct ActorRig {
-  explicit ActorRig(const config::RunConfig& c, uint32_t id = 3, uint64_t first_seq = 100)
+  explicit ActorRig(const config::RunConfig& c, uint32_t id = 3, uint64_t incarnation = 100)
       : options(actor::OptionsFromConfig(c, id)) {
-    options.first_seq = first_seq;
+    options.incarnation = incarnation;
     a = std::make_unique<actor::Actor>(actor::TrainingParams(c), options, &weights, &segments,
                                        &status, &dds::SystemClock::Instance());
   }
@@ -78,7 +81,8 @@ TEST(ActorTest, OneSegmentPerInstancePerVersionThenWaits) {
     instances.insert(s.env_instance);
     EXPECT_EQ(s.actor_id, 3u);
     EXPECT_EQ(s.policy_version, 7u);
-    EXPECT_EQ(s.seq, 100u);
+    EXPECT_EQ(s.seq, 0u);
+    EXPECT_EQ(s.incarnation, 100u);
     EXPECT_EQ(s.num_steps, static_cast<uint32_t>(T));
     EXPECT_EQ(s.obs.size(), static_cast<size_t>(T) * dds::kObsDim);
     EXPECT_EQ(s.actions.size(), static_cast<size_t>(T) * dds::kActDim);
@@ -96,15 +100,15 @@ TEST(ActorTest, OneSegmentPerInstancePerVersionThenWaits) {
   stop = true;
   EXPECT_FALSE(rig.a->AwaitPolicy(stop).value());
   stop = false;
-  // A lower version (a resumed learner) is taken as well; seq keeps counting.
-  ASSERT_TRUE(rig.weights.Publish(WeightsOf(l.policy(), 2)).ok());
+  // A lower version of a new learner session (a resumed learner) is taken; seq keeps counting.
+  ASSERT_TRUE(rig.weights.Publish(WeightsOf(l.policy(), 2, 2)).ok());
   ASSERT_TRUE(rig.a->AwaitPolicy(stop).value());
   EXPECT_EQ(rig.a->policy_version(), 2u);
   rig.a->Rollout();
   got.clear();
   ASSERT_EQ(rig.segments.Take(&got, 1000, 0s).value(), static_cast<size_t>(n));
   EXPECT_EQ(got[0].policy_version, 2u);
-  EXPECT_EQ(got[0].seq, 101u);
+  EXPECT_EQ(got[0].seq, 1u);
   EXPECT_EQ(rig.a->counters().env_steps, static_cast<uint64_t>(2 * n * T));
 }
 
@@ -124,11 +128,51 @@ TEST(ActorTest, LagBoundAllowsLagPlusOneRolloutsPerVersion) {
   EXPECT_EQ(rig.a->counters().rollouts, 3u);
 }
 
+// Only weights that advance the current learner session, agree with their payload, or open a
+// session never seen are adopted: replays and forgeries are refused and counted.
+TEST(ActorTest, RefusesReplayedOrMismatchedWeightsAdoptsANewSession) {
+  const config::RunConfig c = SmallConfig();
+  learner::Learner l(c.learn());
+  ActorRig rig(c);
+  std::atomic<bool> stop{false};
+  ASSERT_TRUE(rig.weights.Publish(WeightsOf(l.policy(), 7, 1)).ok());
+  ASSERT_TRUE(rig.a->AwaitPolicy(stop).value());
+  rig.a->Rollout();  // lag 0: version 7 is used up
+  auto offer = [&](const dds::PolicyWeights& w) {
+    ASSERT_TRUE(rig.weights.Publish(w).ok());
+    stop = true;  // take what arrived, do not wait
+    (void)rig.a->AwaitPolicy(stop);
+    stop = false;
+  };
+  offer(WeightsOf(l.policy(), 5, 1));  // a replay of an older version of this session
+  EXPECT_EQ(rig.a->policy_version(), 7u);
+  dds::PolicyWeights forged = WeightsOf(l.policy(), 8, 1);
+  forged.version = 9;  // the payload says 8
+  offer(forged);
+  EXPECT_EQ(rig.a->policy_version(), 7u);
+  EXPECT_EQ(rig.a->counters().weights_not_newer, 2u);
+  offer(WeightsOf(l.policy(), 3, 2));  // a resumed learner: a new session, a lower version
+  EXPECT_EQ(rig.a->policy_version(), 3u);
+  offer(WeightsOf(l.policy(), 10, 1));  // the earlier session again
+  EXPECT_EQ(rig.a->policy_version(), 3u);
+  EXPECT_EQ(rig.a->counters().weights_not_newer, 3u);
+  rig.a->Rollout();  // version 3 is used up ...
+  ASSERT_TRUE(rig.weights.Publish(WeightsOf(l.policy(), 3, 2)).ok());
+  EXPECT_TRUE(rig.a->AwaitPolicy(stop).value());  // ... and granted again by a repeat
+  EXPECT_EQ(rig.a->counters().weights_not_newer, 3u);
+  rig.a->PublishStatus();
+  std::vector<dds::ActorStatus> st;
+  ASSERT_EQ(rig.status.Take(&st, 10, 0s).value(), 1u);
+  EXPECT_EQ(st[0].weights_not_newer, 3u);
+  EXPECT_EQ(st[0].messages_rejected, 3u);
+}
+
 TEST(ActorTest, UndecodableWeightsAreRefusedAndCounted) {
   const config::RunConfig c = SmallConfig();
   ActorRig rig(c);
   dds::PolicyWeights w;
   w.version = 1;
+  w.learner_session = 1;
   w.policy = "not a policy";
   ASSERT_TRUE(rig.weights.Publish(w).ok());
   std::atomic<bool> stop{true};
@@ -139,11 +183,13 @@ TEST(ActorTest, UndecodableWeightsAreRefusedAndCounted) {
   std::vector<dds::ActorStatus> st;
   ASSERT_EQ(rig.status.Take(&st, 10, 0s).value(), 1u);
   EXPECT_EQ(st[0].messages_rejected, 1u);
+  EXPECT_EQ(st[0].weights_undecodable, 1u);
 }
 
 // A segment of 6 steps: terminated at step 1, truncated at step 4 (final_obs row 7s).
 dds::Segment HandSegment(uint64_t version, uint64_t seq, uint32_t actor = 1, uint32_t env = 0) {
   dds::Segment s;
+  s.incarnation = 42;
   s.actor_id = actor;
   s.env_instance = env;
   s.policy_version = version;
@@ -159,6 +205,12 @@ dds::Segment HandSegment(uint64_t version, uint64_t seq, uint32_t actor = 1, uin
   s.episode_returns = {3, 12};
   s.episode_lengths = {2, 3};
   s.episode_success = {0, 1};
+  return s;
+}
+
+// The segment's log_probs as `policy` gives them for its observations and actions.
+dds::Segment Signed(dds::Segment s, learner::Policy policy) {
+  policy.LogProb(s.obs.data(), static_cast<int>(s.num_steps), s.actions.data(), s.log_probs.data());
   return s;
 }
 
@@ -184,7 +236,7 @@ TEST(GatherTest, ExpandSegmentFillsRowsFlagsFinalAndLastObservation) {
   EXPECT_FALSE(b.episodes[1].terminated);
 }
 
-TEST(GatherTest, DropsStaleAheadDuplicateAndWrongLengthKeepsExtras) {
+TEST(GatherTest, DropsStaleAheadDuplicateJumpMismatchAndWrongLengthKeepsExtras) {
   config::RunConfig c = SmallConfig();
   learner::Learner l(c.learn());
   InMemoryChannel<dds::Segment> ch;
@@ -194,34 +246,74 @@ TEST(GatherTest, DropsStaleAheadDuplicateAndWrongLengthKeepsExtras) {
   o.steps = 6;
   o.max_policy_lag = 1;
   DdsExperienceSource src(&ch, o, &dds::SystemClock::Instance(), &stop);
-  const learner::Policy v5 = PolicyWithVersion(l.policy(), 5);
-  ASSERT_TRUE(ch.Publish(HandSegment(3, 0, 1, 0)).ok());  // stale (5 - 3 > 1)
-  ASSERT_TRUE(ch.Publish(HandSegment(6, 0, 1, 1)).ok());  // ahead
-  ASSERT_TRUE(ch.Publish(HandSegment(4, 10, 1, 2)).ok()); // ok (lag 1)
-  ASSERT_TRUE(ch.Publish(HandSegment(4, 10, 1, 2)).ok()); // duplicate
-  dds::Segment shorter = HandSegment(5, 0, 2, 0);
-  shorter.num_steps = 5;
-  ASSERT_TRUE(ch.Publish(shorter).ok());                  // wrong length
-  ASSERT_TRUE(ch.Publish(HandSegment(5, 11, 1, 2)).ok()); // ok
-  ASSERT_TRUE(ch.Publish(HandSegment(5, 0, 2, 1)).ok());  // ok, kept for the next batch
+  auto v = [&](uint64_t k) { return PolicyWithVersion(l.policy(), k); };
+  auto seg = [&](uint64_t version, uint64_t seq, uint32_t actor, uint32_t env) {
+    return Signed(HandSegment(version, seq, actor, env), v(version));
+  };
   learner::SegmentBatch b;
-  ASSERT_TRUE(src.Collect(v5, &b).ok());
-  EXPECT_EQ(b.policy_version, (std::vector<uint64_t>{4, 5}));
+  // Version 4 is published (so its policy is known), then version 5.
+  ASSERT_TRUE(ch.Publish(seg(4, 10, 1, 2)).ok());
+  ASSERT_TRUE(ch.Publish(seg(4, 0, 2, 1)).ok());
+  ASSERT_TRUE(src.Collect(v(4), &b).ok());
+  ASSERT_TRUE(ch.Publish(seg(3, 0, 1, 0)).ok());   // stale (5 - 3 > 1)
+  ASSERT_TRUE(ch.Publish(seg(6, 0, 1, 1)).ok());   // ahead
+  ASSERT_TRUE(ch.Publish(seg(4, 10, 1, 2)).ok());  // duplicate
+  dds::Segment shorter = seg(5, 0, 2, 0);
+  shorter.num_steps = 5;
+  ASSERT_TRUE(ch.Publish(shorter).ok());           // wrong length
+  ASSERT_TRUE(ch.Publish(seg(5, 11 + dds::kMaxSeqStep, 1, 2)).ok());  // seq jump
+  dds::Segment lie = seg(5, 0, 3, 0);
+  lie.log_probs[2] += 0.5;                          // not what policy 5 gives
+  ASSERT_TRUE(ch.Publish(lie).ok());
+  ASSERT_TRUE(ch.Publish(seg(5, 11, 1, 2)).ok());  // ok: the jump did not move the mark
+  ASSERT_TRUE(ch.Publish(seg(4, 1, 2, 1)).ok());   // ok (lag 1)
+  ASSERT_TRUE(ch.Publish(seg(5, 12, 1, 2)).ok());  // ok, kept for the next batch
+  ASSERT_TRUE(src.Collect(v(5), &b).ok());
+  EXPECT_EQ(b.policy_version, (std::vector<uint64_t>{5, 4}));
   EXPECT_EQ(src.counters().stale, 1u);
   EXPECT_EQ(src.counters().ahead, 1u);
   EXPECT_EQ(src.counters().duplicate, 1u);
   EXPECT_EQ(src.counters().wrong_shape, 1u);
+  EXPECT_EQ(src.counters().seq_jump, 1u);
+  EXPECT_EQ(src.counters().logprob_mismatch, 1u);
+  EXPECT_EQ(src.counters().dropped(), 6u);
   // Version 7: the kept v5 segment is now stale; a fresh one completes the batch after it.
-  ASSERT_TRUE(ch.Publish(HandSegment(6, 12, 1, 2)).ok());
-  ASSERT_TRUE(ch.Publish(HandSegment(7, 13, 1, 2)).ok());
-  ASSERT_TRUE(src.Collect(PolicyWithVersion(l.policy(), 7), &b).ok());
-  EXPECT_EQ(b.policy_version, (std::vector<uint64_t>{6, 7}));
-  EXPECT_EQ(src.counters().stale, 2u);
-  EXPECT_EQ(src.counters().used, 4u);
+  ASSERT_TRUE(ch.Publish(seg(6, 13, 1, 2)).ok());  // version 6 was never published here: stale
+  ASSERT_TRUE(ch.Publish(seg(7, 14, 1, 2)).ok());
+  // A restarted actor (another incarnation) starts its stream at seq 0 again.
+  dds::Segment restarted = seg(7, 0, 1, 2);
+  restarted.incarnation = 43;
+  ASSERT_TRUE(ch.Publish(restarted).ok());
+  ASSERT_TRUE(src.Collect(v(7), &b).ok());
+  EXPECT_EQ(b.policy_version, (std::vector<uint64_t>{7, 7}));
+  EXPECT_EQ(src.counters().stale, 3u);
+  EXPECT_EQ(src.counters().used, 6u);
   // A stop request ends a wait for data.
   stop = true;
-  EXPECT_FALSE(src.Collect(PolicyWithVersion(l.policy(), 7), &b).ok());
+  EXPECT_FALSE(src.Collect(v(7), &b).ok());
   EXPECT_TRUE(src.stopped());
+}
+
+// A segment sampled by another policy than the one it names is dropped, however plausible.
+TEST(GatherTest, SegmentOfAnotherPolicyIsDroppedAsLogProbMismatch) {
+  config::RunConfig c = SmallConfig();
+  learner::Learner l(c.learn());
+  config::LearnConfig other_cfg = c.learn();
+  other_cfg.set_seed(c.learn().seed() + 99);
+  learner::Learner other(other_cfg);
+  InMemoryChannel<dds::Segment> ch;
+  std::atomic<bool> stop{false};
+  GatherOptions o;
+  o.num_segments = 1;
+  o.steps = 6;
+  DdsExperienceSource src(&ch, o, &dds::SystemClock::Instance(), &stop);
+  const learner::Policy v3 = PolicyWithVersion(l.policy(), 3);
+  ASSERT_TRUE(ch.Publish(Signed(HandSegment(3, 0), PolicyWithVersion(other.policy(), 3))).ok());
+  ASSERT_TRUE(ch.Publish(Signed(HandSegment(3, 1), v3)).ok());
+  learner::SegmentBatch b;
+  ASSERT_TRUE(src.Collect(v3, &b).ok());
+  EXPECT_EQ(src.counters().logprob_mismatch, 1u);
+  EXPECT_EQ(src.last_batch().at(0).seq, 1u);
 }
 
 // The learner process with one actor in a thread, over in-memory channels.
@@ -236,6 +328,8 @@ struct LoopRig {
     io.weights = &rig.weights;
     io.metrics = &metrics;
     io.status = &rig.status;
+    io.segments_invalid = [this] { return segments_invalid; };
+    io.status_invalid = [] { return uint64_t{2}; };
     std::atomic<bool> actor_stop{false}, learner_stop{false};
     std::thread actor([&] { (void)rig.a->Run(actor_stop); });
     Status s = dist::RunLearner(l, o, io, learner_stop);
@@ -246,12 +340,14 @@ struct LoopRig {
   config::RunConfig config;
   ActorRig rig;
   InMemoryChannel<dds::LearnerMetrics> metrics;
+  uint64_t segments_invalid = 0;  // what the transport's validation reports
 };
 
 TEST(LearnerProcessTest, TrainsCheckpointsAndResumesWithoutUsingASegmentTwice) {
   const config::RunConfig c = SmallConfig();
   TempDir dir("loop");
   LoopRig rig(c);
+  rig.segments_invalid = 5;
   StatusOr<learner::Learner> l = OpenLearner(c, dir.path(), false);
   ASSERT_TRUE(l.ok()) << l.message();
   ASSERT_TRUE(rig.RunLearner(l.value(), dir.path(), 3).ok());
@@ -263,6 +359,14 @@ TEST(LearnerProcessTest, TrainsCheckpointsAndResumesWithoutUsingASegmentTwice) {
     EXPECT_EQ(m[i].env_steps, static_cast<uint64_t>((i + 1) * 4 * 50));
     EXPECT_EQ(m[i].segments_used, static_cast<uint64_t>((i + 1) * 4));
     EXPECT_EQ(m[i].actors_alive, 1u);
+    // Every reject counter is on the topic, and segments_dropped is their sum.
+    EXPECT_EQ(m[i].segments_invalid, 5u);
+    EXPECT_EQ(m[i].status_invalid, 2u);
+    EXPECT_EQ(m[i].segments_dropped,
+              m[i].segments_invalid + m[i].segments_stale + m[i].segments_ahead +
+                  m[i].segments_duplicate + m[i].segments_seq_jump + m[i].segments_wrong_shape +
+                  m[i].segments_logprob_mismatch);
+    EXPECT_EQ(m[i].segments_logprob_mismatch, 0u);  // the actor samples what it says
   }
   // The final checkpoint holds exactly the learner's state.
   StatusOr<learner::Learner> saved = learner::LoadLearner(CheckpointPath(dir.path()));
@@ -282,8 +386,8 @@ TEST(LearnerProcessTest, TrainsCheckpointsAndResumesWithoutUsingASegmentTwice) {
   StatusOr<learner::Learner> resumed = OpenLearner(c, dir.path(), true);
   ASSERT_TRUE(resumed.ok()) << resumed.message();
   EXPECT_EQ(resumed.value().iteration(), 3);
-  LoopRig rig2(c);  // a new actor process: fresh environments, new seq base
-  rig2.rig.options.first_seq = 1000;
+  LoopRig rig2(c);  // a new actor process: fresh environments, a new incarnation
+  rig2.rig.options.incarnation = 1000;
   rig2.rig.a = std::make_unique<actor::Actor>(sim::MakeParams(c.sim()), rig2.rig.options,
                                               &rig2.rig.weights, &rig2.rig.segments,
                                               &rig2.rig.status, &dds::SystemClock::Instance());
@@ -295,9 +399,9 @@ TEST(LearnerProcessTest, TrainsCheckpointsAndResumesWithoutUsingASegmentTwice) {
   for (size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(rows[i].at("iteration"), std::to_string(i + 1));
   const auto used = testing::ReadAudit(dir / "segments.csv");
   ASSERT_EQ(used.size(), 5u * 4u);
-  std::set<std::tuple<unsigned, unsigned, unsigned long long>> keys;
+  std::set<std::tuple<unsigned, unsigned, unsigned long long, unsigned long long>> keys;
   for (const auto& u : used) {
-    EXPECT_TRUE(keys.insert({u.actor_id, u.env_instance, u.seq}).second) << "used twice";
+    EXPECT_TRUE(keys.insert({u.actor_id, u.env_instance, u.incarnation, u.seq}).second) << "used twice";
     EXPECT_EQ(u.policy_version, static_cast<unsigned long long>(u.iteration - 1));  // lag 0
   }
 }

@@ -45,10 +45,10 @@ size_t Rows(const TempDir& dir) { return ReadCsv(dir / "metrics.csv").size(); }
 void ExpectAuditClean(const std::string& path, size_t segments_per_iteration) {
   const auto used = ReadAudit(path);
   ASSERT_FALSE(used.empty());
-  std::set<std::tuple<unsigned, unsigned, unsigned long long>> keys;
+  std::set<std::tuple<unsigned, unsigned, unsigned long long, unsigned long long>> keys;
   std::map<long long, size_t> per_iteration;
   for (const auto& u : used) {
-    EXPECT_TRUE(keys.insert({u.actor_id, u.env_instance, u.seq}).second)
+    EXPECT_TRUE(keys.insert({u.actor_id, u.env_instance, u.incarnation, u.seq}).second)
         << "segment used twice: actor " << u.actor_id << " instance " << u.env_instance << " seq "
         << u.seq;
     EXPECT_EQ(u.policy_version + 1, static_cast<unsigned long long>(u.iteration))
@@ -278,6 +278,26 @@ TEST(DistProcessTest, LaunchDerivesARunTagOfItsOwn) {
   EXPECT_TRUE(learner::LoadLearner(run + "/checkpoint.bin").ok());
 }
 
+// More actors than an iteration needs: truav-launch says at start how many segments will be
+// dropped as stale and what to change.
+TEST(DistProcessTest, LaunchWarnsWhenActorsMakeMoreSegmentsThanAnIterationUses) {
+  TempDir dir("too_many_actors");
+  const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 1 }");
+  const std::string run = dir / "run";
+  proc::Supervisor sup;
+  std::vector<std::string> launch = LaunchArgs(config, run, 68, "t211_" + std::to_string(getpid()));
+  launch[6] = "3";  // --actors 3: 12 segments per version, 4 used
+  ASSERT_EQ(launch[5], "--actors");
+  ASSERT_TRUE(sup.Start({"launch", launch, dir / "launch.log", false}).ok());
+  EXPECT_EQ(testing::WaitExit(sup, "launch", 60s), 0) << testing::ReadText(dir / "launch.log");
+  EXPECT_NE(testing::ReadText(dir / "launch.log")
+                .find("make 12 segments per policy version, but an iteration uses "
+                      "learn.num_envs = 4: about 67% of them will be dropped as stale. Use "
+                      "--actors 1 or raise learn.num_envs to 12."),
+            std::string::npos)
+      << testing::ReadText(dir / "launch.log");
+}
+
 // A refused --resume (a corrupt checkpoint) leaves the run directory as it was: the run's
 // config.pbtxt is not rewritten with the refused config.
 TEST(DistProcessTest, RefusedResumeLeavesTheRunConfigUntouched) {
@@ -365,6 +385,7 @@ class RawSegmentWriter {
 
 dds::Segment ValidSegment(uint32_t steps, uint64_t version, uint64_t seq) {
   dds::Segment s;
+  s.incarnation = 9;
   s.actor_id = 9;
   s.policy_version = version;
   s.seq = seq;
@@ -419,8 +440,78 @@ TEST(DistProcessTest, MalformedAndMismatchedSegmentsAreRejectedCountedAndSurvive
   const std::string log = testing::ReadText(dir / "learner.log");
   EXPECT_NE(log.find("3 rejected by validation (schema_version 1, sizes 1, non_finite 1)"),
             std::string::npos) << log;
-  EXPECT_NE(log.find("1 ahead, 0 duplicate, 1 wrong length"), std::string::npos) << log;
+  EXPECT_NE(log.find("1 ahead, 0 duplicate, 0 seq jumps, 1 wrong length"), std::string::npos) << log;
   EXPECT_EQ(Rows(dir), 0u);
+}
+
+// A second learner on a run's domain and tag (another run directory, the same settings) refuses
+// to start, naming the first; the first trains on undisturbed.
+TEST(DistProcessTest, ASecondLearnerOnTheSameTagIsRefused) {
+  const int domain = 58;
+  const std::string tag = "t209_" + std::to_string(getpid());
+  TempDir a("second_a"), b("second_b");
+  const std::string config = testing::WriteConfig(a, "dist { max_iterations: 100000 }");
+  proc::Supervisor sup;
+  ASSERT_TRUE(sup.Start({"first", testing::Learner(config, a.path(), domain, tag), a / "l.log",
+                         false}).ok());
+  ASSERT_TRUE(sup.Start({"actor", testing::Actor(config, 0, domain, tag), a / "a.log", false}).ok());
+  ASSERT_TRUE(WaitFor([&] { return Rows(a) >= 2; }, 30s)) << testing::ReadText(a / "l.log");
+  ASSERT_TRUE(sup.Start({"second", testing::Learner(config, b.path(), domain, tag), b / "l.log",
+                         false}).ok());
+  EXPECT_EQ(testing::WaitExit(sup, "second", 20s), 1);
+  const std::string log = testing::ReadText(b / "l.log");
+  EXPECT_NE(log.find("another learner (pid " + std::to_string(sup.pid("first"))),
+            std::string::npos) << log;
+  EXPECT_FALSE(std::filesystem::exists(b / "metrics.csv"));
+  const size_t before = Rows(a);
+  EXPECT_TRUE(WaitFor([&] { return Rows(a) >= before + 2; }, 30s));
+  for (const char* p : {"first", "actor"}) EXPECT_EQ(testing::Terminate(sup, p), 0);
+  ExpectAuditClean(a / "segments.csv", 4);
+}
+
+// A third-party reader of the segments topic with the contract's QoS that never reads does not
+// slow the run down: the actors' writes never wait for it.
+TEST(DistProcessTest, AStalledSegmentsReaderDoesNotStallTheRun) {
+  const int domain = 59;
+  const std::string tag = "t210_" + std::to_string(getpid());
+  TempDir dir("stalled_reader");
+  const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
+  proc::Supervisor sup;
+  ASSERT_TRUE(sup.Start({"learner", testing::Learner(config, dir.path(), domain, tag),
+                         dir / "learner.log", false}).ok());
+  ASSERT_TRUE(sup.Start({"actor", testing::Actor(config, 0, domain, tag), dir / "actor.log",
+                         false}).ok());
+  ASSERT_TRUE(WaitFor([&] { return Rows(dir) >= 2; }, 30s));
+  auto p = Join(domain, tag);
+  ASSERT_TRUE(p);
+  const dds_entity_t topic =
+      dds_create_topic(p->handle(), dds::Wire<dds::Segment>::Descriptor(),
+                       p->topic_name(dds::TopicKind::kSegments).c_str(), nullptr, nullptr);
+  ASSERT_GT(topic, 0);
+  dds::SubscriberOptions tiny;
+  tiny.max_samples = 2;
+  dds_qos_t* qos = dds::MakeQos(dds::TopicKind::kSegments, false, {}, tiny);
+  const dds_entity_t reader = dds_create_reader(p->handle(), topic, qos, nullptr);
+  dds_delete_qos(qos);
+  ASSERT_GT(reader, 0);
+  // Matched by the actor's writer, then never read.
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        dds_subscription_matched_status_t st;
+        return dds_get_subscription_matched_status(reader, &st) == 0 && st.current_count > 0;
+      },
+      20s));
+  const size_t before = Rows(dir);
+  // A write blocked on the stalled reader would time out after 1 s and drop its rollout, so
+  // the learner would get (almost) nothing.
+  EXPECT_TRUE(WaitFor([&] { return Rows(dir) >= before + 10; }, 30s))
+      << Rows(dir) - before << " iterations with the stalled reader";
+  dds_delete(reader);
+  EXPECT_EQ(testing::Terminate(sup, "learner"), 0);
+  EXPECT_EQ(testing::Terminate(sup, "actor"), 0);
+  EXPECT_EQ(testing::ReadText(dir / "actor.log").find("segments of policy version"),
+            std::string::npos)
+      << testing::ReadText(dir / "actor.log");
 }
 
 TEST(DistProcessTest, RunsWithDifferentDomainsOrTagsDoNotSeeEachOther) {

@@ -1,6 +1,7 @@
 // The acting policy, the normaliser and the learner's bookkeeping.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/config/load.h"
@@ -113,6 +114,17 @@ TEST(Policy, LogProbIsTheGaussianDensityOfTheUnclippedSample) {
     EXPECT_NEAR(lp[i], expected, 1e-4) << i;
   }
   EXPECT_GT(outside, 0);  // the samples are stored unclipped
+  // LogProb scores given actions the same way; another policy scores them differently.
+  std::vector<double> again(n);
+  policy.LogProb(obs.data(), n, a.data(), again.data());
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(again[i], lp[i], 1e-4) << i;
+  config::LearnConfig c2 = c;
+  c2.set_seed(c.seed() + 1);
+  Policy other = Learner(c2).policy();
+  other.LogProb(obs.data(), n, a.data(), again.data());
+  double max_diff = 0;
+  for (int i = 0; i < n; ++i) max_diff = std::max(max_diff, std::abs(again[i] - lp[i]));
+  EXPECT_GT(max_diff, 1e-2);
 }
 
 TEST(Policy, MeanIsDeterministicAndClipped) {
