@@ -15,6 +15,13 @@ if(TRUAV_NATIVE)
   add_compile_options(-march=native)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# deploy/test.sh --sanitize: e.g. "address,undefined" or "thread", in a build folder of its own.
+set(TRUAV_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=...), empty for none")
+if(TRUAV_SANITIZE)
+  add_compile_options(-fsanitize=${TRUAV_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${TRUAV_SANITIZE})
+endif()
 # GCC 12 reports "'__Y' is (may be) used uninitialized" inside its own AVX-512 intrinsics when it
 # inlines Eigen's packet code (avx512fintrin.h: _mm512_unpacklo_pd, _mm512_max_pd, ...): a false
 # positive of the intrinsics' undefined-vector idiom, not of truav's code. With -march=native on

@@ -3,6 +3,7 @@
 // Exit 0 on SIGINT/SIGTERM, 1 on errors, CLI11's non-zero code for bad flags.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
 #include <random>
@@ -49,7 +50,13 @@ int main(int argc, char** argv) {
   auto p = participant.value();
   auto weights = dds::WeightsSubscriber::Create(p);
   if (!weights.ok()) return dist::Fail(weights.message());
-  auto segments = dds::SegmentPublisher::Create(p);
+  // The writer's history holds at least two versions' worth of this actor's segments, so a
+  // burst is never overwritten before the learner has acknowledged it.
+  dds::PublisherOptions segment_options;
+  segment_options.max_samples = std::max<int32_t>(
+      segment_options.max_samples,
+      2 * config.value().dist().envs_per_actor() * (config.value().dist().max_policy_lag() + 1));
+  auto segments = dds::SegmentPublisher::Create(p, segment_options);
   if (!segments.ok()) return dist::Fail(segments.message());
   auto status = dds::ActorStatusPublisher::Create(p);
   if (!status.ok()) return dist::Fail(status.message());

@@ -22,8 +22,11 @@ if ((${#missing[@]})); then
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-BUILD="$ROOT/build"
+# TRUAV_BUILD_DIR and TRUAV_CMAKE_ARGS (deploy/test.sh --sanitize sets both) choose another
+# build folder and configuration; the default is build/, Release.
+BUILD="${TRUAV_BUILD_DIR:-$ROOT/build}"
 if [[ ! -f "$BUILD/CMakeCache.txt" ]]; then
-  cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release
+  # shellcheck disable=SC2086
+  cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release ${TRUAV_CMAKE_ARGS:-}
 fi
 cmake --build "$BUILD" -j "$(nproc)"

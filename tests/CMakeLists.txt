@@ -9,11 +9,17 @@ function(truav_test name)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-# Google Benchmark binaries: built with the tests, run by hand or by deploy/bench.sh.
+# Google Benchmark binaries: built with the tests, measured by hand or by deploy/bench.sh. Each
+# is also a ctest smoke run (label "bench": every benchmark briefly, no timing asserted), so that
+# they keep building and running.
 function(truav_bench name)
   cmake_parse_arguments(B "" "" "LIBS;SOURCES" ${ARGN})
   add_executable(${name} ${B_SOURCES})
   target_link_libraries(${name} PRIVATE benchmark::benchmark ${B_LIBS})
+  add_test(NAME ${name}.smoke COMMAND ${name} --benchmark_min_time=0.01
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name}.smoke PROPERTIES LABELS bench TIMEOUT 300
+                       ENVIRONMENT TRUAV_BENCH_MIN_TIME=0.01)
 endfunction()
 
 add_subdirectory(common)

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <numbers>
 
 #include "tests/common/test_util.h"
 
@@ -189,6 +191,44 @@ TEST(Euler, RoundTripsThroughQuaternion) {
   const auto q = QuaternionFromEuler(0, 0.3, 0);
   const Rotation<double> R = RotationFromQuaternion(q[0], q[1], q[2], q[3]);
   EXPECT_LT(R.r20, 0.0);
+}
+
+// R_WB of MODEL.md's ZYX convention, R = Rz(yaw) Ry(pitch) Rx(roll), written out by hand (not
+// through the code under test): single rotations by 90 deg, a yaw-then-pitch pair that an XYZ
+// order would get wrong, and a general case against the closed form.
+TEST(Euler, RotationMatchesTheZyxConventionWrittenOut) {
+  auto R_of = [](double roll, double pitch, double yaw) {
+    const auto q = QuaternionFromEuler(roll, pitch, yaw);
+    return RotationFromQuaternion(q[0], q[1], q[2], q[3]);
+  };
+  auto expect = [](const Rotation<double>& R, const std::array<double, 9>& m, const char* what) {
+    const std::array<double, 9> got = {R.r00, R.r01, R.r02, R.r10, R.r11, R.r12,
+                                       R.r20, R.r21, R.r22};
+    for (int i = 0; i < 9; ++i) EXPECT_NEAR(got[i], m[i], 1e-12) << what << " entry " << i;
+  };
+  const double h = std::numbers::pi / 2;
+  // Roll +90: body y (left) points up.
+  expect(R_of(h, 0, 0), {1, 0, 0, 0, 0, -1, 0, 1, 0}, "roll 90");
+  // Pitch +90: body x (nose) points down; nose-down is positive pitch.
+  expect(R_of(0, h, 0), {0, 0, 1, 0, 1, 0, -1, 0, 0}, "pitch 90");
+  // Yaw +90: the nose points to world +y (left).
+  expect(R_of(0, 0, h), {0, -1, 0, 1, 0, 0, 0, 0, 1}, "yaw 90");
+  // Yaw 90 then pitch 90 about the new y: Rz Ry. (Rx Ry Rz would give {0,0,1, 1,0,0, 0,1,0}.)
+  expect(R_of(0, h, h), {0, -1, 0, 0, 0, 1, -1, 0, 0}, "yaw 90, pitch 90");
+  const double phi = 0.5, theta = 0.35, psi = 0.7;
+  const double cf = std::cos(phi), sf = std::sin(phi), ct = std::cos(theta), st = std::sin(theta),
+               cp = std::cos(psi), sp = std::sin(psi);
+  expect(R_of(phi, theta, psi),
+         {cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf,
+          sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf,
+          -st, ct * sf, ct * cf},
+         "roll 0.5, pitch 0.35, yaw 0.7");
+  // And the angles read back from that rotation's quaternion.
+  const auto q = QuaternionFromEuler(phi, theta, psi);
+  const Vec3<double> e = EulerFromQuaternion(q[0], q[1], q[2], q[3]);
+  EXPECT_NEAR(e.x, phi, 1e-12);
+  EXPECT_NEAR(e.y, theta, 1e-12);
+  EXPECT_NEAR(e.z, psi, 1e-12);
 }
 
 }  // namespace

@@ -17,6 +17,9 @@
 #include "common/dds/config.h"
 #include "common/dds/pubsub.h"
 #include "uniform_segment.h"
+#include "tests/common/bench_time.h"
+
+using truav::testing::BenchMinTime;
 
 #ifndef TRUAV_DDS_TEST_PEER
 #error "TRUAV_DDS_TEST_PEER must be defined"
@@ -75,7 +78,7 @@ void BM_SegmentLoopback(benchmark::State& state) {
   state.counters["rejected"] = static_cast<double>(sub->rejected_total());
   peer.Finish(5s);
 }
-BENCHMARK(BM_SegmentLoopback)->Arg(200)->Arg(1000)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_SegmentLoopback)->Arg(200)->Arg(1000)->UseRealTime()->MinTime(BenchMinTime(2.0));
 
 void BM_SegmentInProcess(benchmark::State& state) {
   const uint32_t T = static_cast<uint32_t>(state.range(0));

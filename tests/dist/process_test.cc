@@ -298,6 +298,49 @@ TEST(DistProcessTest, LaunchWarnsWhenActorsMakeMoreSegmentsThanAnIterationUses) 
       << testing::ReadText(dir / "launch.log");
 }
 
+// truav-launch refuses bad arguments before it starts anything, and exits with its learner's
+// exit code (128 + signal when the learner is killed).
+TEST(DistProcessTest, LaunchRefusesBadArgumentsAndExitsWithTheLearnersCode) {
+  TempDir dir("launch_args");
+  const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
+  const std::string tag = "t212_" + std::to_string(getpid());
+  auto run_launch = [&](const std::string& name, std::vector<std::string> argv) {
+    proc::Supervisor sup;
+    EXPECT_TRUE(sup.Start({name, argv, dir / (name + ".log"), false}).ok());
+    return testing::WaitExit(sup, name, 30s);
+  };
+  std::vector<std::string> resume = LaunchArgs(config, dir / "fresh", 68, tag);
+  resume.push_back("--resume");
+  EXPECT_EQ(run_launch("resume", resume), 1);
+  EXPECT_NE(testing::ReadText(dir / "resume.log").find("--resume given but there is no checkpoint"),
+            std::string::npos) << testing::ReadText(dir / "resume.log");
+  EXPECT_FALSE(std::filesystem::exists(dir / "fresh/config.pbtxt"));
+  std::vector<std::string> negative = LaunchArgs(config, dir / "neg", 68, tag);
+  negative[6] = "-2";
+  EXPECT_NE(run_launch("negative", negative), 0);
+  EXPECT_NE(testing::ReadText(dir / "negative.log").find("--actors: Value -2 not in range 1 to"),
+            std::string::npos) << testing::ReadText(dir / "negative.log");
+  EXPECT_FALSE(std::filesystem::exists(dir / "neg"));
+  std::vector<std::string> words = LaunchArgs(config, dir / "words", 68, tag);
+  words[6] = "two";
+  EXPECT_NE(run_launch("words", words), 0);
+  EXPECT_NE(testing::ReadText(dir / "words.log").find("--actors"), std::string::npos)
+      << testing::ReadText(dir / "words.log");
+
+  // A learner killed under the launcher: the launcher's exit code is 128 + SIGKILL.
+  const std::string run = dir / "run";
+  proc::Supervisor sup;
+  ASSERT_TRUE(sup.Start({"launch", LaunchArgs(config, run, 68, tag), dir / "launch.log",
+                         false}).ok());
+  ASSERT_TRUE(WaitFor([&] { return ReadCsv(run + "/metrics.csv").size() >= 1; }, 30s))
+      << testing::ReadText(dir / "launch.log");
+  const pid_t learner = std::stoi(testing::ReadText(run + "/learner.lock"));
+  ASSERT_GT(learner, 0);
+  ASSERT_EQ(kill(learner, SIGKILL), 0);
+  EXPECT_EQ(testing::WaitExit(sup, "launch", 30s), 128 + SIGKILL)
+      << testing::ReadText(dir / "launch.log");
+}
+
 // A refused --resume (a corrupt checkpoint) leaves the run directory as it was: the run's
 // config.pbtxt is not rewritten with the refused config.
 TEST(DistProcessTest, RefusedResumeLeavesTheRunConfigUntouched) {

@@ -7,6 +7,9 @@
 
 #include "common/config/load.h"
 #include "learner/learner.h"
+#include "tests/common/bench_time.h"
+
+using truav::testing::BenchMinTime;
 
 namespace truav::learner {
 namespace {
@@ -50,7 +53,12 @@ void BM_PpoUpdate(benchmark::State& state) {
                          benchmark::Counter::kIsRate);
 }
 // Arg: learn.update_threads. Wall time (UseRealTime) so that the threads' speed-up shows.
-BENCHMARK(BM_PpoUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_PpoUpdate)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(BenchMinTime(3.0))
+    ->UseRealTime();
 
 void BM_PolicyAct(benchmark::State& state) {
   Learner learner(PaperLearnConfig());
@@ -66,7 +74,7 @@ void BM_PolicyAct(benchmark::State& state) {
   state.counters["samples/s"] = benchmark::Counter(static_cast<double>(n) * state.iterations(),
                                                    benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_PolicyAct)->MinTime(2.0);
+BENCHMARK(BM_PolicyAct)->MinTime(BenchMinTime(2.0));
 
 void BM_PolicyMean(benchmark::State& state) {
   Learner learner(PaperLearnConfig());
@@ -82,7 +90,7 @@ void BM_PolicyMean(benchmark::State& state) {
   state.counters["samples/s"] = benchmark::Counter(static_cast<double>(n) * state.iterations(),
                                                    benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_PolicyMean)->MinTime(2.0);
+BENCHMARK(BM_PolicyMean)->MinTime(BenchMinTime(2.0));
 
 }  // namespace
 }  // namespace truav::learner

@@ -78,5 +78,60 @@ TEST(PpoClip, ApproxKlIsZeroAtRatioOne) {
   EXPECT_NEAR(t.Run(0.1).approx_kl, (1.5 - 1) - std::log(1.5), 1e-12);
 }
 
+// A 2-2-1 network with hand-set weights: the output is worked out by hand, ReLU included (one
+// sample with both hidden units on, one with one of them at 0).
+TEST(Mlp, HandSetWeightsGiveTheHandComputedOutput) {
+  const MlpShape shape({2, 2, 1});
+  ASSERT_EQ(shape.num_params(), 9);
+  // W0 = [[1, -1], [2, 0.5]] column-major, b0 = (0.5, -3), W1 = [0.25, -1], b1 = 0.1.
+  const std::vector<double> p = {1, 2, -1, 0.5, 0.5, -3, 0.25, -1, 0.1};
+  Mat<double> x(2, 2);
+  x << 3, 2,
+       1, -2;  // samples (3, 1) and (2, -2) as columns
+  MlpWorkspace<double> ws;
+  ws.Resize(shape, 2);
+  MlpForward(shape, p.data(), x, &ws);
+  // (3, 1): hidden (3 - 1 + 0.5, 6 + 0.5 - 3) = (2.5, 3.5); out 0.625 - 3.5 + 0.1 = -2.775.
+  // (2, -2): hidden (2 + 2 + 0.5, relu(4 - 1 - 3)) = (4.5, 0); out 1.125 + 0.1 = 1.225.
+  EXPECT_NEAR(ws.output()(0, 0), -2.775, 1e-12);
+  EXPECT_NEAR(ws.output()(0, 1), 1.225, 1e-12);
+  EXPECT_NEAR(ws.act[0](1, 1), 0.0, 1e-12);  // the hidden unit at relu(0)
+  EXPECT_NEAR(ws.act[0](1, 0), 3.5, 1e-12);
+}
+
+// The value loss (plain and clipped), the entropy and the total of loss.h's formula, against
+// values worked out by hand: log-std 0 gives H = 4 (0.5 + 0.5 log 2 pi) = 5.6757541; V is the
+// value network's output bias.
+TEST(LossValues, ValueClippingEntropyAndTotalMatchHandValues) {
+  OneSample t(1.0, 0.3);  // ratio 1: L_pi = -A = -0.3
+  const int v_bias = t.layout.value_offset + t.layout.value.bias_offset(1);
+  LossOptions o;
+  o.clip_range = 0.2;
+  o.value_coef = 0.5;
+  o.entropy_coef = 0.01;
+  // V = 2, R = 0.5, no value clipping: L_V = 0.5 (2 - 0.5)^2 = 1.125.
+  t.params[v_bias] = 2.0;
+  t.b.returns[0] = 0.5;
+  LossStats s = LossAndGradient(t.layout, o, t.params.data(), t.b, &t.ws, t.grad.data());
+  EXPECT_NEAR(s.policy_loss, -0.3, 1e-12);
+  EXPECT_NEAR(s.value_loss, 1.125, 1e-12);
+  EXPECT_NEAR(s.entropy, 5.6757541328186907, 1e-12);
+  EXPECT_NEAR(s.loss, -0.3 + 0.5 * 1.125 - 0.01 * 5.6757541328186907, 1e-12);
+  EXPECT_NEAR(t.grad[v_bias], 0.5 * (2.0 - 0.5), 1e-12);  // value_coef (V - R)
+  // Value clipping at c = 0.2 around V_old = 0: V = 0.6 is clipped to 0.2, whose error
+  // (0.2 - 0.5)^2 = 0.09 beats the unclipped 0.01: L_V = 0.045, and no gradient reaches V.
+  o.value_clip_range = 0.2;
+  t.params[v_bias] = 0.6;
+  t.b.old_values[0] = 0.0;
+  s = LossAndGradient(t.layout, o, t.params.data(), t.b, &t.ws, t.grad.data());
+  EXPECT_NEAR(s.value_loss, 0.045, 1e-12);
+  EXPECT_NEAR(t.grad[v_bias], 0.0, 1e-12);
+  // Inside the clip range the clipped and unclipped values are the same.
+  t.params[v_bias] = 0.9;
+  t.b.old_values[0] = 0.8;  // within 0.2: clipped V = V, L_V = 0.5 (0.4)^2 = 0.08
+  s = LossAndGradient(t.layout, o, t.params.data(), t.b, &t.ws, t.grad.data());
+  EXPECT_NEAR(s.value_loss, 0.08, 1e-12);
+}
+
 }  // namespace
 }  // namespace truav::learner
