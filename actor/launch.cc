@@ -5,15 +5,19 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <thread>
 #include <vector>
 
 #include <spdlog/spdlog.h>
 
+#include "actor/launch_security.h"
 #include "common/atomic_file.h"
 #include "common/config/load.h"
+#include "common/dds/config.h"
 #include "common/proc/supervisor.h"
 #include "learner/dist/learner_process.h"
 #include "learner/dist/process.h"
@@ -145,21 +149,48 @@ int RunLaunch(const LaunchOptions& o) {
     return 1;
   }
 
+  const std::string domain = std::to_string(run.value().domain_id);
+  const std::string& tag = run.value().run_tag;
+  // With --secure: CYCLONEDDS_URI=<base>,<its Security block> for each child.
+  std::optional<RunSecurity> security;
+  if (o.secure) {
+    const char* uri = std::getenv("CYCLONEDDS_URI");
+    const std::string base = uri != nullptr && uri[0] != '\0'
+                                 ? std::string(uri)
+                                 : "file://" + fs::absolute(dds::DefaultLocalConfigPath()).string();
+    std::vector<std::string> names{"learner", "monitor"};
+    for (int i = 0; i < actors; ++i) names.push_back("actor-" + std::to_string(i));
+    StatusOr<RunSecurity> made =
+        RunSecurity::Prepare(o.run_dir, run.value().domain_id, tag, names, base,
+                             (logs / "security.log").string());
+    if (!made.ok()) {
+      spdlog::error("{}", made.message());
+      return 1;
+    }
+    security = made.value();
+    spdlog::info("truav-launch: DDS Security on, identities in {}; a monitor joins with "
+                 "CYCLONEDDS_URI='{}'",
+                 security->dir(), security->UriFor("monitor"));
+  }
+  auto secure_env = [&](const std::string& name) {
+    return security ? std::vector<std::string>{"CYCLONEDDS_URI=" + security->UriFor(name)}
+                    : std::vector<std::string>{};
+  };
+
   sigset_t stop_signals;
   sigemptyset(&stop_signals);
   sigaddset(&stop_signals, SIGINT);
   sigaddset(&stop_signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
-  const std::string domain = std::to_string(run.value().domain_id);
-  const std::string& tag = run.value().run_tag;
   proc::Supervisor supervisor;
   proc::ChildSpec learner{"learner",
                           {o.learner_bin.empty() ? DefaultExecutable("truav-learner") : o.learner_bin,
                            "--config", config_copy, "--run-dir", o.run_dir, "--domain", domain,
                            "--tag", tag, "--log-level", o.log_level},
                           (logs / "learner.log").string(),
-                          false};
+                          false,
+                          secure_env("learner")};
   if (o.resume) learner.argv.push_back("--resume");
   if (o.record_segments) learner.argv.push_back("--record-segments");
   StatusOr<pid_t> pid = supervisor.Start(learner);
@@ -176,7 +207,8 @@ int RunLaunch(const LaunchOptions& o) {
                        "--config", config_copy, "--actor-id", std::to_string(i), "--domain",
                        domain, "--tag", tag, "--log-level", o.log_level},
                       (logs / ("actor-" + std::to_string(i) + ".log")).string(),
-                      true};
+                      true,
+                      secure_env("actor-" + std::to_string(i))};
     pid = supervisor.Start(a);
     if (!pid.ok()) {
       spdlog::error("starting {}: {}", a.name, pid.message());

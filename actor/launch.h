@@ -1,7 +1,7 @@
 // truav-launch's logic: one learner and N actors of a run as child processes (proc::Supervisor),
 // each logging to <run-dir>/logs/<name>.log; the learner's log is echoed to stdout; an actor that
 // dies is restarted; SIGINT/SIGTERM stops the learner first (it writes its final checkpoint),
-// then the actors.
+// then the actors. With --secure every child joins with its own DDS Security identity.
 #pragma once
 
 #include <optional>
@@ -17,6 +17,9 @@ struct LaunchOptions {
   std::optional<std::string> tag;   // overrides dist.run_tag
   bool resume = false;
   bool record_segments = false;     // passed to the learner (audit file, for tests)
+  // DDS Security: identities in <run-dir>/security (made, or kept on resume) and a <Security>
+  // block added to each child's CYCLONEDDS_URI (launch_security.h, docs/security.md).
+  bool secure = false;
   std::string log_level = "info";
   std::string learner_bin, actor_bin;  // empty = DefaultExecutable(...)
 };

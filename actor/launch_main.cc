@@ -1,6 +1,6 @@
 // truav-launch: starts the learner and N actors of a run (see launch.h).
 //   truav-launch --config C --run-dir D [--actors N] [--domain D] [--tag T] [--resume]
-//                [--log-level L]
+//                [--secure] [--log-level L]
 // Exit: the learner's exit code; 1 when the run cannot start; CLI11's non-zero code for bad
 // flags.
 #include <CLI/CLI.hpp>
@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
   app.add_flag("--resume", o.resume, "continue from <run-dir>/checkpoint.bin");
   app.add_flag("--record-segments", o.record_segments,
                "learner: record every segment used in <run-dir>/segments.csv");
+  app.add_flag("--secure", o.secure,
+               "DDS Security: identities in <run-dir>/security (kept on --resume), "
+               "authenticated and encrypted traffic, per-process topic permissions");
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, off (all processes)");
   CLI11_PARSE(app, argc, argv);
   truav::Status s = truav::dist::SetLogLevel(o.log_level);

@@ -5,6 +5,7 @@ add_library(truav_dds STATIC
   participant.cc
   pubsub.cc
   config.cc
+  security.cc
 )
 target_include_directories(truav_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(truav_dds PUBLIC truav_idl truav_common CycloneDDS::ddsc spdlog::spdlog)

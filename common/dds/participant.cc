@@ -1,10 +1,13 @@
 #include "common/dds/participant.h"
 
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <mutex>
 
 #include <spdlog/spdlog.h>
+
+#include "common/dds/security.h"
 
 namespace truav::dds {
 
@@ -71,6 +74,14 @@ StatusOr<std::shared_ptr<Participant>> Participant::Create(const ParticipantOpti
     return Status::Error("DDS domain id " + std::to_string(options.domain_id) +
                          " out of range [0, 230]");
   const bool explicit_domain = !options.config.empty();
+  // A secured configuration: name a missing or malformed security file here, as Cyclone's own
+  // report does not always name it.
+  const char* env_uri = std::getenv("CYCLONEDDS_URI");
+  const std::string effective = explicit_domain ? options.config : (env_uri ? env_uri : "");
+  const bool secured = HasSecurity(effective);
+  if (secured) {
+    if (Status s = CheckSecurityFiles(effective); !s.ok()) return s;
+  }
   if (explicit_domain) {
     if (Status s = AcquireDomain(options.domain_id, options.config); !s.ok()) return s;
   }
@@ -82,7 +93,12 @@ StatusOr<std::shared_ptr<Participant>> Participant::Create(const ParticipantOpti
   if (p < 0) {
     if (explicit_domain) ReleaseDomain(options.domain_id);
     return DdsError("creating DDS participant on domain " + std::to_string(options.domain_id) +
-                        " (check CYCLONEDDS_URI; Cyclone logs configuration errors on stderr)",
+                        (secured ? " with DDS Security (check the certificates, their validity "
+                                   "dates, the signatures of governance and permissions, and "
+                                   "that both cover this domain; Cyclone logs the reason on "
+                                   "stderr)"
+                                 : " (check CYCLONEDDS_URI; Cyclone logs configuration errors on "
+                                   "stderr)"),
                     p);
   }
   spdlog::debug("dds: participant on domain {} for run '{}'", options.domain_id, options.run_tag);

@@ -29,6 +29,9 @@ struct ParticipantOptions {
 
 class Participant {
  public:
+  // Errors: bad run tag or domain id, a domain that cannot be created with options.config, and,
+  // when the configuration has a <Security> block, a security file that is missing or malformed
+  // (named in the message; CheckSecurityFiles in security.h) or rejected by Cyclone.
   static StatusOr<std::shared_ptr<Participant>> Create(const ParticipantOptions& options);
   ~Participant();
   Participant(const Participant&) = delete;

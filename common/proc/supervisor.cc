@@ -52,6 +52,20 @@ StatusOr<pid_t> Supervisor::Spawn(Child& child) {
   std::vector<char*> argv;
   for (const std::string& a : spec.argv) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  // The child's environment, built before fork (setenv is not async-signal-safe).
+  std::vector<std::string> env_strings;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry(*e);
+    const std::string name = entry.substr(0, entry.find('='));
+    const bool replaced = std::any_of(spec.env.begin(), spec.env.end(), [&](const std::string& s) {
+      return s.compare(0, name.size() + 1, name + "=") == 0;
+    });
+    if (!replaced) env_strings.push_back(entry);
+  }
+  env_strings.insert(env_strings.end(), spec.env.begin(), spec.env.end());
+  std::vector<char*> envp;
+  for (const std::string& e : env_strings) envp.push_back(const_cast<char*>(e.c_str()));
+  envp.push_back(nullptr);
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
@@ -70,7 +84,7 @@ StatusOr<pid_t> Supervisor::Spawn(Child& child) {
     sigset_t none;
     sigemptyset(&none);
     ::sigprocmask(SIG_SETMASK, &none, nullptr);  // the launcher blocks signals it waits for
-    ::execv(argv[0], argv.data());
+    ::execve(argv[0], argv.data(), envp.data());
     const char msg[] = "truav-launch: exec failed\n";
     ssize_t ignored = ::write(STDERR_FILENO, msg, sizeof(msg) - 1);
     (void)ignored;
@@ -83,7 +97,7 @@ StatusOr<pid_t> Supervisor::Spawn(Child& child) {
 
 StatusOr<pid_t> Supervisor::Start(const ChildSpec& spec) {
   if (Find(spec.name) != nullptr) return Status::Error(spec.name + ": already started");
-  children_.push_back(Child{spec});
+  children_.push_back(Child{spec, -1, false, {}});
   StatusOr<pid_t> pid = Spawn(children_.back());
   if (!pid.ok()) children_.pop_back();
   return pid;

@@ -18,6 +18,8 @@ struct ChildSpec {
   std::vector<std::string> argv;  // argv[0] is the program path
   std::string log_path;           // appended to; created if missing
   bool restart = false;           // start again when it dies (not after Stop)
+  // "NAME=value" entries set in the child's environment, over those it inherits.
+  std::vector<std::string> env = {};
 };
 
 // What happened to a child in one Poll.

@@ -1,5 +1,6 @@
 # Distributed-run tests: the actor and learner loops over in-memory channels (loop_test.cc) and
-# the programs as real processes over real DDS on loopback (process_test.cc, domains 60-70).
+# the programs as real processes over real DDS on loopback (process_test.cc, domains 60-70), and
+# secured runs (security_test.cc, domains 71-74).
 set(TRUAV_DIST_TEST_DEFS
   TRUAV_DIST_TEST_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/small.pbtxt"
   TRUAV_LEARNER_BIN="$<TARGET_FILE:truav-learner>"
@@ -13,3 +14,8 @@ target_compile_definitions(truav_dist_loop_tests PRIVATE ${TRUAV_DIST_TEST_DEFS}
 truav_test(truav_dist_process_tests LIBS truav_actor truav_proc SOURCES process_test.cc)
 target_compile_definitions(truav_dist_process_tests PRIVATE ${TRUAV_DIST_TEST_DEFS})
 add_dependencies(truav_dist_process_tests truav-learner truav-actor truav-launch truav-monitor)
+
+truav_test(truav_dist_security_tests LIBS truav_actor truav_proc SOURCES security_test.cc)
+target_compile_definitions(truav_dist_security_tests PRIVATE ${TRUAV_DIST_TEST_DEFS}
+  TRUAV_IDENTITY_SCRIPT="${PROJECT_SOURCE_DIR}/deploy/security/make_identities.sh")
+add_dependencies(truav_dist_security_tests truav-learner truav-actor truav-launch)
