@@ -1,11 +1,14 @@
 // truav-monitor: a live table of a run (actors alive, env steps/s, policy versions and lag,
 // returns, losses), or with --once one JSON snapshot (see monitor.h).
-//   truav-monitor [--domain D] [--tag T] [--once] [--wait-s S] [--refresh-s S]
+//   truav-monitor [--domain D] [--tag T] [--run-dir R] [--once] [--wait-s S] [--refresh-s S]
+// With --run-dir of a secured run (truav-launch --secure) it joins with the run's monitor
+// identity (<run-dir>/security/monitor.xml added to CYCLONEDDS_URI).
 // Exit 0; 1 when DDS cannot be joined; CLI11's non-zero code for bad flags.
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <thread>
 
@@ -52,6 +55,18 @@ int main(int argc, char** argv) {
     if (!c.ok()) return dist::Fail(c.message());
     if (domain_opt->count() == 0) domain = static_cast<int>(c.value().dist().domain_id());
     if (tag_opt->count() == 0) tag = c.value().dist().run_tag();
+    // A run of truav-launch --secure: join with its monitor identity.
+    const std::filesystem::path secured =
+        std::filesystem::absolute(std::filesystem::path(run_dir) / "security" / "monitor.xml");
+    const char* env = std::getenv("CYCLONEDDS_URI");
+    const std::string base = env != nullptr && env[0] != '\0'
+                                 ? std::string(env)
+                                 : "file://" + dds::DefaultLocalConfigPath();
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(secured, ec) && !dds::HasSecurity(base)) {
+      const std::string uri = base + ",file://" + secured.string();
+      if (setenv("CYCLONEDDS_URI", uri.c_str(), 1) != 0) return dist::Fail("setenv failed");
+    }
   }
   config::DistConfig none;
   StatusOr<dist::RunIdentity> run = dist::ResolveRun(none, domain, tag);

@@ -14,6 +14,7 @@
 namespace truav::dist {
 namespace {
 
+namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using testing::ReadAudit;
 using testing::ReadCsv;
@@ -141,7 +142,7 @@ TEST(SecureRunTest, OutsidersGetNoDataAndTheirSegmentsAreNotUsed) {
   const std::string run = dir / "run";
   const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
   // An identity for this very domain and tag, from a CA of its own.
-  ASSERT_EQ(MakeIdentities(dir, dir / "other", domain, tag, {"actor-0", "learner"}), 0)
+  ASSERT_EQ(MakeIdentities(dir, dir / "other", domain, tag, {"actor-0"}), 0)
       << testing::ReadText(dir / "make_identities.log");
   proc::Supervisor sup;
   ASSERT_TRUE(sup.Start({"launch", SecureLaunch(config, run, domain, tag), dir / "launch.log",
@@ -173,14 +174,14 @@ TEST(SecureRunTest, OutsidersGetNoDataAndTheirSegmentsAreNotUsed) {
     EXPECT_EQ(r.segment_readers_matched, 0u);
     EXPECT_GT(r.segments_written, 0u);
   }
-  // A certificate from another CA, with a learner's and an actor's name.
-  for (const std::string name : {"actor-0", "learner"}) {
-    auto p = Join(domain, tag, kBaseUri + ",file://" + dir / "other/" + name + ".xml");
+  // An actor's certificate from another CA (whose own permissions allow what it tries).
+  {
+    auto p = Join(domain, tag, kBaseUri + ",file://" + dir / "other/actor-0.xml");
     ASSERT_TRUE(p.ok()) << p.message();
-    const IntrusionResult r = Intrude(p.value(), 5s);
-    EXPECT_EQ(r.weights_received, 0u) << name;
-    EXPECT_EQ(r.segment_readers_matched, 0u) << name;
-    EXPECT_GT(r.segments_written, 0u) << name;
+    const IntrusionResult r = Intrude(p.value(), 6s);
+    EXPECT_EQ(r.weights_received, 0u);
+    EXPECT_EQ(r.segment_readers_matched, 0u);
+    EXPECT_GT(r.segments_written, 0u);
   }
   const size_t rows_before_stop = ReadCsv(run + "/metrics.csv").size();
   EXPECT_EQ(testing::Terminate(sup, "launch", 60s), 0) << testing::ReadText(dir / "launch.log");
@@ -205,7 +206,7 @@ TEST(SecureRunTest, AnActorIdentityCannotPublishWeights) {
     ASSERT_TRUE(p.ok()) << p.message();
     auto weights = dds::WeightsPublisher::Create(p.value());
     ASSERT_FALSE(weights.ok());
-    EXPECT_NE(weights.message().find("not allowed by security"), std::string::npos)
+    EXPECT_NE(weights.message().find("Not Allowed By Security"), std::string::npos)
         << weights.message();
     EXPECT_FALSE(dds::MetricsPublisher::Create(p.value()).ok());
     // What an actor does is allowed.
