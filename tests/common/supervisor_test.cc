@@ -56,6 +56,22 @@ TEST_F(SupervisorTest, ChildOutputGoesToItsLogAndExitCodeIsReported) {
   EXPECT_FALSE(s.running("a"));
 }
 
+TEST_F(SupervisorTest, ChildEnvironmentEntriesReplaceInheritedOnes) {
+  ASSERT_EQ(setenv("TRUAV_SUP_A", "parent", 1), 0);
+  ASSERT_EQ(setenv("TRUAV_SUP_B", "kept", 1), 0);
+  Supervisor s;
+  ASSERT_TRUE(s.Start({"a",
+                       {"/bin/sh", "-c", "echo $TRUAV_SUP_A $TRUAV_SUP_B $TRUAV_SUP_C"},
+                       Log("a"),
+                       false,
+                       {"TRUAV_SUP_A=child", "TRUAV_SUP_C=new"}})
+                  .ok());
+  ASSERT_EQ(WaitEvents(s, 1).size(), 1u);
+  EXPECT_EQ(Read(Log("a")), "child kept new\n");
+  unsetenv("TRUAV_SUP_A");
+  unsetenv("TRUAV_SUP_B");
+}
+
 TEST_F(SupervisorTest, KilledChildMarkedRestartIsStartedAgain) {
   Supervisor s;
   auto pid = s.Start({"w", {"/bin/sleep", "30"}, Log("w"), /*restart=*/true});

@@ -169,7 +169,18 @@ TEST(SecureRunTest, OutsidersGetNoDataAndTheirSegmentsAreNotUsed) {
   {
     auto p = Join(domain, tag, kBaseUri);
     ASSERT_TRUE(p.ok()) << p.message();
+    auto discovery = dds::ParticipantDiscovery::Create(p.value());
+    ASSERT_TRUE(discovery.ok()) << discovery.message();
     const IntrusionResult r = Intrude(p.value(), 6s);
+    // What stays visible (docs/security.md): that the run's participants exist, with their
+    // user_data (role, run tag, pid, host) from the participant announcements.
+    auto alive = discovery.value()->Alive();
+    ASSERT_TRUE(alive.ok()) << alive.message();
+    int learners_seen = 0;
+    for (const auto& d : alive.value()) {
+      learners_seen += d.user_data.find("role=learner tag=" + tag) != std::string::npos ? 1 : 0;
+    }
+    EXPECT_EQ(learners_seen, 1);
     EXPECT_EQ(r.weights_received, 0u);
     EXPECT_EQ(r.segment_readers_matched, 0u);
     EXPECT_GT(r.segments_written, 0u);
