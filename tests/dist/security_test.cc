@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <set>
 
 #include "common/dds/dds.h"
@@ -133,6 +134,25 @@ TEST(SecureRunTest, TrainsAndWritesALoadableCheckpoint) {
   const auto used = ReadAudit(run + "/segments.csv");
   EXPECT_EQ(used.size(), 16u);  // 4 iterations x 4 segments, all from actor 0
   for (const auto& u : used) EXPECT_EQ(u.actor_id, 0u);
+
+  // --resume with a second actor keeps the CA and the identities it has and adds actor-1's.
+  const std::string ca = testing::ReadText(run + "/security/ca.pem");
+  const std::string actor0 = testing::ReadText(run + "/security/identities/actor-0.pem");
+  std::vector<std::string> resume = SecureLaunch(
+      testing::WriteConfig(dir, "dist { max_iterations: 40 }"), run, domain,
+      tag);
+  resume[6] = "2";  // --actors
+  resume.push_back("--resume");
+  ASSERT_TRUE(sup.Start({"resume", resume, dir / "resume.log", false}).ok());
+  ASSERT_EQ(testing::WaitExit(sup, "resume", 90s), 0) << testing::ReadText(dir / "resume.log");
+  EXPECT_EQ(testing::ReadText(run + "/security/ca.pem"), ca);
+  EXPECT_EQ(testing::ReadText(run + "/security/identities/actor-0.pem"), actor0);
+  const auto resumed = ReadCsv(run + "/metrics.csv");
+  ASSERT_EQ(resumed.size(), 40u);
+  // The new actor joined with its new identity: its status reached the learner.
+  EXPECT_TRUE(std::any_of(resumed.begin(), resumed.end(),
+                          [](const auto& row) { return row.at("actors_alive") == "2"; }))
+      << testing::ReadText(run + "/logs/actor-1.log");
 }
 
 TEST(SecureRunTest, OutsidersGetNoDataAndTheirSegmentsAreNotUsed) {
