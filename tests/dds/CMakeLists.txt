@@ -8,6 +8,7 @@ truav_test(truav_dds_tests LIBS truav_dds SOURCES
   wire_test.cc
   pubsub_test.cc
   crossproc_test.cc
+  security_config_test.cc
 )
 target_compile_definitions(truav_dds_tests PRIVATE
   TRUAV_DDS_TEST_PEER="$<TARGET_FILE:truav_dds_test_peer>")
