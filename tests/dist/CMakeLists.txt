@@ -18,4 +18,4 @@ add_dependencies(truav_dist_process_tests truav-learner truav-actor truav-launch
 truav_test(truav_dist_security_tests LIBS truav_actor truav_proc SOURCES security_test.cc)
 target_compile_definitions(truav_dist_security_tests PRIVATE ${TRUAV_DIST_TEST_DEFS}
   TRUAV_IDENTITY_SCRIPT="${PROJECT_SOURCE_DIR}/deploy/security/make_identities.sh")
-add_dependencies(truav_dist_security_tests truav-learner truav-actor truav-launch)
+add_dependencies(truav_dist_security_tests truav-learner truav-actor truav-launch truav-monitor)

@@ -8,6 +8,9 @@
 #include <algorithm>
 #include <set>
 
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
+
 #include "common/dds/dds.h"
 #include "dist_test_util.h"
 #include "learner/checkpoint.h"
@@ -184,6 +187,22 @@ TEST(SecureRunTest, OutsidersGetNoDataAndTheirSegmentsAreNotUsed) {
         },
         20s));
     EXPECT_GE(got.back().iteration, 1u);
+  }
+  // truav-monitor --run-dir joins with the run's monitor identity and sees the learner's metrics
+  // (--domain, --tag: the run's config.pbtxt keeps the config's, not the launcher's overrides).
+  {
+    proc::Supervisor mon;
+    ASSERT_TRUE(mon.Start({"monitor",
+                           {TRUAV_MONITOR_BIN, "--run-dir", run, "--domain",
+                            std::to_string(domain), "--tag", tag, "--once", "--wait-s", "8"},
+                           dir / "monitor.json", false}).ok());
+    EXPECT_EQ(testing::WaitExit(mon, "monitor", 30s), 0);
+    google::protobuf::Struct snap;
+    const std::string text = testing::ReadText(dir / "monitor.json");
+    ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(text, &snap).ok()) << text;
+    ASSERT_TRUE(snap.fields().at("learner").has_struct_value()) << text;
+    EXPECT_GE(snap.fields().at("learner").struct_value().fields().at("iteration").number_value(),
+              1);
   }
   // No certificate at all.
   {
