@@ -5,7 +5,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -154,14 +153,10 @@ int RunLaunch(const LaunchOptions& o) {
   // With --secure: CYCLONEDDS_URI=<base>,<its Security block> for each child.
   std::optional<RunSecurity> security;
   if (o.secure) {
-    const char* uri = std::getenv("CYCLONEDDS_URI");
-    const std::string base = uri != nullptr && uri[0] != '\0'
-                                 ? std::string(uri)
-                                 : "file://" + fs::absolute(dds::DefaultLocalConfigPath()).string();
     std::vector<std::string> names{"learner", "monitor"};
     for (int i = 0; i < actors; ++i) names.push_back("actor-" + std::to_string(i));
     StatusOr<RunSecurity> made =
-        RunSecurity::Prepare(o.run_dir, run.value().domain_id, tag, names, base,
+        RunSecurity::Prepare(o.run_dir, run.value().domain_id, tag, names, dds::BaseConfigUri(),
                              (logs / "security.log").string());
     if (!made.ok()) {
       spdlog::error("{}", made.message());

@@ -35,8 +35,8 @@ std::string DefaultIdentityScript() { return TRUAV_IDENTITY_SCRIPT; }
 StatusOr<RunSecurity> RunSecurity::Prepare(const std::string& run_dir, uint32_t domain_id,
                                            const std::string& run_tag,
                                            const std::vector<std::string>& names,
-                                           const std::string& base_uri,
-                                           const std::string& log_path, const std::string& script,
+                                           const std::string& base_uri, const std::string& log_path,
+                                           const std::string& script,
                                            std::chrono::seconds timeout) {
   if (dds::HasSecurity(base_uri))
     return Status::Error("--secure: the base DDS configuration (" + base_uri +
@@ -49,8 +49,8 @@ StatusOr<RunSecurity> RunSecurity::Prepare(const std::string& run_dir, uint32_t 
   if (!fs::exists(script, ec))
     return Status::Error("--secure: identity script " + script + " not found");
 
-  proc::ChildSpec spec{"make_identities", {script, dir, std::to_string(domain_id), run_tag},
-                       log_path, false, {}};
+  proc::ChildSpec spec{
+      "make_identities", {script, dir, std::to_string(domain_id), run_tag}, log_path, false, {}};
   spec.argv.insert(spec.argv.end(), names.begin(), names.end());
   proc::Supervisor sup;
   StatusOr<pid_t> pid = sup.Start(spec);
@@ -69,8 +69,8 @@ StatusOr<RunSecurity> RunSecurity::Prepare(const std::string& run_dir, uint32_t 
   }
   if (code != 0)
     return Status::Error("--secure: making the run's identities failed (exit code " +
-                         std::to_string(code) + "): " + LastLine(log_path) + " (log: " +
-                         log_path + ")");
+                         std::to_string(code) + "): " + LastLine(log_path) + " (log: " + log_path +
+                         ")");
   RunSecurity security(dir, base_uri);
   for (const std::string& name : names) {
     const std::string fragment = dir + "/" + name + ".xml";

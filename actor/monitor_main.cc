@@ -58,10 +58,7 @@ int main(int argc, char** argv) {
     // A run of truav-launch --secure: join with its monitor identity.
     const std::filesystem::path secured =
         std::filesystem::absolute(std::filesystem::path(run_dir) / "security" / "monitor.xml");
-    const char* env = std::getenv("CYCLONEDDS_URI");
-    const std::string base = env != nullptr && env[0] != '\0'
-                                 ? std::string(env)
-                                 : "file://" + dds::DefaultLocalConfigPath();
+    const std::string base = dds::BaseConfigUri();
     std::error_code ec;
     if (std::filesystem::is_regular_file(secured, ec) && !dds::HasSecurity(base)) {
       const std::string uri = base + ",file://" + secured.string();

@@ -33,6 +33,13 @@ StatusOr<std::string> UseDefaultConfigIfUnset(const std::string& path) {
   return uri;
 }
 
+std::string BaseConfigUri() {
+  if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && uri[0] != '\0')
+    return uri;
+  std::error_code ec;
+  return "file://" + std::filesystem::absolute(DefaultLocalConfigPath(), ec).string();
+}
+
 StatusOr<std::string> ReadConfigFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) return Status::Error("cannot read DDS configuration " + path);

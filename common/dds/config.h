@@ -17,6 +17,11 @@ std::string DefaultLocalConfigPath();
 // before creating the first participant (e.g. first thing in main); not thread-safe (setenv).
 StatusOr<std::string> UseDefaultConfigIfUnset(const std::string& path = "");
 
+// The configuration a process would use: CYCLONEDDS_URI when set and non-empty, else
+// file://<DefaultLocalConfigPath()>. Does not check that it exists; does not change the
+// environment.
+std::string BaseConfigUri();
+
 // The contents of a configuration file as a string for ParticipantOptions::config, or an error.
 StatusOr<std::string> ReadConfigFile(const std::string& path);
 

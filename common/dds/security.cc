@@ -14,8 +14,8 @@ StatusOr<std::vector<std::string>> ConfigTexts(const std::string& config) {
   std::vector<std::string> texts;
   size_t pos = 0;
   while (pos < config.size()) {
-    while (pos < config.size() && (config[pos] == ',' || std::isspace(
-                                       static_cast<unsigned char>(config[pos])))) {
+    while (pos < config.size() &&
+           (config[pos] == ',' || std::isspace(static_cast<unsigned char>(config[pos])))) {
       ++pos;
     }
     if (pos >= config.size()) break;

@@ -1,12 +1,12 @@
 // Reading the <Security> blocks of a Cyclone configuration (common/dds/security.h): which files
 // are named, and the errors that name a missing or malformed one. No DDS entities.
-#include "common/dds/security.h"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+
+#include "common/dds/security.h"
 
 namespace truav::dds {
 namespace {
@@ -31,9 +31,11 @@ class SecurityConfigTest : public ::testing::Test {
     return "<Security><Authentication><IdentityCA>file:" + d +
            "/ca.pem</IdentityCA><IdentityCertificate>file://" + d +
            "/id.pem</IdentityCertificate><PrivateKey>data:,-----BEGIN EC PRIVATE KEY-----"
-           "</PrivateKey></Authentication><AccessControl><PermissionsCA>file:" + d +
-           "/ca.pem</PermissionsCA><Governance>file:" + d + "/gov.p7s</Governance>"
-           "<Permissions>file:" + d + "/perm.p7s</Permissions></AccessControl></Security>";
+           "</PrivateKey></Authentication><AccessControl><PermissionsCA>file:" +
+           d + "/ca.pem</PermissionsCA><Governance>file:" + d +
+           "/gov.p7s</Governance>"
+           "<Permissions>file:" +
+           d + "/perm.p7s</Permissions></AccessControl></Security>";
   }
   void WriteGoodFiles() {
     Write("ca.pem", "-----BEGIN CERTIFICATE-----\nMIIB\n-----END CERTIFICATE-----\n");
@@ -75,11 +77,11 @@ TEST_F(SecurityConfigTest, CheckNamesTheMissingEmptyOrMalformedFile) {
             "DDS Security IdentityCertificate file " + dir_.string() +
                 "/id.pem: cannot be read (missing or no permission)");
   Write("id.pem", "");
-  EXPECT_EQ(CheckSecurityFiles(uri).message(), "DDS Security IdentityCertificate file " +
-                                                   dir_.string() + "/id.pem: is empty");
+  EXPECT_EQ(CheckSecurityFiles(uri).message(),
+            "DDS Security IdentityCertificate file " + dir_.string() + "/id.pem: is empty");
   Write("id.pem", "not a certificate\n");
-  EXPECT_EQ(CheckSecurityFiles(uri).message(), "DDS Security IdentityCertificate file " +
-                                                   dir_.string() + "/id.pem: not a PEM file");
+  EXPECT_EQ(CheckSecurityFiles(uri).message(),
+            "DDS Security IdentityCertificate file " + dir_.string() + "/id.pem: not a PEM file");
   WriteGoodFiles();
   Write("perm.p7s", "<dds><permissions/></dds>\n");  // the unsigned XML
   EXPECT_NE(CheckSecurityFiles(uri).message().find("Permissions file " + dir_.string() +

@@ -2,14 +2,13 @@
 // run trains; a participant without the run's identity (none, or one from another CA) gets no
 // data and its segments are not used; an actor's identity cannot publish weights; a missing
 // security file is named. Domains 71-74; each test kills its processes on exit.
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 
 #include <algorithm>
 #include <set>
-
-#include <google/protobuf/struct.pb.h>
-#include <google/protobuf/util/json_util.h>
 
 #include "common/dds/dds.h"
 #include "dist_test_util.h"
@@ -48,10 +47,21 @@ StatusOr<std::shared_ptr<dds::Participant>> Join(uint32_t domain, const std::str
   return dds::Participant::Create(o);
 }
 
-std::vector<std::string> SecureLaunch(const std::string& config, const std::string& run,
-                                      int domain, const std::string& tag) {
-  return {TRUAV_LAUNCH_BIN, "--config", config, "--run-dir", run, "--actors", "1", "--domain",
-          std::to_string(domain), "--tag", tag, "--secure", "--record-segments"};
+std::vector<std::string> SecureLaunch(const std::string& config, const std::string& run, int domain,
+                                      const std::string& tag) {
+  return {TRUAV_LAUNCH_BIN,
+          "--config",
+          config,
+          "--run-dir",
+          run,
+          "--actors",
+          "1",
+          "--domain",
+          std::to_string(domain),
+          "--tag",
+          tag,
+          "--secure",
+          "--record-segments"};
 }
 
 // A segment that a learner of small.pbtxt would accept for policy `version`, from an actor id
@@ -110,8 +120,9 @@ TEST(SecureRunTest, TrainsAndWritesALoadableCheckpoint) {
   const std::string run = dir / "run";
   const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 4 }");
   proc::Supervisor sup;
-  ASSERT_TRUE(sup.Start({"launch", SecureLaunch(config, run, domain, tag), dir / "launch.log",
-                         false}).ok());
+  ASSERT_TRUE(
+      sup.Start({"launch", SecureLaunch(config, run, domain, tag), dir / "launch.log", false})
+          .ok());
   ASSERT_EQ(testing::WaitExit(sup, "launch", 90s), 0)
       << testing::ReadText(dir / "launch.log") << testing::ReadText(run + "/logs/actor-0.log");
 
@@ -141,9 +152,8 @@ TEST(SecureRunTest, TrainsAndWritesALoadableCheckpoint) {
   // --resume with a second actor keeps the CA and the identities it has and adds actor-1's.
   const std::string ca = testing::ReadText(run + "/security/ca.pem");
   const std::string actor0 = testing::ReadText(run + "/security/identities/actor-0.pem");
-  std::vector<std::string> resume = SecureLaunch(
-      testing::WriteConfig(dir, "dist { max_iterations: 40 }"), run, domain,
-      tag);
+  std::vector<std::string> resume =
+      SecureLaunch(testing::WriteConfig(dir, "dist { max_iterations: 40 }"), run, domain, tag);
   resume[6] = "2";  // --actors
   resume.push_back("--resume");
   ASSERT_TRUE(sup.Start({"resume", resume, dir / "resume.log", false}).ok());
@@ -153,9 +163,9 @@ TEST(SecureRunTest, TrainsAndWritesALoadableCheckpoint) {
   const auto resumed = ReadCsv(run + "/metrics.csv");
   ASSERT_EQ(resumed.size(), 40u);
   // The new actor joined with its new identity: its status reached the learner.
-  EXPECT_TRUE(std::any_of(resumed.begin(), resumed.end(),
-                          [](const auto& row) { return row.at("actors_alive") == "2"; }))
-      << testing::ReadText(run + "/logs/actor-1.log");
+  EXPECT_TRUE(std::any_of(resumed.begin(), resumed.end(), [](const auto& row) {
+    return row.at("actors_alive") == "2";
+  })) << testing::ReadText(run + "/logs/actor-1.log");
 }
 
 TEST(SecureRunTest, OutsidersGetNoDataAndTheirSegmentsAreNotUsed) {
@@ -168,8 +178,9 @@ TEST(SecureRunTest, OutsidersGetNoDataAndTheirSegmentsAreNotUsed) {
   ASSERT_EQ(MakeIdentities(dir, dir / "other", domain, tag, {"actor-0"}), 0)
       << testing::ReadText(dir / "make_identities.log");
   proc::Supervisor sup;
-  ASSERT_TRUE(sup.Start({"launch", SecureLaunch(config, run, domain, tag), dir / "launch.log",
-                         false}).ok());
+  ASSERT_TRUE(
+      sup.Start({"launch", SecureLaunch(config, run, domain, tag), dir / "launch.log", false})
+          .ok());
   ASSERT_TRUE(WaitFor([&] { return ReadCsv(run + "/metrics.csv").size() >= 2; }, 60s))
       << testing::ReadText(dir / "launch.log");
 
@@ -193,9 +204,11 @@ TEST(SecureRunTest, OutsidersGetNoDataAndTheirSegmentsAreNotUsed) {
   {
     proc::Supervisor mon;
     ASSERT_TRUE(mon.Start({"monitor",
-                           {TRUAV_MONITOR_BIN, "--run-dir", run, "--domain",
-                            std::to_string(domain), "--tag", tag, "--once", "--wait-s", "8"},
-                           dir / "monitor.json", false}).ok());
+                           {TRUAV_MONITOR_BIN, "--run-dir", run, "--domain", std::to_string(domain),
+                            "--tag", tag, "--once", "--wait-s", "8"},
+                           dir / "monitor.json",
+                           false})
+                    .ok());
     EXPECT_EQ(testing::WaitExit(mon, "monitor", 30s), 0);
     google::protobuf::Struct snap;
     const std::string text = testing::ReadText(dir / "monitor.json");
@@ -310,7 +323,8 @@ TEST(SecureRunTest, AMissingOrMalformedSecurityFileIsNamed) {
   std::ofstream(run + "/security") << "a file where the directory should be\n";
   proc::Supervisor sup;
   ASSERT_TRUE(sup.Start({"launch", SecureLaunch(testing::WriteConfig(dir), run, domain, tag),
-                         dir / "launch.log", false}).ok());
+                         dir / "launch.log", false})
+                  .ok());
   EXPECT_EQ(testing::WaitExit(sup, "launch", 30s), 1);
   EXPECT_NE(testing::ReadText(dir / "launch.log").find(run + "/security: cannot create"),
             std::string::npos)
