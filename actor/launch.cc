@@ -106,6 +106,10 @@ int RunLaunch(const LaunchOptions& o) {
     spdlog::error("{}", run.message());
     return 1;
   }
+  // The run's config.pbtxt records the domain and tag the run really uses (flags included), so
+  // that truav-monitor --run-dir and a resume from that config find it.
+  config.value().mutable_dist()->set_domain_id(run.value().domain_id);
+  config.value().mutable_dist()->set_run_tag(run.value().run_tag);
   if (o.run_dir.empty()) {
     spdlog::error("--run-dir: must not be empty (it would write into the current directory)");
     return 1;

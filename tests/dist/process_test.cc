@@ -274,6 +274,7 @@ TEST(DistProcessTest, LaunchDerivesARunTagOfItsOwn) {
   ASSERT_TRUE(kept.ok()) << kept.message();
   const std::string tag = kept.value().dist().run_tag();
   EXPECT_EQ(tag.rfind("my_run_", 0), 0u) << tag;
+  EXPECT_EQ(kept.value().dist().domain_id(), 68u);  // --domain, not the config file's
   EXPECT_NE(testing::ReadText(run + "/logs/learner.log").find("tag " + tag), std::string::npos);
   EXPECT_TRUE(learner::LoadLearner(run + "/checkpoint.bin").ok());
 }

@@ -64,12 +64,13 @@ std::vector<std::string> SecureLaunch(const std::string& config, const std::stri
           "--record-segments"};
 }
 
-// A segment that a learner of small.pbtxt would accept for policy `version`, from an actor id
-// no real actor has.
+// A segment that passes the wire validation of a learner of small.pbtxt for policy `version`,
+// from an actor id no real actor has.
 constexpr uint32_t kIntruderActor = 777;
 dds::Segment IntruderSegment(uint64_t version, uint64_t seq) {
   constexpr uint32_t kSteps = 50;  // small.pbtxt steps_per_rollout
   dds::Segment s;
+  s.incarnation = 777;
   s.actor_id = kIntruderActor;
   s.policy_version = version;
   s.seq = seq;
