@@ -3,6 +3,8 @@
 //       "ready", stay alive until stdin closes
 //   truav_dds_test_peer segments <domain> <tag> <count> <steps> wait for a reader, publish count
 //       segments (count 0: until stdin closes), wait for acks, print "done <published>"
+//   truav_dds_test_peer stall-segments <domain> <tag> <max_samples>   a segments reader that
+//       never reads: print "matched" once a writer is matched, then wait to be killed
 // Uses deploy/cyclonedds-local.xml explicitly. Exit code 0 on success.
 #include <poll.h>
 #include <unistd.h>
@@ -90,6 +92,20 @@ int main(int argc, char** argv) {
       }
     }
     return 0;
+  }
+  if (mode == "stall-segments") {
+    // A third-party segments reader with the contract's QoS and a cache of n samples that never
+    // reads. Prints "matched" once a writer is matched, then waits to be killed (SIGTERM ends it
+    // without tearing Cyclone down, which would wait for deliveries into the full cache).
+    SubscriberOptions so;
+    so.max_samples = static_cast<int32_t>(n);
+    auto r = SegmentSubscriber::Create(p.value(), so);
+    if (!r.ok()) return Fail(r.message());
+    if (Status s = r.value()->WaitForPublishers(1, std::chrono::seconds(20)); !s.ok())
+      return Fail(s.message());
+    std::printf("matched\n");
+    std::fflush(stdout);
+    for (;;) pause();
   }
   return Fail("unknown mode " + mode);
 }

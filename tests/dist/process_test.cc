@@ -526,31 +526,19 @@ TEST(DistProcessTest, AStalledSegmentsReaderDoesNotStallTheRun) {
   ASSERT_TRUE(sup.Start({"actor", testing::Actor(config, 0, domain, tag), dir / "actor.log",
                          false}).ok());
   ASSERT_TRUE(WaitFor([&] { return Rows(dir) >= 2; }, 30s));
-  auto p = Join(domain, tag);
-  ASSERT_TRUE(p);
-  const dds_entity_t topic =
-      dds_create_topic(p->handle(), dds::Wire<dds::Segment>::Descriptor(),
-                       p->topic_name(dds::TopicKind::kSegments).c_str(), nullptr, nullptr);
-  ASSERT_GT(topic, 0);
-  dds::SubscriberOptions tiny;
-  tiny.max_samples = 2;
-  dds_qos_t* qos = dds::MakeQos(dds::TopicKind::kSegments, false, {}, tiny);
-  const dds_entity_t reader = dds_create_reader(p->handle(), topic, qos, nullptr);
-  dds_delete_qos(qos);
-  ASSERT_GT(reader, 0);
-  // Matched by the actor's writer, then never read.
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        dds_subscription_matched_status_t st;
-        return dds_get_subscription_matched_status(reader, &st) == 0 && st.current_count > 0;
-      },
-      20s));
+  // The stalled reader is a process of its own (a third-party tool), with a cache of 2 samples.
+  ASSERT_TRUE(sup.Start({"stalled",
+                         {TRUAV_DDS_TEST_PEER, "stall-segments", std::to_string(domain), tag, "2"},
+                         dir / "stalled.log", false}).ok());
+  ASSERT_TRUE(WaitFor([&] {
+    return testing::ReadText(dir / "stalled.log").find("matched") != std::string::npos;
+  }, 20s)) << testing::ReadText(dir / "stalled.log");
   const size_t before = Rows(dir);
   // A write blocked on the stalled reader would time out after 1 s and drop its rollout, so
   // the learner would get (almost) nothing.
   EXPECT_TRUE(WaitFor([&] { return Rows(dir) >= before + 10; }, 30s))
       << Rows(dir) - before << " iterations with the stalled reader";
-  dds_delete(reader);
+  (void)sup.Stop({"stalled"}, SIGTERM, 10s);
   EXPECT_EQ(testing::Terminate(sup, "learner"), 0);
   EXPECT_EQ(testing::Terminate(sup, "actor"), 0);
   EXPECT_EQ(testing::ReadText(dir / "actor.log").find("segments of policy version"),
