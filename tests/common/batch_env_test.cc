@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <string>
 
 #include "tests/common/test_util.h"
 
@@ -96,6 +99,57 @@ TEST(BatchEnv, LeavingTheAttitudeBoundsTerminates) {
   EXPECT_FALSE(r.truncated[0]);
   EXPECT_LT(steps, 100);
   EXPECT_GT(r.final_obs[1], 0.0);  // still in the air: the attitude bound ended it
+}
+
+// Each termination bound on its own: the other bounds are widened out of reach, one is set where
+// a simple manoeuvre from level hover crosses it, and the episode must end there, with the
+// observation it ended on past that bound.
+TEST(BatchEnv, EachTerminationBoundEndsTheEpisodeOnItsOwn) {
+  struct Case {
+    const char* name;
+    std::function<void(config::Bounds*)> narrow;
+    std::array<double, 4> action;
+    std::function<bool(const double* obs)> crossed;
+  };
+  const double hover = 2 * 0.83 - 1;  // about hover throttle (MODEL.md: 1.2 W of thrust)
+  const std::vector<Case> cases = {
+      {"z_max", [](config::Bounds* b) { b->set_z_max_m(5.3); }, {1, 1, 1, 1},
+       [](const double* o) { return o[1] > 5.3; }},
+      {"z_min", [](config::Bounds* b) { b->set_z_min_m(4.7); }, {-1, -1, -1, -1},
+       [](const double* o) { return o[1] <= 4.7; }},
+      {"|y|", [](config::Bounds* b) { b->set_y_max_abs_m(0.05); },
+       {hover + 0.03, hover - 0.03, hover - 0.03, hover + 0.03},
+       [](const double* o) { return std::abs(o[0]) > 0.05; }},
+      {"body rate", [](config::Bounds* b) { b->set_body_rate_max_rad_s(0.5); }, {1, -1, -1, 1},
+       [](const double* o) { return std::abs(o[8]) > 0.5; }},
+      {"roll/pitch", [](config::Bounds* b) { b->set_roll_pitch_max_abs_rad(0.2); }, {1, -1, -1, 1},
+       [](const double* o) { return std::abs(o[5]) > 0.2; }},
+  };
+  for (const Case& c : cases) {
+    SimParams p = PaperParams();
+    config::Bounds* b = p.episode.mutable_bounds();
+    b->set_z_min_m(-1e3);
+    b->set_z_max_m(1e3);
+    b->set_y_max_abs_m(1e3);
+    b->set_body_rate_max_rad_s(1e3);
+    b->set_roll_pitch_max_abs_rad(1.5);
+    c.narrow(b);
+    BatchEnv env(p, {.num_envs = 1, .seed = 1, .auto_reset = false,
+                     .initial = InitialMode::kLevel});
+    StepResult r;
+    int steps = 0;
+    while (env.active(0) && steps < p.max_steps) {
+      env.Step(c.action.data(), &r);
+      ++steps;
+    }
+    EXPECT_TRUE(r.terminated[0]) << c.name << " bound never ended the episode";
+    EXPECT_LT(steps, p.max_steps) << c.name;
+    EXPECT_TRUE(c.crossed(r.final_obs.data())) << c.name << ": ended without crossing it";
+    if (std::string(c.name) != "roll/pitch") {  // not ended by the widened attitude bound
+      EXPECT_LT(std::abs(r.final_obs[5]), 1.5) << c.name;
+      EXPECT_LT(std::abs(r.final_obs[6]), 1.5) << c.name;
+    }
+  }
 }
 
 TEST(BatchEnv, SurvivingMaxStepsIsTruncationNotTermination) {
