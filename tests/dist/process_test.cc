@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <thread>
@@ -544,6 +545,43 @@ TEST(DistProcessTest, AStalledSegmentsReaderDoesNotStallTheRun) {
   EXPECT_EQ(testing::ReadText(dir / "actor.log").find("segments of policy version"),
             std::string::npos)
       << testing::ReadText(dir / "actor.log");
+}
+
+// The lag bound end to end over DDS: with dist.max_policy_lag 1 and 2 and two actors, the audit
+// of every used segment shows none older than the bound allows and none used twice, and some
+// actually lagging (so the bound is exercised, not just a lag of 0 everywhere).
+TEST(DistProcessTest, LagBoundHoldsOverDds) {
+  for (int lag : {1, 2}) {
+    const int domain = 57;
+    const std::string tag = "t213_" + std::to_string(lag) + "_" + std::to_string(getpid());
+    TempDir dir("lag" + std::to_string(lag));
+    const std::string config = testing::WriteConfig(
+        dir, "dist { max_iterations: 100000 max_policy_lag: " + std::to_string(lag) + " }");
+    proc::Supervisor sup;
+    ASSERT_TRUE(sup.Start({"learner", testing::Learner(config, dir.path(), domain, tag),
+                           dir / "learner.log", false}).ok());
+    for (int a = 0; a < 2; ++a) {
+      const std::string name = "actor-" + std::to_string(a);
+      ASSERT_TRUE(sup.Start({name, testing::Actor(config, a, domain, tag),
+                             dir / (name + ".log"), false}).ok());
+    }
+    ASSERT_TRUE(WaitFor([&] { return Rows(dir) >= 8; }, 60s)) << testing::ReadText(dir / "learner.log");
+    for (const char* p : {"learner", "actor-0", "actor-1"}) EXPECT_EQ(testing::Terminate(sup, p), 0);
+    const auto used = ReadAudit(dir / "segments.csv");
+    ASSERT_FALSE(used.empty());
+    std::set<std::tuple<unsigned, unsigned, unsigned long long, unsigned long long>> keys;
+    long long max_seen = 0;
+    for (const auto& u : used) {
+      EXPECT_TRUE(keys.insert({u.actor_id, u.env_instance, u.incarnation, u.seq}).second)
+          << "segment used twice";
+      // Iteration i updates the policy of version i - 1 with segments of versions >= i - 1 - lag.
+      const long long behind = u.iteration - 1 - static_cast<long long>(u.policy_version);
+      EXPECT_GE(behind, 0) << "iteration " << u.iteration;
+      EXPECT_LE(behind, lag) << "iteration " << u.iteration;
+      max_seen = std::max(max_seen, behind);
+    }
+    EXPECT_GE(max_seen, 1) << "lag " << lag << ": no segment lagged at all";
+  }
 }
 
 TEST(DistProcessTest, RunsWithDifferentDomainsOrTagsDoNotSeeEachOther) {
