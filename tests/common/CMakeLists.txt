@@ -1,4 +1,5 @@
 truav_test(truav_common_tests LIBS truav_common SOURCES
+  atomic_file_test.cc
   config_test.cc
   dynamics_test.cc
   integrator_test.cc

@@ -329,6 +329,11 @@ TEST(DistProcessTest, LaunchRefusesBadArgumentsAndExitsWithTheLearnersCode) {
   EXPECT_NE(testing::ReadText(dir / "words.log").find("--actors"), std::string::npos)
       << testing::ReadText(dir / "words.log");
 
+  std::vector<std::string> empty_dir = LaunchArgs(config, "", 68, tag);
+  EXPECT_EQ(run_launch("empty", empty_dir), 1);
+  EXPECT_NE(testing::ReadText(dir / "empty.log").find("--run-dir: must not be empty"),
+            std::string::npos) << testing::ReadText(dir / "empty.log");
+
   // A learner killed under the launcher: the launcher's exit code is 128 + SIGKILL.
   const std::string run = dir / "run";
   proc::Supervisor sup;
@@ -582,6 +587,19 @@ TEST(DistProcessTest, LagBoundHoldsOverDds) {
     }
     EXPECT_GE(max_seen, 1) << "lag " << lag << ": no segment lagged at all";
   }
+}
+
+// truav-monitor --once that finds no run says so and exits non-zero, for scripts.
+TEST(DistProcessTest, MonitorOnceFailsWhenNoRunAnswers) {
+  TempDir dir("monitor_none");
+  proc::Supervisor sup;
+  ASSERT_TRUE(sup.Start({"monitor",
+                         {TRUAV_MONITOR_BIN, "--domain", "56", "--tag",
+                          "nobody_" + std::to_string(getpid()), "--once", "--wait-s", "1"},
+                         dir / "monitor.log", false}).ok());
+  EXPECT_EQ(testing::WaitExit(sup, "monitor", 20s), 1);
+  EXPECT_NE(testing::ReadText(dir / "monitor.log").find("no run found on domain 56"),
+            std::string::npos) << testing::ReadText(dir / "monitor.log");
 }
 
 TEST(DistProcessTest, RunsWithDifferentDomainsOrTagsDoNotSeeEachOther) {
