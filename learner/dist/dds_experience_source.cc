@@ -36,9 +36,10 @@ bool DdsExperienceSource::AdvanceStream(const dds::Segment& msg) {
   }
   Stream& st = it->second;
   if (msg.seq <= st.last_seq) {
-    ++counters_.duplicate;
-    spdlog::warn("dropped duplicate segment: actor {} instance {} seq {} (last seen {})",
-                 msg.actor_id, msg.env_instance, msg.seq, st.last_seq);
+    const uint64_t n = ++counters_.duplicate;
+    if (n <= 5 || n % 1000 == 0)
+      spdlog::warn("dropped duplicate segment: actor {} instance {} seq {} (last seen {}; {} so "
+                   "far)", msg.actor_id, msg.env_instance, msg.seq, st.last_seq, n);
     return false;
   }
   if (msg.seq - st.last_seq > dds::kMaxSeqStep) {
@@ -102,9 +103,10 @@ bool DdsExperienceSource::LogProbsAgree(const dds::Segment& msg) {
 void DdsExperienceSource::Admit(dds::Segment&& msg, uint64_t v) {
   ++admitted_;
   if (msg.num_steps != static_cast<uint32_t>(options_.steps)) {
-    ++counters_.wrong_shape;
-    spdlog::warn("dropped segment of actor {} instance {}: {} steps, this run uses {}",
-                 msg.actor_id, msg.env_instance, msg.num_steps, options_.steps);
+    const uint64_t n = ++counters_.wrong_shape;
+    if (n <= 5 || n % 1000 == 0)
+      spdlog::warn("dropped segment of actor {} instance {}: {} steps, this run uses {} ({} so "
+                   "far)", msg.actor_id, msg.env_instance, msg.num_steps, options_.steps, n);
     return;
   }
   if (!AdvanceStream(msg)) return;
