@@ -162,9 +162,10 @@ TEST(ActorTest, RefusesReplayedOrMismatchedWeightsAdoptsANewSession) {
   EXPECT_EQ(rig.a->counters().weights_not_newer, 3u);
   rig.a->PublishStatus();
   std::vector<dds::ActorStatus> st;
-  ASSERT_EQ(rig.status.Take(&st, 10, 0s).value(), 1u);
-  EXPECT_EQ(st[0].weights_not_newer, 3u);
-  EXPECT_EQ(st[0].messages_rejected, 3u);
+  // The last status is the one just published (a periodic one may precede it on a slow machine).
+  ASSERT_GE(rig.status.Take(&st, 10, 0s).value(), 1u);
+  EXPECT_EQ(st.back().weights_not_newer, 3u);
+  EXPECT_EQ(st.back().messages_rejected, 3u);
 }
 
 TEST(ActorTest, UndecodableWeightsAreRefusedAndCounted) {
@@ -181,9 +182,9 @@ TEST(ActorTest, UndecodableWeightsAreRefusedAndCounted) {
   EXPECT_EQ(rig.a->counters().weights_refused, 1u);
   rig.a->PublishStatus();
   std::vector<dds::ActorStatus> st;
-  ASSERT_EQ(rig.status.Take(&st, 10, 0s).value(), 1u);
-  EXPECT_EQ(st[0].messages_rejected, 1u);
-  EXPECT_EQ(st[0].weights_undecodable, 1u);
+  ASSERT_GE(rig.status.Take(&st, 10, 0s).value(), 1u);
+  EXPECT_EQ(st.back().messages_rejected, 1u);
+  EXPECT_EQ(st.back().weights_undecodable, 1u);
 }
 
 // A segment of 6 steps: terminated at step 1, truncated at step 4 (final_obs row 7s).
