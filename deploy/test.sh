@@ -6,6 +6,7 @@
 # there; any report fails the test that caused it.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+TIMEOUT=600
 if [[ "${1:-}" == "--sanitize" ]]; then
   if [[ -z "${2:-}" ]]; then
     echo "deploy/test.sh: --sanitize needs a list, e.g. address,undefined or thread" >&2
@@ -22,10 +23,12 @@ if [[ "${1:-}" == "--sanitize" ]]; then
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/deploy/tsan.supp"
   export LSAN_OPTIONS="suppressions=$ROOT/deploy/lsan.supp"
+  # Instrumented code runs about 10x slower: the learning test trains for minutes.
+  TIMEOUT=3000
   shift 2
 fi
 source "$ROOT/deploy/setup.sh"
 cd "$ROOT"
 # Tests that start DDS participants use their own domain ids and run tags; two at a time is
 # what a 2-core machine carries without timing out.
-ctest --test-dir "${TRUAV_BUILD_DIR:-$ROOT/build}" --output-on-failure --timeout 600 -j 2 "$@"
+ctest --test-dir "${TRUAV_BUILD_DIR:-$ROOT/build}" --output-on-failure --timeout "$TIMEOUT" -j 2 "$@"
