@@ -24,6 +24,11 @@ dds_duration_t ToDds(Duration d) {
   return std::max<int64_t>(0, std::chrono::duration_cast<std::chrono::nanoseconds>(d).count());
 }
 
+// Keyless topics whose readers validate in a topic filter (Subscriber::Create), so Take need not.
+template <class Msg>
+constexpr bool kValidatedByFilter =
+    std::is_same_v<Msg, Segment> || std::is_same_v<Msg, PolicyWeights>;
+
 }  // namespace
 
 dds_qos_t* MakeQos(TopicKind kind, bool writer, const PublisherOptions& pub,
@@ -174,7 +179,7 @@ StatusOr<std::unique_ptr<Subscriber<Msg>>> Subscriber<Msg>::Create(
   s->topic_ = dds_create_topic(pp, Wire<Msg>::Descriptor(), s->topic_name_.c_str(), nullptr,
                                nullptr);
   if (s->topic_ < 0) return DdsError("creating DDS topic " + s->topic_name_, s->topic_);
-  if constexpr (std::is_same_v<Msg, Segment> || std::is_same_v<Msg, PolicyWeights>) {
+  if constexpr (kValidatedByFilter<Msg>) {
     // Validation as a topic filter: an invalid sample never enters the reader's cache, so a
     // flood of bad samples cannot push out a good one (weights keep only the latest sample) or
     // fill the cache and hold back the real writers (segments). These topics are keyless; the
@@ -257,9 +262,11 @@ StatusOr<size_t> Subscriber<Msg>::TakeAvailable(std::vector<Msg>* out, size_t ma
     for (int32_t i = 0; i < n; ++i) {
       if (!info[i].valid_data) continue;  // dispose/unregister notification
       const C& c = *static_cast<const C*>(buf[i]);
-      if (auto rej = Wire<Msg>::Validate(c, tag)) {
-        CountRejection(*rej);
-        continue;
+      if constexpr (!kValidatedByFilter<Msg>) {  // the topic filter already validated it
+        if (auto rej = Wire<Msg>::Validate(c, tag)) {
+          CountRejection(*rej);
+          continue;
+        }
       }
       out->emplace_back();
       Wire<Msg>::FromWire(c, &out->back());

@@ -73,7 +73,8 @@ bool DdsExperienceSource::LogProbsAgree(const dds::Segment& msg) {
   check_obs_.resize(static_cast<size_t>(n) * kObsDim);
   check_act_.resize(static_cast<size_t>(n) * kActDim);
   check_lp_.resize(n);
-  std::vector<int> steps(n);
+  std::vector<int>& steps = check_steps_;
+  steps.resize(n);
   const double stride = static_cast<double>(T) / n;
   const double offset = std::uniform_real_distribution<double>(0, stride)(pick_);
   for (int i = 0; i < n; ++i) {

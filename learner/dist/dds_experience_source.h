@@ -127,6 +127,7 @@ class DdsExperienceSource final : public learner::ExperienceSource {
   std::deque<learner::Policy> recent_;  // the policies of the last max_policy_lag + 1 versions
   std::mt19937_64 pick_{std::random_device{}()};
   std::vector<double> check_obs_, check_act_, check_lp_;
+  std::vector<int> check_steps_;
   std::map<uint32_t, std::chrono::steady_clock::time_point> last_heard_;
   std::vector<SegmentKey> last_batch_;
   std::vector<dds::Segment> taken_;

@@ -9,6 +9,7 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -69,7 +70,11 @@ int main(int argc, char** argv) {
   if (mode == "segments") {
     if (argc < 6) return Fail("segments needs <steps>");
     const uint32_t T = static_cast<uint32_t>(std::atoi(argv[5]));
-    auto w = SegmentPublisher::Create(p.value());
+    // Like an actor, keep a whole burst in the writer's history, so that a retransmission
+    // under load finds every sample still there.
+    PublisherOptions po;
+    po.max_samples = std::max<int32_t>(po.max_samples, static_cast<int32_t>(n));
+    auto w = SegmentPublisher::Create(p.value(), po);
     if (!w.ok()) return Fail(w.message());
     if (Status s = w.value()->WaitForSubscribers(1, std::chrono::seconds(20)); !s.ok())
       return Fail(s.message());

@@ -42,21 +42,27 @@ std::shared_ptr<dds::Participant> Join(uint32_t domain, const std::string& tag) 
 // Latest metrics row count of a run dir.
 size_t Rows(const TempDir& dir) { return ReadCsv(dir / "metrics.csv").size(); }
 
-// Every segment used at most once and from the current policy (lag 0).
-void ExpectAuditClean(const std::string& path, size_t segments_per_iteration) {
+// Every segment used at most once and within the lag bound: iteration i updates the policy of
+// version i - 1 with segments of versions i - 1 - max_lag ... i - 1. Returns the largest lag seen.
+long long ExpectAuditClean(const std::string& path, size_t segments_per_iteration,
+                           long long max_lag = 0) {
   const auto used = ReadAudit(path);
-  ASSERT_FALSE(used.empty());
+  EXPECT_FALSE(used.empty()) << path;
   std::set<std::tuple<unsigned, unsigned, unsigned long long, unsigned long long>> keys;
   std::map<long long, size_t> per_iteration;
+  long long max_seen = 0;
   for (const auto& u : used) {
     EXPECT_TRUE(keys.insert({u.actor_id, u.env_instance, u.incarnation, u.seq}).second)
         << "segment used twice: actor " << u.actor_id << " instance " << u.env_instance << " seq "
         << u.seq;
-    EXPECT_EQ(u.policy_version + 1, static_cast<unsigned long long>(u.iteration))
-        << "segment beyond the lag bound in iteration " << u.iteration;
+    const long long behind = u.iteration - 1 - static_cast<long long>(u.policy_version);
+    EXPECT_GE(behind, 0) << "segment ahead of the policy in iteration " << u.iteration;
+    EXPECT_LE(behind, max_lag) << "segment beyond the lag bound in iteration " << u.iteration;
+    max_seen = std::max(max_seen, behind);
     ++per_iteration[u.iteration];
   }
   for (const auto& [it, n] : per_iteration) EXPECT_EQ(n, segments_per_iteration) << it;
+  return max_seen;
 }
 
 // Runs truav-monitor --once and parses its JSON.
@@ -572,19 +578,7 @@ TEST(DistProcessTest, LagBoundHoldsOverDds) {
     }
     ASSERT_TRUE(WaitFor([&] { return Rows(dir) >= 8; }, 60s)) << testing::ReadText(dir / "learner.log");
     for (const char* p : {"learner", "actor-0", "actor-1"}) EXPECT_EQ(testing::Terminate(sup, p), 0);
-    const auto used = ReadAudit(dir / "segments.csv");
-    ASSERT_FALSE(used.empty());
-    std::set<std::tuple<unsigned, unsigned, unsigned long long, unsigned long long>> keys;
-    long long max_seen = 0;
-    for (const auto& u : used) {
-      EXPECT_TRUE(keys.insert({u.actor_id, u.env_instance, u.incarnation, u.seq}).second)
-          << "segment used twice";
-      // Iteration i updates the policy of version i - 1 with segments of versions >= i - 1 - lag.
-      const long long behind = u.iteration - 1 - static_cast<long long>(u.policy_version);
-      EXPECT_GE(behind, 0) << "iteration " << u.iteration;
-      EXPECT_LE(behind, lag) << "iteration " << u.iteration;
-      max_seen = std::max(max_seen, behind);
-    }
+    const long long max_seen = ExpectAuditClean(dir / "segments.csv", 4, lag);
     EXPECT_GE(max_seen, 1) << "lag " << lag << ": no segment lagged at all";
   }
 }
