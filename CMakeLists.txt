@@ -22,6 +22,13 @@ if(TRUAV_SANITIZE)
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${TRUAV_SANITIZE})
 endif()
+# deploy/test.sh --coverage: gcov counters (lines and branches) in a build folder of its own.
+# Counters are updated atomically, as the learner updates from several threads.
+option(TRUAV_COVERAGE "Build with gcov coverage counters" OFF)
+if(TRUAV_COVERAGE)
+  add_compile_options(--coverage -fprofile-update=atomic)
+  add_link_options(--coverage)
+endif()
 # GCC 12 reports "'__Y' is (may be) used uninitialized" inside its own AVX-512 intrinsics when it
 # inlines Eigen's packet code (avx512fintrin.h: _mm512_unpacklo_pd, _mm512_max_pd, ...): a false
 # positive of the intrinsics' undefined-vector idiom, not of truav's code. With -march=native on

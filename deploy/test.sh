@@ -1,13 +1,25 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds (Release, build/), and runs every test through ctest.
-# Usage: deploy/test.sh [--sanitize address,undefined | --sanitize thread] [extra ctest arguments,
-#        e.g. -R Config]
+# Usage: deploy/test.sh [--sanitize address,undefined | --sanitize thread | --coverage]
+#        [extra ctest arguments, e.g. -R Config]
 # --sanitize builds with those sanitizers into build-<name>/ (RelWithDebInfo) and runs the suite
 # there; any report fails the test that caused it.
+# --coverage builds with gcov counters into build-coverage/ (-O1), runs the suite there and
+# prints line and branch coverage per source folder (lcov); the HTML report goes to
+# build-coverage/coverage/index.html.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 TIMEOUT=600
-if [[ "${1:-}" == "--sanitize" ]]; then
+COVERAGE=0
+if [[ "${1:-}" == "--coverage" ]]; then
+  COVERAGE=1
+  export TRUAV_BUILD_DIR="$ROOT/build-coverage"
+  export TRUAV_CMAKE_ARGS="-DTRUAV_COVERAGE=ON -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O1"
+  TIMEOUT=3000
+  shift
+  # Counters of an earlier run would add up with this one's.
+  if [[ -d "$TRUAV_BUILD_DIR" ]]; then find "$TRUAV_BUILD_DIR" -name '*.gcda' -delete; fi
+elif [[ "${1:-}" == "--sanitize" ]]; then
   if [[ -z "${2:-}" ]]; then
     echo "deploy/test.sh: --sanitize needs a list, e.g. address,undefined or thread" >&2
     exit 2
@@ -29,6 +41,33 @@ if [[ "${1:-}" == "--sanitize" ]]; then
 fi
 source "$ROOT/deploy/setup.sh"
 cd "$ROOT"
+# Every test writes only below TMPDIR, in a directory of its own that it removes. The suite gets
+# a fresh TMPDIR, and anything left in it, or in the checkout, afterwards fails the run.
+SUITE_TMP="$(mktemp -d "${TMPDIR:-/tmp}/truav-suite.XXXXXX")"
+trap 'rm -rf "$SUITE_TMP"' EXIT
+# (ignored files count too, all but the build folders)
+tree_state() {
+  git -C "$ROOT" status --porcelain --ignored --untracked-files=all -- . ':(exclude)build' \
+    ':(exclude)build-*' 2>/dev/null || true
+}
+BEFORE="$(tree_state)"
 # Tests that start DDS participants use their own domain ids and run tags; two at a time is
 # what a 2-core machine carries without timing out.
-ctest --test-dir "${TRUAV_BUILD_DIR:-$ROOT/build}" --output-on-failure --timeout "$TIMEOUT" -j 2 "$@"
+rc=0
+TMPDIR="$SUITE_TMP" ctest --test-dir "${TRUAV_BUILD_DIR:-$ROOT/build}" --output-on-failure \
+  --timeout "$TIMEOUT" -j 2 "$@" || rc=$?
+if [[ -n "$(ls -A "$SUITE_TMP")" ]]; then
+  echo "deploy/test.sh: the tests left files in their temporary directory $SUITE_TMP:" >&2
+  (cd "$SUITE_TMP" && find . -maxdepth 2 | sort | head -50) >&2
+  rc=1
+fi
+AFTER="$(tree_state)"
+if [[ "$BEFORE" != "$AFTER" ]]; then
+  echo "deploy/test.sh: the tests changed the checkout:" >&2
+  diff <(echo "$BEFORE") <(echo "$AFTER") >&2 || true
+  rc=1
+fi
+if [[ "$COVERAGE" == 1 ]]; then
+  "$ROOT/deploy/coverage_report.sh" "$TRUAV_BUILD_DIR" || rc=1
+fi
+exit "$rc"

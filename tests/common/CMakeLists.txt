@@ -1,6 +1,7 @@
 truav_test(truav_common_tests LIBS truav_common SOURCES
   atomic_file_test.cc
   config_test.cc
+  config_rules_test.cc
   dynamics_test.cc
   integrator_test.cc
   tilt_test.cc

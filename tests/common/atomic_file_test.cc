@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include "tests/common/temp_dir.h"
 
 namespace truav {
 namespace {
@@ -24,16 +25,11 @@ std::string Read(const fs::path& p) {
 
 class AtomicFile : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("truav_atomic_" + std::to_string(getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   size_t Entries() const {
     return static_cast<size_t>(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
   }
-  fs::path dir_;
+  ::truav::testing::TempDir tmp_{"atomic"};
+  fs::path dir_ = tmp_.dir();
 };
 
 TEST_F(AtomicFile, ReplacesTheWholeFileAndLeavesNoTemporary) {

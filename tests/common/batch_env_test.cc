@@ -292,5 +292,37 @@ TEST(BatchEnv, StepRewardTermsAreEq11OfTheStateAndTheThrottle) {
   EXPECT_NEAR(r.reward[0], total, 1e-15);
 }
 
+// The jitter term's previous action: the hover throttle at an episode's first step (also after a
+// reset), the last clipped action after that.
+TEST(BatchEnv, ActionChangeIsAgainstHoverFirstThenAgainstTheLastClippedAction) {
+  const SimParams p = MakeParams(PaperConfig().sim());
+  const config::Reward& c = PaperConfig().sim().reward();
+  BatchEnv env(p, {.num_envs = 1, .seed = 5, .initial = InitialMode::kLevel});
+  const double hover_u = (p.hover_action() + 1) / 2;
+  auto change = [](const double* from_u, const double* to_a) {
+    double sum = 0;
+    for (int m = 0; m < kActDim; ++m) {
+      const double u = (std::clamp(to_a[m], -1.0, 1.0) + 1) / 2;
+      sum += (u - from_u[m]) * (u - from_u[m]);
+    }
+    return sum;
+  };
+  const double hover[kActDim] = {hover_u, hover_u, hover_u, hover_u};
+  const double a[kActDim] = {0.2, -0.1, 0.4, 0.0};
+  const double b[kActDim] = {1.7, -0.3, 0.1, -2.0};  // two out of range: clipped to +-1
+  StepResult r;
+  env.Step(a, &r);
+  EXPECT_NEAR(r.reward_terms[kRewardActionChange], c.c_da() * change(hover, a), 1e-15);
+  env.Step(b, &r);
+  const double a_u[kActDim] = {0.6, 0.45, 0.7, 0.5};
+  EXPECT_NEAR(r.reward_terms[kRewardActionChange], c.c_da() * change(a_u, b), 1e-15);
+  double b_u2 = 0;
+  for (double bi : b) b_u2 += std::pow((std::clamp(bi, -1.0, 1.0) + 1) / 2, 2);
+  EXPECT_NEAR(r.reward_terms[kRewardAction], c.c_a() * b_u2, 1e-15);
+  env.Reset(0, 99);
+  env.Step(a, &r);
+  EXPECT_NEAR(r.reward_terms[kRewardActionChange], c.c_da() * change(hover, a), 1e-15);
+}
+
 }  // namespace
 }  // namespace truav::sim

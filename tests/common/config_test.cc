@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include "tests/common/temp_dir.h"
 
 namespace truav::config {
 namespace {
@@ -34,19 +35,13 @@ int LineOf(const std::string& text, const std::string& needle) {
 
 class ConfigFiles : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("truav_config_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Write(const std::string& name, const std::string& text) {
     const fs::path p = dir_ / name;
     std::ofstream(p) << text;
     return p.string();
   }
-  fs::path dir_;
+  ::truav::testing::TempDir tmp_{"config_test"};
+  fs::path dir_ = tmp_.dir();
 };
 
 TEST_F(ConfigFiles, PaperConfigLoadsWithTable2And3Values) {

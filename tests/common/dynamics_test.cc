@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "tests/common/test_util.h"
 
@@ -173,6 +175,128 @@ TEST(Atan2, MatchesLibmEverywhere) {
   Packet y = Packet::LinSpaced(-2, 2), x = Packet::Constant(-0.5);
   Packet r = Atan2(y, x);
   for (int l = 0; l < kLanes; ++l) EXPECT_NEAR(r[l], std::atan2(y[l], x[l]), 2e-13);
+}
+
+// The motor lag T' = (cmd - T) / tau with MODEL.md's tau = 0.033 s: a step in the command gives
+// T(t) = cmd (1 - exp(-t / tau)), as the integrator steps it (RK4 at the control substep).
+TEST(MotorLag, StepResponseIsFirstOrderWithTheModelsTimeConstant) {
+  const SimParams p = PaperParams();
+  ASSERT_DOUBLE_EQ(p.motor_tau_s, 0.033);
+  const double cmd = 3.0, h = 0.02 / 3;
+  State<double> x = Level(100.0);  // high up: nothing else ends the run
+  for (int m = 0; m < 4; ++m) x[kT1 + m] = 0.0;
+  const std::array<double, 4> c = {cmd, cmd, cmd, cmd};
+  const StageTilt<double> tilt{{0, 0, 0}, {1, 1, 1}};
+  double worst = 0;
+  for (int k = 1; k <= 30; ++k) {  // 0.2 s, six time constants
+    Rk4Step(p, x, c, h, tilt);
+    const double expected = cmd * (1.0 - std::exp(-k * h / 0.033));
+    for (int m = 0; m < 4; ++m) worst = std::max(worst, std::abs(x[kT1 + m] - expected));
+  }
+  // RK4's global error for h / tau = 0.2 is about 1e-5 of the step; a wrong tau (even 0.030
+  // or 0.036) or an Euler step would miss by more than 1e-2.
+  EXPECT_LT(worst, 1e-4 * cmd);
+  // One time constant: 63.2 % of the step.
+  State<double> y = Level(100.0);
+  for (int m = 0; m < 4; ++m) y[kT1 + m] = 0.0;
+  const double h_tau = 0.033 / 10;
+  for (int k = 0; k < 10; ++k) Rk4Step(p, y, c, h_tau, tilt);
+  EXPECT_NEAR(y[kT1] / cmd, 1.0 - std::exp(-1.0), 1e-6);
+}
+
+// The aerodynamics see the velocity relative to the air, v_B - R^T wind_W; gravity, rotors and
+// the kinematics (p_W' = R v_B) see the ground velocity.
+TEST(Wind, AerodynamicsSeeTheAirRelativeVelocity) {
+  SimParams calm = PaperParams();
+  calm.wind_W_m_s = Eigen::Vector3d::Zero();
+  SimParams windy = calm;
+  // Yawed 90 deg (nose along world +y) in a 10 m/s wind blowing towards world -y: a headwind.
+  windy.wind_W_m_s = Eigen::Vector3d(0, -10, 0);
+  const auto q = QuaternionFromEuler(0.05, -0.08, std::numbers::pi / 2);
+  State<double> still = Level(), flying = Level();
+  for (State<double>* s : {&still, &flying}) {
+    (*s)[kQw] = q[0], (*s)[kQx] = q[1], (*s)[kQy] = q[2], (*s)[kQz] = q[3];
+    (*s)[kWx] = 0.1, (*s)[kWy] = -0.2, (*s)[kWz] = 0.05;
+    for (int m = 0; m < 4; ++m) (*s)[kT1 + m] = 4.0;
+  }
+  // At rest over the ground in the wind, the air-relative velocity in B is -R^T wind_W.
+  const Rotation<double> R = RotationFromQuaternion(q[0], q[1], q[2], q[3]);
+  const Eigen::Vector3d w = windy.wind_W_m_s;
+  flying[kVx] = -(R.r00 * w.x() + R.r10 * w.y() + R.r20 * w.z());
+  flying[kVy] = -(R.r01 * w.x() + R.r11 * w.y() + R.r21 * w.z());
+  flying[kVz] = -(R.r02 * w.x() + R.r12 * w.y() + R.r22 * w.z());
+  EXPECT_GT(flying[kVx], 9.9);  // nearly all along the nose
+  const double st = std::sin(0.3), ct = std::cos(0.3);  // some tilt
+  const Wrench<double> a = TotalWrench(windy, still, R, st, ct);
+  const Wrench<double> b = TotalWrench(calm, flying, R, st, ct);
+  for (auto [x, y] : {std::pair{a.force_B.x, b.force_B.x}, {a.force_B.y, b.force_B.y},
+                      {a.force_B.z, b.force_B.z}, {a.moment_B.x, b.moment_B.x},
+                      {a.moment_B.y, b.moment_B.y}, {a.moment_B.z, b.moment_B.z}}) {
+    EXPECT_NEAR(x, y, 1e-12);
+  }
+  // The headwind makes lift: the wing sees 10 m/s although the vehicle stands still.
+  const Wrench<double> none = TotalWrench(calm, still, R, st, ct);
+  EXPECT_GT(a.force_B.z - none.force_B.z, 10.0);
+  // The vehicle still stands still over the ground: p_W' = 0.
+  const State<double> d = Derivative<double>(windy, still, {4, 4, 4, 4}, st, ct);
+  EXPECT_EQ(d[kPx], 0.0);
+  EXPECT_EQ(d[kPy], 0.0);
+  EXPECT_EQ(d[kPz], 0.0);
+}
+
+// The lateral derivatives at one state, against hand values: V = 10 m/s, sideslip 0.1 rad, no
+// rates, Q S = 0.5 * 1.225 * 10^2 * 0.5 = 30.625 N, b = 1.6 m, and MODEL.md's CY_beta -0.2,
+// Cl_beta -0.06, Cn_beta 0.03, Cn_r -0.06. In FRD: Y = Q S CY_beta beta, L = Q S b Cl_beta beta,
+// N = Q S b Cn_beta beta (+ Q S b^2 / (2 V) Cn_r r); FLU flips y and z.
+TEST(AeroWrench, SideslipDerivativesMatchHandValues) {
+  const SimParams p = PaperParams();
+  ASSERT_DOUBLE_EQ(p.aero.cy_beta_per_rad(), -0.2);
+  ASSERT_DOUBLE_EQ(p.aero.cl_beta_per_rad(), -0.06);
+  ASSERT_DOUBLE_EQ(p.aero.cn_beta_per_rad(), 0.03);
+  ASSERT_DOUBLE_EQ(p.aero.cn_r(), -0.06);
+  ASSERT_DOUBLE_EQ(p.aero.wing_span_m(), 1.6);
+  const double V = 10, beta = 0.1;
+  // Air from the right (FRD v > 0 is FLU v < 0): positive sideslip.
+  const Wrench<double> w =
+      AeroWrench<double>(p, V * std::cos(beta), -V * std::sin(beta), 0.0, 0, 0, 0);
+  EXPECT_NEAR(w.force_B.y, -(30.625 * -0.2 * 0.1), 1e-12);      // +0.6125 N: pushed left
+  EXPECT_NEAR(w.moment_B.x, 30.625 * 1.6 * -0.06 * 0.1, 1e-12);  // -0.294 N m: rolls left
+  EXPECT_NEAR(w.moment_B.z, -(30.625 * 1.6 * 0.03 * 0.1), 1e-12);  // -0.147 N m FLU: nose right
+  // Yaw rate alone, at beta = 0: FLU r = 1 rad/s (nose left) is FRD r = -1.
+  const Wrench<double> r = AeroWrench<double>(p, V, 0.0, 0.0, 0, 0, 1.0);
+  const double damp = 0.25 * 1.225 * 0.5 * V;  // Q S / (2 V) = 1.53125
+  EXPECT_NEAR(r.moment_B.z, -(damp * 1.6 * 1.6 * -0.06 * -1.0), 1e-12);  // -0.2352: opposes r
+  EXPECT_NEAR(r.force_B.y, 0.0, 1e-12);
+  EXPECT_NEAR(r.moment_B.x, 0.0, 1e-12);
+}
+
+// The post-stall blend is continuous across the stall: refining the alpha grid tenfold shrinks
+// the largest change between neighbours about tenfold (a jump would not shrink), and that
+// change stays within what the steepest attached-flow slope allows.
+TEST(AeroWrench, StallBlendHasNoJumpAcrossTheStall) {
+  const SimParams p = PaperParams();
+  const double V = 10;
+  auto largest_step = [&](double da, int component) {
+    double worst = 0, prev = 0;
+    bool first = true;
+    for (double aw = -0.7; aw <= 0.7; aw += da) {  // wing alpha through both stalls (+-0.3)
+      const double a = aw - p.aero.wing_incidence_rad();
+      const Wrench<double> w =
+          AeroWrench<double>(p, V * std::cos(a), 0.0, -V * std::sin(a), 0, 0, 0);
+      const double f[3] = {w.force_B.x, w.force_B.z, w.moment_B.y};
+      if (!first) worst = std::max(worst, std::abs(f[component] - prev));
+      prev = f[component];
+      first = false;
+    }
+    return worst;
+  };
+  for (int c = 0; c < 3; ++c) {
+    const double coarse = largest_step(1e-3, c), fine = largest_step(1e-4, c);
+    EXPECT_GT(coarse, 0.0);
+    EXPECT_LT(fine, 0.2 * coarse) << "component " << c;
+    // Q S = 30.6 N; |dC/dalpha| stays below about 20 / rad even in the blend (M = 50).
+    EXPECT_LT(fine / 1e-4, 30.625 * 20) << "component " << c;
+  }
 }
 
 TEST(Euler, RoundTripsThroughQuaternion) {

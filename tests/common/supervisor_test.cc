@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "tests/common/process_util.h"
+#include "tests/common/temp_dir.h"
 
 namespace truav::proc {
 namespace {
@@ -20,28 +21,33 @@ using namespace std::chrono_literals;
 
 class SupervisorTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("truav_sup_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Log(const std::string& name) { return (dir_ / (name + ".log")).string(); }
   static std::string Read(const std::string& path) {
     std::ifstream in(path);
     return std::string(std::istreambuf_iterator<char>(in), {});
   }
-  // Polls until `n` events arrived or 5 s passed.
+  // Polls until `n` events arrived or 60 s passed.
   static std::vector<ChildEvent> WaitEvents(Supervisor& s, size_t n) {
     std::vector<ChildEvent> all;
-    for (int i = 0; i < 500 && all.size() < n; ++i) {
+    const auto deadline = std::chrono::steady_clock::now() + 60s;
+    while (all.size() < n && std::chrono::steady_clock::now() < deadline) {
       auto e = s.Poll();
       all.insert(all.end(), e.begin(), e.end());
-      std::this_thread::sleep_for(10ms);
+      if (all.size() < n) std::this_thread::sleep_for(10ms);
     }
     return all;
   }
-  fs::path dir_;
+  // Waits until the log at `path` contains `text` (a child saying it is ready), at most 60 s.
+  static bool WaitForLog(const std::string& path, const std::string& text) {
+    const auto deadline = std::chrono::steady_clock::now() + 60s;
+    while (Read(path).find(text) == std::string::npos) {
+      if (std::chrono::steady_clock::now() >= deadline) return false;
+      std::this_thread::sleep_for(10ms);
+    }
+    return true;
+  }
+  ::truav::testing::TempDir tmp_{"supervisor"};
+  fs::path dir_ = tmp_.dir();
 };
 
 TEST_F(SupervisorTest, ChildOutputGoesToItsLogAndExitCodeIsReported) {
@@ -101,10 +107,12 @@ TEST_F(SupervisorTest, RestartsStopAtTheLimit) {
 TEST_F(SupervisorTest, StopSendsTheSignalAndDoesNotRestart) {
   Supervisor s;
   // Traps TERM and exits 7, as a learner writing its final checkpoint would exit cleanly.
-  ASSERT_TRUE(s.Start({"l", {"/bin/sh", "-c", "trap 'exit 7' TERM; while true; do sleep 0.05; done"},
+  ASSERT_TRUE(s.Start({"l",
+                       {"/bin/sh", "-c",
+                        "trap 'exit 7' TERM; echo ready; while true; do sleep 0.05; done"},
                        Log("l"), true})
                   .ok());
-  std::this_thread::sleep_for(200ms);  // let the shell install its trap
+  ASSERT_TRUE(WaitForLog(Log("l"), "ready"));  // the trap is installed
   const auto events = s.Stop({"l"}, SIGTERM, 5s);
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0].exit_code, 7);
@@ -114,8 +122,10 @@ TEST_F(SupervisorTest, StopSendsTheSignalAndDoesNotRestart) {
 
 TEST_F(SupervisorTest, StopEscalatesToSigkillAfterTheTimeout) {
   Supervisor s;
-  ASSERT_TRUE(s.Start({"stubborn", {"/bin/sh", "-c", "trap '' TERM; sleep 30"}, Log("s")}).ok());
-  std::this_thread::sleep_for(200ms);
+  ASSERT_TRUE(
+      s.Start({"stubborn", {"/bin/sh", "-c", "trap '' TERM; echo ready; sleep 30"}, Log("s")})
+          .ok());
+  ASSERT_TRUE(WaitForLog(Log("s"), "ready"));
   const auto events = s.Stop({}, SIGTERM, 300ms);
   ASSERT_EQ(events.size(), 1u);
   EXPECT_TRUE(events[0].signaled);
@@ -166,7 +176,8 @@ TEST_F(SupervisorTest, ChildDiesWithItsSupervisor) {
   int status = 0;
   ASSERT_EQ(::waitpid(helper, &status, 0), helper);
   bool gone = false;
-  for (int i = 0; i < 1000 && !gone; ++i) {  // up to 10 s
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (!gone && std::chrono::steady_clock::now() < deadline) {
     gone = !truav::testing::ProcessAlive(child);
     if (!gone) std::this_thread::sleep_for(10ms);
   }

@@ -13,6 +13,7 @@
 #include "common/eval/episode_stats.h"
 #include "common/eval/evaluate.h"
 #include "common/eval/step_csv.h"
+#include "tests/common/temp_dir.h"
 
 namespace truav::eval {
 namespace {
@@ -26,12 +27,7 @@ sim::SimParams PaperParams() {
   return sim::MakeParams(cfg.value().sim());
 }
 
-// A fresh empty directory under the test temp dir.
-fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::path(testing::TempDir()) / ("truav_eval_test_" + name);
-  fs::remove_all(d);
-  return d;
-}
+using ::truav::testing::TempDir;
 
 TEST(StatTest, MeanPopulationStdMaxAbs) {
   const Stat s = MakeStat({1.0, -3.0, 2.0, 4.0});
@@ -229,8 +225,9 @@ TEST(RunEpisodesTest, ResultsDoNotDependOnBatchSize) {
 
 // Validation of each flag: the error names the flag.
 TEST(ValidateEvalArgsTest, NamesTheBadFlag) {
+  const TempDir tmp("eval_validate");
   EvalArgs good;
-  good.out_dir = TempDir("validate").string();
+  good.out_dir = tmp / "out";
   ASSERT_TRUE(ValidateEvalArgs(good).ok()) << ValidateEvalArgs(good).message();
   struct Case {
     std::function<void(EvalArgs&)> mutate;
@@ -261,7 +258,8 @@ TEST(ValidateEvalArgsTest, NamesTheBadFlag) {
 }
 
 TEST(ValidateEvalArgsTest, RefusesNonEmptyOutUnlessForced) {
-  const fs::path d = TempDir("nonempty");
+  const TempDir tmp("eval_nonempty");
+  const fs::path d = tmp.dir() / "out";
   fs::create_directories(d);
   std::ofstream(d / "summary.json") << "{}";
   EvalArgs a;
@@ -271,8 +269,8 @@ TEST(ValidateEvalArgsTest, RefusesNonEmptyOutUnlessForced) {
   EXPECT_NE(s.message().find("not empty"), std::string::npos) << s.message();
   a.force = true;
   EXPECT_TRUE(ValidateEvalArgs(a).ok());
-  std::ofstream(d.parent_path() / "truav_eval_test_file") << "x";
-  a.out_dir = (d.parent_path() / "truav_eval_test_file").string();
+  std::ofstream(tmp.dir() / "file") << "x";
+  a.out_dir = (tmp.dir() / "file").string();
   EXPECT_FALSE(ValidateEvalArgs(a).ok());  // a file, not a directory
 }
 
@@ -309,8 +307,9 @@ TEST(EvalCliTest, ParsesFlagsAndRejectsBadTypes) {
 }
 
 TEST(RunEvalTest, WritesResultsAndRefusesToOverwrite) {
+  const TempDir tmp("eval_run");
   EvalArgs a;
-  a.out_dir = TempDir("run").string();
+  a.out_dir = tmp / "out";
   a.episodes = 3;
   a.csv_episodes = 1;
   a.initial = "level";
@@ -332,8 +331,9 @@ TEST(RunEvalTest, WritesResultsAndRefusesToOverwrite) {
 }
 
 TEST(RunEvalTest, BadConfigIsAnErrorNotACrash) {
+  const TempDir tmp("eval_badcfg");
   EvalArgs a;
-  a.out_dir = TempDir("badcfg").string();
+  a.out_dir = tmp / "out";
   a.config_path = "/nonexistent/config.pbtxt";
   const Status s = RunEval(a);
   ASSERT_FALSE(s.ok());

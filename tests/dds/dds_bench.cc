@@ -7,6 +7,8 @@
 //   BM_SegmentInProcess/T: publish + take in one process (serialisation, validation, conversion
 //     on both sides without the network).
 //   BM_WeightsInProcess: publish + take of a 100 KB policy.
+//   BM_EmptyTake/ms: a Take with nothing to take and a timeout of ms milliseconds; the time per
+//     iteration less the timeout is how late a timed-out Take returns (0 ms: the cost of a poll).
 // Run: build-dds/tests/dds/truav_dds_bench
 #include <benchmark/benchmark.h>
 
@@ -122,6 +124,18 @@ void BM_WeightsInProcess(benchmark::State& state) {
   state.counters["take_us"] = sub->stats().busy_ns / 1e3 / state.iterations();
 }
 BENCHMARK(BM_WeightsInProcess)->Arg(100000)->UseRealTime();
+
+void BM_EmptyTake(benchmark::State& state) {
+  const std::string tag = "bench_empty_" + std::to_string(getpid());
+  auto p = MakeParticipant(52, tag);
+  auto sub = std::move(SegmentSubscriber::Create(p)).value();
+  const auto timeout = std::chrono::milliseconds(state.range(0));
+  std::vector<Segment> got;
+  for (auto _ : state) {
+    if (sub->Take(&got, 8, timeout).value() != 0) state.SkipWithError("took a sample");
+  }
+}
+BENCHMARK(BM_EmptyTake)->Arg(0)->Arg(20)->UseRealTime();
 
 }  // namespace
 }  // namespace truav::dds

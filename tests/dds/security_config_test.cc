@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "common/dds/security.h"
+#include "tests/common/temp_dir.h"
 
 namespace truav::dds {
 namespace {
@@ -15,11 +16,6 @@ namespace fs = std::filesystem;
 
 class SecurityConfigTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("truav_seccfg_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Write(const std::string& name, const std::string& text) {
     const std::string path = (dir_ / name).string();
     std::ofstream(path) << text;
@@ -43,7 +39,8 @@ class SecurityConfigTest : public ::testing::Test {
     Write("gov.p7s", "MIME-Version: 1.0\nContent-Type: multipart/signed\n");
     Write("perm.p7s", "MIME-Version: 1.0\nContent-Type: multipart/signed\n");
   }
-  fs::path dir_;
+  ::truav::testing::TempDir tmp_{"seccfg"};
+  fs::path dir_ = tmp_.dir();
 };
 
 TEST_F(SecurityConfigTest, FilesOfInlineAndFileSourcesAreListedAndDataValuesSkipped) {

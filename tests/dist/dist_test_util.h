@@ -16,29 +16,14 @@
 #include <vector>
 
 #include "common/proc/supervisor.h"
+#include "tests/common/temp_dir.h"
 
 namespace truav::dist::testing {
 
 namespace fs = std::filesystem;
 
-// A fresh directory under the system temp dir, removed on destruction.
-class TempDir {
- public:
-  explicit TempDir(const std::string& name)
-      : path_(fs::temp_directory_path() / ("truav_" + name + "_" + std::to_string(getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string path() const { return path_.string(); }
-  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+// A fresh directory of the test's own, removed on destruction.
+using ::truav::testing::TempDir;
 
 // Writes <dir>/config.pbtxt: base tests/dist/small.pbtxt plus `overrides` (text format).
 inline std::string WriteConfig(const TempDir& dir, const std::string& overrides = "") {

@@ -6,6 +6,7 @@
 
 #include "common/config/load.h"
 #include "learner/checkpoint.h"
+#include "tests/common/temp_dir.h"
 
 namespace truav::learner {
 namespace {
@@ -88,7 +89,8 @@ TEST(Checkpoint, ResumedLearnerContinuesExactly) {
 
 TEST(Checkpoint, PolicyFileRoundTripIsExact) {
   const Learner a = Trained();
-  const std::string path = testing::TempDir() + "/truav_policy.pb";
+  const ::truav::testing::TempDir tmp("checkpoint");
+  const std::string path = tmp / "policy.pb";
   ASSERT_TRUE(SavePolicy(a.policy(), path).ok());
   StatusOr<Policy> p = LoadPolicy(path);
   ASSERT_TRUE(p.ok()) << p.message();
@@ -102,7 +104,6 @@ TEST(Checkpoint, PolicyFileRoundTripIsExact) {
   original.Mean(obs.data(), 1, x.data());
   p.value().Mean(obs.data(), 1, y.data());
   EXPECT_EQ(x, y);
-  std::filesystem::remove(path);
 }
 
 TEST(Checkpoint, FlippedByteIsRefused) {
@@ -154,7 +155,8 @@ TEST(Checkpoint, NetworksNotMatchingTheirConfigAreRefused) {
 }
 
 TEST(Checkpoint, LoadingIntoAnotherArchitectureIsRefused) {
-  const std::string path = testing::TempDir() + "/truav_learner.pb";
+  const ::truav::testing::TempDir tmp("checkpoint");
+  const std::string path = tmp / "learner.pb";
   ASSERT_TRUE(SaveLearner(Trained(), path).ok());
   config::LearnConfig other = SmallLearn();
   other.mutable_policy_net()->set_hidden_width(128);

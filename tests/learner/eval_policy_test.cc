@@ -11,6 +11,7 @@
 #include "learner/checkpoint.h"
 #include "learner/eval_factory.h"
 #include "truav/eval.pb.h"
+#include "tests/common/temp_dir.h"
 
 namespace truav::learner {
 namespace {
@@ -20,14 +21,10 @@ namespace fs = std::filesystem;
 class EvalPolicy : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("truav_eval_policy_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
     auto c = config::LoadRunConfig("configs/paper.pbtxt", {"sim", "learn"});
     ASSERT_TRUE(c.ok()) << c.message();
     learner_ = std::make_unique<Learner>(c.value().learn());
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   eval::EvalArgs Args(const std::string& policy, const std::string& out) {
     eval::EvalArgs a;
@@ -46,7 +43,8 @@ class EvalPolicy : public ::testing::Test {
     EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(text, &s).ok()) << text;
     return s;
   }
-  fs::path dir_;
+  ::truav::testing::TempDir tmp_{"eval_policy"};
+  fs::path dir_ = tmp_.dir();
   std::unique_ptr<Learner> learner_;
 };
 
