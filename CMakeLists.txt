@@ -29,6 +29,17 @@ if(TRUAV_COVERAGE)
   add_compile_options(--coverage -fprofile-update=atomic)
   add_link_options(--coverage)
 endif()
+# deploy/fuzz.sh: libFuzzer targets (tests/fuzz), with AddressSanitizer and UBSan on all code.
+# Needs clang (CC=clang CXX=clang++); GCC stays the compiler of every other build.
+option(TRUAV_FUZZ "Build the fuzz targets with libFuzzer, ASan and UBSan (clang only)" OFF)
+if(TRUAV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TRUAV_FUZZ=ON needs clang: configure with CC=clang CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 # GCC 12 reports "'__Y' is (may be) used uninitialized" inside its own AVX-512 intrinsics when it
 # inlines Eigen's packet code (avx512fintrin.h: _mm512_unpacklo_pd, _mm512_max_pd, ...): a false
 # positive of the intrinsics' undefined-vector idiom, not of truav's code. With -march=native on

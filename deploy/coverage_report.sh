@@ -25,23 +25,22 @@ rm -f "$INFO.all" "$INFO.ours"
 # Per folder: the sums of the LF/LH (lines found/hit) and BRF/BRH (branches) records of its files.
 echo
 echo "coverage of truav's sources (tests and generated code excluded):"
+printf "  %-22s %16s %18s\n" folder lines branches
 awk -v root="$ROOT/" '
   /^SF:/ { f = substr($0, 4); sub(root, "", f); n = split(f, p, "/"); d = p[1];
-           for (i = 2; i < n; ++i) d = d "/" p[i]; }
+           for (i = 2; i < n; ++i) d = d "/" p[i]; dirs[d] = 1 }
   /^LF:/ { lf[d] += substr($0, 4); LF += substr($0, 4) }
   /^LH:/ { lh[d] += substr($0, 4); LH += substr($0, 4) }
   /^BRF:/ { bf[d] += substr($0, 5); BF += substr($0, 5) }
   /^BRH:/ { bh[d] += substr($0, 5); BH += substr($0, 5) }
   function pct(a, b) { return b > 0 ? sprintf("%5.1f %%", 100 * a / b) : "    -  " }
+  function row(name, a, b, c, e) {
+    return sprintf("  %-22s %7s %8s %8s %9s", name, pct(a, b), a "/" b, pct(c, e), c "/" e)
+  }
   END {
-    printf "  %-22s %16s %18s\n", "folder", "lines", "branches";
-    n = asorti(lf, dirs);
-    for (i = 1; i <= n; ++i) {
-      d = dirs[i];
-      printf "  %-22s %7s %8s %8s %9s\n", d, pct(lh[d], lf[d]), lh[d] "/" lf[d],
-             pct(bh[d], bf[d]), bh[d] "/" bf[d];
-    }
-    printf "  %-22s %7s %8s %8s %9s\n", "all", pct(LH, LF), LH "/" LF, pct(BH, BF), BH "/" BF;
+    for (d in dirs) print row(d, lh[d], lf[d], bh[d], bf[d]) | "sort";
+    close("sort");
+    print row("all", LH, LF, BH, BF);
   }' "$INFO"
 genhtml --quiet "${RC[@]}" --output-directory "$BUILD/coverage" "$INFO" >> "$BUILD/lcov.log" 2>&1 \
   && echo "HTML report: $BUILD/coverage/index.html"

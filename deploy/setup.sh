@@ -5,22 +5,15 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
-missing=()
+# The packages of deploy/packages.txt and of TRUAV_EXTRA_PACKAGES (deploy/test.sh --coverage: lcov).
+packages=()
 while read -r pkg; do
   [[ -z "$pkg" || "$pkg" == \#* ]] && continue
-  if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed"; then
-    missing+=("$pkg")
-  fi
+  packages+=("$pkg")
 done < "$ROOT/deploy/packages.txt"
-
-if ((${#missing[@]})); then
-  echo "[setup] installing missing Debian packages: ${missing[*]}"
-  SUDO=""
-  if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
-  export DEBIAN_FRONTEND=noninteractive
-  $SUDO apt-get update -qq
-  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+# shellcheck disable=SC2206
+packages+=(${TRUAV_EXTRA_PACKAGES:-})
+"$ROOT/deploy/install_packages.sh" "${packages[@]}"
 
 # TRUAV_BUILD_DIR and TRUAV_CMAKE_ARGS (deploy/test.sh --sanitize sets both) choose another
 # build folder and configuration; the default is build/, Release.

@@ -13,10 +13,7 @@ if ! [[ "$RUNS" =~ ^[1-9][0-9]*$ && "$LOAD" =~ ^[0-9]+$ ]]; then
        "workers (got '$RUNS' '$LOAD')" >&2
   exit 2
 fi
-if ! command -v stress-ng > /dev/null; then
-  echo "deploy/stress_suite.sh: stress-ng is missing (Debian package stress-ng)" >&2
-  exit 2
-fi
+"$ROOT/deploy/install_packages.sh" stress-ng
 "$ROOT/deploy/test.sh" -N > /dev/null  # build first, unloaded, and list the tests
 LOGDIR="$(mktemp -d "${TMPDIR:-/tmp}/truav-stress.XXXXXX")"
 STRESS_PID=""

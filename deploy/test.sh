@@ -15,6 +15,7 @@ if [[ "${1:-}" == "--coverage" ]]; then
   COVERAGE=1
   export TRUAV_BUILD_DIR="$ROOT/build-coverage"
   export TRUAV_CMAKE_ARGS="-DTRUAV_COVERAGE=ON -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O1"
+  export TRUAV_EXTRA_PACKAGES="lcov"
   TIMEOUT=3000
   shift
   # Counters of an earlier run would add up with this one's.

@@ -27,6 +27,7 @@ class MlpShape {
   static MlpShape Make(int in, int hidden_width, int hidden_layers, int out);
 
   int layers() const { return static_cast<int>(sizes_.size()) - 1; }  // weight layers
+  bool empty() const { return sizes_.empty(); }  // default-constructed: no network yet
   int in() const { return sizes_.front(); }
   int out() const { return sizes_.back(); }
   const std::vector<int>& sizes() const { return sizes_; }

@@ -18,7 +18,7 @@ Policy::Policy(MlpShape shape, std::vector<float> params, std::vector<float> log
 }
 
 void Policy::CopyFrom(const Policy& other) {
-  assert(other.shape_ == shape_ || shape_.layers() == 0);
+  assert(other.shape_ == shape_ || shape_.empty());
   shape_ = other.shape_;
   params_ = other.params_;
   log_std_ = other.log_std_;

@@ -27,7 +27,7 @@ StatusOr<std::string> UseDefaultConfigIfUnset(const std::string& path) {
     return Status::Error("DDS configuration " + file +
                          " not found; set CYCLONEDDS_URI=file:///path/to/cyclonedds.xml");
   const std::string uri = "file://" + abs.string();
-  if (setenv("CYCLONEDDS_URI", uri.c_str(), 1) != 0)
+  if (setenv("CYCLONEDDS_URI", uri.c_str(), 1) != 0)  // ENOMEM only: the name is valid
     return Status::Error("setting CYCLONEDDS_URI failed");
   spdlog::info("dds: CYCLONEDDS_URI unset, using {}", uri);
   return uri;

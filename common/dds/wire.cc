@@ -26,7 +26,7 @@ const char* RejectReasonName(RejectReason reason) {
     case RejectReason::kChecksum: return "checksum";
     case RejectReason::kInvalidValue: return "invalid_value";
   }
-  return "unknown";
+  return "unknown";  // only for an integer cast to RejectReason: every enumerator is named above
 }
 
 namespace {
@@ -376,7 +376,7 @@ const char* TopicKindName(TopicKind kind) {
     case TopicKind::kActorStatus: return "actor_status";
     case TopicKind::kLearnerMetrics: return "learner_metrics";
   }
-  return "unknown";
+  return "unknown";  // only for an integer cast to TopicKind: every enumerator is named above
 }
 
 std::string TopicName(std::string_view run_tag, TopicKind kind) {

@@ -506,6 +506,54 @@ TEST(DdsConfigTest, UseDefaultConfigIfUnset) {
   if (!saved.empty()) setenv("CYCLONEDDS_URI", saved.c_str(), 1); else unsetenv("CYCLONEDDS_URI");
 }
 
+TEST(DdsConfigTest, BaseConfigIsTheUsersWhenSet) {
+  const char* old = std::getenv("CYCLONEDDS_URI");
+  const std::string saved = old ? old : "";
+  setenv("CYCLONEDDS_URI", "file:///somewhere/else.xml", 1);
+  EXPECT_EQ(BaseConfigUri(), "file:///somewhere/else.xml");
+  unsetenv("CYCLONEDDS_URI");
+  EXPECT_EQ(BaseConfigUri(), "file://" + DefaultLocalConfigPath());
+  if (!saved.empty()) setenv("CYCLONEDDS_URI", saved.c_str(), 1);
+}
+
+// One process, one configuration per domain: a second participant asking for another is refused
+// (Cyclone would silently keep the first).
+TEST(DdsParticipantTest, ADomainKeepsItsConfigurationInAProcess) {
+  ParticipantOptions o;
+  o.domain_id = 38;
+  o.run_tag = UniqueTag("dcfg");
+  o.config = testing::LocalConfigUri();
+  auto first = Participant::Create(o);
+  ASSERT_TRUE(first.ok()) << first.message();
+  auto same = Participant::Create(o);
+  EXPECT_TRUE(same.ok()) << same.message();
+  o.config = "<CycloneDDS><Domain><General><AllowMulticast>false</AllowMulticast></General>"
+             "</Domain></CycloneDDS>";
+  auto other = Participant::Create(o);
+  ASSERT_FALSE(other.ok());
+  EXPECT_NE(other.message().find("DDS domain 38 already exists in this process with another "
+                                 "configuration"),
+            std::string::npos)
+      << other.message();
+}
+
+TEST(DdsPubSubTest, WaitingForPeersThatNeverComeTimesOutNamingTheCount) {
+  auto p = testing::MakeParticipant(39, UniqueTag("alone"));
+  ASSERT_TRUE(p);
+  auto sub = testing::Must(SegmentSubscriber::Create(p));
+  auto pub = testing::Must(WeightsPublisher::Create(p));
+  ASSERT_TRUE(sub && pub);
+  Status s = sub->WaitForPublishers(1, std::chrono::milliseconds(50));
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("timed out waiting for 1 publisher(s) on truav/"), std::string::npos)
+      << s.message();
+  EXPECT_NE(s.message().find("(0 matched)"), std::string::npos) << s.message();
+  s = pub->WaitForSubscribers(2, std::chrono::milliseconds(50));
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("timed out waiting for 2 subscriber(s)"), std::string::npos)
+      << s.message();
+}
+
 }  // namespace
 }  // namespace truav::dds
 

@@ -3,7 +3,10 @@
 
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
+#include <set>
+#include <thread>
 
 #include "common/dds/wire.h"
 #include "test_util.h"
@@ -141,6 +144,54 @@ TEST(WireTest, InMemoryChannelTimesOutAndDelivers) {
   n = ch.Take(&got, 8, std::chrono::seconds(1));
   EXPECT_EQ(n.value(), 1u);
   EXPECT_EQ(got[0].seq, 1u);
+}
+
+TEST(WireTest, StatusValuesOutsideTheirDomainAreRefused) {
+  auto reason = [](std::function<void(ActorStatus&)> damage) -> std::string {
+    ActorStatus st;
+    st.host = "h";
+    damage(st);
+    Wire<ActorStatus>::C c;
+    Wire<ActorStatus>::ToWire(st, kTag, 1, &c);
+    auto r = Wire<ActorStatus>::Validate(c, kTag);
+    return r ? std::string(RejectReasonName(r->reason)) + ": " + r->detail : "accepted";
+  };
+  EXPECT_EQ(reason([](ActorStatus&) {}), "accepted");
+  EXPECT_EQ(reason([](ActorStatus& s) { s.env_steps_per_s = -1; }),
+            "invalid_value: env_steps_per_s < 0");
+  EXPECT_EQ(reason([](ActorStatus& s) { s.success_rate = 1.01; }),
+            "invalid_value: success_rate outside [0, 1]");
+  EXPECT_EQ(reason([](ActorStatus& s) { s.success_rate = -0.01; }),
+            "invalid_value: success_rate outside [0, 1]");
+  EXPECT_EQ(reason([](ActorStatus& s) { s.success_rate = 1; }), "accepted");
+  // A host name without its terminator (a hostile writer's bounded string).
+  ActorStatus st;
+  st.host = "h";
+  Wire<ActorStatus>::C c;
+  Wire<ActorStatus>::ToWire(st, kTag, 1, &c);
+  std::memset(c.host, 'x', sizeof c.host);
+  auto r = Wire<ActorStatus>::Validate(c, kTag);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->detail, "host not terminated");
+}
+
+TEST(WireTest, EveryRejectReasonAndTopicHasItsName) {
+  const std::set<std::string> reasons = {
+      RejectReasonName(RejectReason::kSchemaVersion), RejectReasonName(RejectReason::kSizes),
+      RejectReasonName(RejectReason::kNonFinite), RejectReasonName(RejectReason::kRunTag),
+      RejectReasonName(RejectReason::kChecksum), RejectReasonName(RejectReason::kInvalidValue)};
+  EXPECT_EQ(reasons.size(), static_cast<size_t>(kNumRejectReasons));
+  EXPECT_EQ(reasons.count("unknown"), 0u);
+  EXPECT_EQ(TopicName("r", TopicKind::kActorStatus), "truav/r/actor_status");
+  EXPECT_EQ(TopicName("r", TopicKind::kLearnerMetrics), "truav/r/learner_metrics");
+}
+
+TEST(WireTest, InMemoryChannelInterruptWakesATake) {
+  InMemoryChannel<Segment> ch(4);
+  std::thread t([&] { ch.Interrupt(); });
+  std::vector<Segment> got;
+  EXPECT_EQ(ch.Take(&got, 8, std::chrono::seconds(600)).value(), 0u);
+  t.join();
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 # Distributed-run tests: the actor and learner loops over in-memory channels (loop_test.cc) and
 # the programs as real processes over real DDS on loopback (process_test.cc, domains 60-70), and
-# secured runs (security_test.cc, domains 71-74).
+# secured runs (security_test.cc, domains 71-74); multi-host runs in network namespaces
+# (netns_test.sh, domain 80 inside its own namespaces).
 set(TRUAV_DIST_TEST_DEFS
   TRUAV_DIST_TEST_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/small.pbtxt"
   TRUAV_LEARNER_BIN="$<TARGET_FILE:truav-learner>"
@@ -21,3 +22,14 @@ truav_test(truav_dist_security_tests LIBS truav_actor truav_proc SOURCES securit
 target_compile_definitions(truav_dist_security_tests PRIVATE ${TRUAV_DIST_TEST_DEFS}
   TRUAV_IDENTITY_SCRIPT="${PROJECT_SOURCE_DIR}/deploy/security/make_identities.sh")
 add_dependencies(truav_dist_security_tests truav-learner truav-actor truav-launch truav-monitor)
+
+# Multi-host runs over network namespaces and veth links (root only; skipped otherwise), one
+# ctest per scenario, one at a time (each trains with two actors).
+foreach(scenario learn loss partition resume secure)
+  add_test(NAME NetnsTest.${scenario}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns_test.sh $<TARGET_FILE:truav-learner>
+                   $<TARGET_FILE:truav-actor> ${scenario}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(NetnsTest.${scenario} PROPERTIES LABELS netns SKIP_RETURN_CODE 77
+                       TIMEOUT 1200 RESOURCE_LOCK netns)
+endforeach()

@@ -2,6 +2,7 @@
 // version, how the learner gathers segments (lag bound, duplicates, shapes), the learner process
 // end to end with checkpoint and resume, and the dist config rules.
 #include <gtest/gtest.h>
+#include <spdlog/spdlog.h>
 
 #include <set>
 #include <thread>
@@ -489,6 +490,30 @@ TEST(LearnerProcessTest, RunDirectoryIsLockedByOneLearner) {
   }
   { RunDirLock released = std::move(first.value()); }
   EXPECT_TRUE(RunDirLock::Acquire(dir.path()).ok());
+}
+
+// What a process's flags can get wrong, named: the log level, the domain, the run dir.
+TEST(DistProcessHelpers, BadLogLevelDomainAndRunDirAreRefusedNamingThem) {
+  const spdlog::level::level_enum saved = spdlog::get_level();
+  Status s = SetLogLevel("loud");
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("--log-level: unknown level 'loud'"), std::string::npos)
+      << s.message();
+  EXPECT_TRUE(SetLogLevel("off").ok());
+  spdlog::set_level(saved);
+  const config::DistConfig d = SmallConfig().dist();
+  for (int bad : {-1, 233}) {
+    StatusOr<RunIdentity> r = ResolveRun(d, bad, std::nullopt);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.message().find("--domain: must be in [0, 232] (got " + std::to_string(bad)),
+              std::string::npos)
+        << r.message();
+  }
+  EXPECT_TRUE(ResolveRun(d, 232, std::nullopt).ok());
+  StatusOr<RunDirLock> lock = RunDirLock::Acquire("/nonexistent/run");
+  ASSERT_FALSE(lock.ok());
+  EXPECT_NE(lock.message().find("/nonexistent/run/learner.lock: cannot open"), std::string::npos)
+      << lock.message();
 }
 
 TEST(DistConfigTest, DerivedRunTagsAreValidAndDifferEveryTime) {

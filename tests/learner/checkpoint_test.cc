@@ -3,9 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
+#include <limits>
+#include <vector>
 
 #include "common/config/load.h"
 #include "learner/checkpoint.h"
+#include "truav/checkpoint.pb.h"
 #include "tests/common/temp_dir.h"
 
 namespace truav::learner {
@@ -167,6 +171,111 @@ TEST(Checkpoint, LoadingIntoAnotherArchitectureIsRefused) {
   EXPECT_TRUE(LoadLearner(path, &same).ok());
   std::filesystem::remove(path);
   EXPECT_FALSE(LoadLearner(path).ok());
+}
+
+}  // namespace
+}  // namespace truav::learner
+
+namespace truav::learner {
+namespace {
+
+// Every check of a learner checkpoint's contents, from one table: each row damages one field
+// of a valid state and names what the refusal must say.
+struct Damage {
+  const char* what;
+  std::function<void(learn::LearnerState&)> apply;
+  const char* message;
+};
+
+TEST(Checkpoint, EveryKindOfDamagedStateIsRefusedNamingTheField) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const double dnan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<Damage> table = {
+      {"config out of range", [](auto& s) { s.mutable_config()->set_gamma(2); }, "learn.gamma"},
+      {"policy obs_dim", [](auto& s) { s.mutable_policy()->set_obs_dim(11); }, "11 observations"},
+      {"policy net input size",
+       [](auto& s) { s.mutable_policy()->mutable_net()->set_sizes(0, 13); }, "do not go from 12"},
+      {"policy net one size only",
+       [](auto& s) {
+         s.mutable_policy()->mutable_net()->clear_sizes();
+         s.mutable_policy()->mutable_net()->add_sizes(12);
+       },
+       "network sizes [12]"},
+      {"policy layer size", [](auto& s) { s.mutable_policy()->mutable_net()->set_sizes(1, 0); },
+       "layer size out of range"},
+      {"policy parameter NaN",
+       [nan](auto& s) { s.mutable_policy()->mutable_net()->set_params(3, nan); },
+       "non-finite parameter"},
+      {"policy shape not the config's",
+       [](auto& s) { s.mutable_config()->mutable_policy_net()->set_hidden_width(17); },
+       "does not match learner.config.policy_net"},
+      {"log_std count", [](auto& s) { s.mutable_policy()->add_log_std(0); }, "5 values, expected 4"},
+      {"log_std NaN", [nan](auto& s) { s.mutable_policy()->set_log_std(1, nan); },
+       "log_std: non-finite"},
+      {"normaliser size",
+       [](auto& s) { s.mutable_policy()->mutable_normalizer()->mutable_mean()->RemoveLast(); },
+       "11 means and 12 variances"},
+      {"normaliser count", [](auto& s) { s.mutable_policy()->mutable_normalizer()->set_count(-1); },
+       "count must be finite"},
+      {"normaliser clip", [](auto& s) { s.mutable_policy()->mutable_normalizer()->set_clip(0); },
+       "clip > 0"},
+      {"normaliser variance",
+       [](auto& s) { s.mutable_policy()->mutable_normalizer()->set_var(2, -1); },
+       "component 2"},
+      {"normaliser mean NaN",
+       [dnan](auto& s) { s.mutable_policy()->mutable_normalizer()->set_mean(0, dnan); },
+       "component 0"},
+      {"value net output", [](auto& s) {
+         auto* n = s.mutable_value_net();
+         n->set_sizes(n->sizes_size() - 1, 2);
+       }, "learner.value_net: network sizes"},
+      {"value net parameter NaN",
+       [nan](auto& s) { s.mutable_value_net()->set_params(0, nan); }, "non-finite parameter"},
+      {"adam second moment", [](auto& s) { s.set_adam_v(4, -1); }, "second moments >= 0"},
+      {"adam moment NaN", [nan](auto& s) { s.set_adam_m(4, nan); }, "moments must be finite"},
+      {"adam steps", [](auto& s) { s.set_adam_steps(-3); }, "must be >= 0"},
+      {"iteration", [](auto& s) { s.set_iteration(-1); }, "must be >= 0"},
+      {"rng words", [](auto& s) { s.mutable_rng_state()->RemoveLast(); }, "4 words"},
+      {"rng all zero",
+       [](auto& s) {
+         for (int i = 0; i < 4; ++i) s.set_rng_state(i, 0);
+       },
+       "not all zero"},
+      {"reward scaler variance", [](auto& s) { s.mutable_reward_scaler()->set_var(-1); },
+       "reward_scaler: statistics"},
+      {"reward scaler return NaN",
+       [dnan](auto& s) { s.mutable_reward_scaler()->add_running_return(dnan); },
+       "non-finite return"},
+  };
+  const learn::LearnerState good = Trained().ToProto();
+  ASSERT_TRUE(Learner::FromProto(good).ok());
+  for (const Damage& d : table) {
+    learn::LearnerState s = good;
+    d.apply(s);
+    StatusOr<Learner> l = Learner::FromProto(s);
+    ASSERT_FALSE(l.ok()) << d.what;
+    EXPECT_NE(l.message().find(d.message), std::string::npos) << d.what << ": " << l.message();
+  }
+}
+
+TEST(Checkpoint, AnotherFormatVersionIsRefusedNamingBoth) {
+  learn::Envelope e;
+  ASSERT_TRUE(e.ParseFromString(EncodePolicy(Trained().policy())));
+  e.set_format_version(kCheckpointFormatVersion + 1);
+  StatusOr<Policy> p = DecodePolicy(e.SerializeAsString(), "future.pb");
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.message().find("future.pb: format version " +
+                             std::to_string(kCheckpointFormatVersion + 1) + ", this build reads " +
+                             std::to_string(kCheckpointFormatVersion)),
+            std::string::npos)
+      << p.message();
+  // A payload that is not a policy, in a sound envelope.
+  e.set_format_version(kCheckpointFormatVersion);
+  e.set_payload("\xff\xff\xff");
+  e.set_checksum(Fnv1a64(e.payload()));
+  p = DecodePolicy(e.SerializeAsString(), "garbled.pb");
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.message().find("garbled.pb: bad policy payload"), std::string::npos) << p.message();
 }
 
 }  // namespace
