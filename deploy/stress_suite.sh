@@ -2,12 +2,13 @@
 # Runs the whole suite N times in a row (default 20) as deploy/test.sh runs it (ctest -j 2), on a
 # machine loaded by `stress-ng --cpu <load>` (default: one busy worker per core), and stops at
 # the first failing run. Shows that the suite does not depend on an idle machine.
-# Usage: deploy/stress_suite.sh [runs] [stress-ng cpu workers]
+# Usage: deploy/stress_suite.sh [runs] [stress-ng cpu workers] [ctest arguments, e.g. -LE netns]
 # Output: one line per run (pass/fail, seconds); the failing run's log is kept and named.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 RUNS="${1:-20}"
 LOAD="${2:-$(nproc)}"
+shift $(($# < 2 ? $# : 2))
 if ! [[ "$RUNS" =~ ^[1-9][0-9]*$ && "$LOAD" =~ ^[0-9]+$ ]]; then
   echo "deploy/stress_suite.sh: runs must be a positive integer and the load a count of" \
        "workers (got '$RUNS' '$LOAD')" >&2
@@ -23,10 +24,10 @@ if [[ "$LOAD" -gt 0 ]]; then
   stress-ng --cpu "$LOAD" --timeout 0 --quiet &
   STRESS_PID=$!
 fi
-echo "suite x $RUNS under stress-ng --cpu $LOAD (logs in $LOGDIR)"
+echo "suite x $RUNS under stress-ng --cpu $LOAD${*:+, ctest $*} (logs in $LOGDIR)"
 for ((i = 1; i <= RUNS; ++i)); do
   start=$(date +%s)
-  if "$ROOT/deploy/test.sh" > "$LOGDIR/run$i.log" 2>&1; then
+  if "$ROOT/deploy/test.sh" "$@" > "$LOGDIR/run$i.log" 2>&1; then
     result=pass
   else
     result=FAIL

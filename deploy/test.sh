@@ -43,13 +43,14 @@ fi
 source "$ROOT/deploy/setup.sh"
 cd "$ROOT"
 # Every test writes only below TMPDIR, in a directory of its own that it removes. The suite gets
-# a fresh TMPDIR, and anything left in it, or in the checkout, afterwards fails the run.
+# a fresh TMPDIR, and anything left in it, or new in the checkout, afterwards fails the run.
 SUITE_TMP="$(mktemp -d "${TMPDIR:-/tmp}/truav-suite.XXXXXX")"
 trap 'rm -rf "$SUITE_TMP"' EXIT
-# (ignored files count too, all but the build folders)
+# (new files: untracked and ignored ones, outside the build folders; edits to tracked files are
+# left out, so that editing while the suite runs does not fail it)
 tree_state() {
   git -C "$ROOT" status --porcelain --ignored --untracked-files=all -- . ':(exclude)build' \
-    ':(exclude)build-*' 2>/dev/null || true
+    ':(exclude)build-*' 2>/dev/null | grep -E '^(\?\?|!!) ' || true
 }
 BEFORE="$(tree_state)"
 # Tests that start DDS participants use their own domain ids and run tags; two at a time is
@@ -64,7 +65,7 @@ if [[ -n "$(ls -A "$SUITE_TMP")" ]]; then
 fi
 AFTER="$(tree_state)"
 if [[ "$BEFORE" != "$AFTER" ]]; then
-  echo "deploy/test.sh: the tests changed the checkout:" >&2
+  echo "deploy/test.sh: the tests left files in the checkout:" >&2
   diff <(echo "$BEFORE") <(echo "$AFTER") >&2 || true
   rc=1
 fi
