@@ -65,10 +65,13 @@ RuleSet SimRules() {
   // absurd values (a mass of 1e300 kg, a step of 1e6 s) would only give NaN results.
   r.InRange("sim.airframe.mass_kg", G(s.airframe().mass_kg()), 1e-3, 1e4);
   // (Positive definiteness of the inertia tensor is checked with the tensor as a whole.)
-  for (const auto& [field, get] :
+  // (Named copies, not structured bindings: clang 14, used for fuzzing, cannot capture those.)
+  for (const auto& entry :
        {std::pair<const char*, Getter>{"sim.airframe.ixx_kg_m2", G(s.airframe().ixx_kg_m2())},
         {"sim.airframe.iyy_kg_m2", G(s.airframe().iyy_kg_m2())},
         {"sim.airframe.izz_kg_m2", G(s.airframe().izz_kg_m2())}}) {
+    const char* field = entry.first;
+    const Getter get = entry.second;
     r.Add(field, get, [get](const RunConfig& c) { return std::abs(get(c)) <= 1e4; },
           "must be at most 10000 in magnitude");
   }
@@ -89,11 +92,13 @@ RuleSet SimRules() {
   r.Positive("sim.reward.position_scale_m", G(s.reward().position_scale_m()));
   r.Positive("sim.reward.speed_scale_m_s", G(s.reward().speed_scale_m_s()));
   r.Positive("sim.reward.attitude_scale_rad", G(s.reward().attitude_scale_rad()));
-  for (const auto& [field, get] :
+  for (const auto& entry :
        {std::pair<const char*, Getter>{"sim.reward.k_position", G(s.reward().k_position())},
         {"sim.reward.k_speed", G(s.reward().k_speed())},
         {"sim.reward.k_attitude", G(s.reward().k_attitude())},
         {"sim.reward.k_transition_success", G(s.reward().k_transition_success())}}) {
+    const char* field = entry.first;
+    const Getter get = entry.second;
     r.NonNegative(field, get);
     r.Add(field, get,
           [get](const RunConfig& c) {
