@@ -2,10 +2,11 @@
 # Fuzzes truav's input paths with libFuzzer (clang, AddressSanitizer and UBSan, with leak
 # detection) in build-fuzz/: the config loader (fuzz_config), policy and learner checkpoint
 # loading (fuzz_checkpoint) and the validation of every received DDS message type
-# (fuzz_dds_messages). Each target starts from and adds to its committed corpus,
-# tests/fuzz/corpus/<target>/, which is then minimised (libFuzzer -merge). A crash, a leak, a
-# broken invariant or an input that runs over 10 s stops the target; the input that did it is
-# kept in build-fuzz/artifacts/ and named.
+# (fuzz_dds_messages). Each target starts from its committed corpus, tests/fuzz/corpus/<target>/,
+# fuzzes into build-fuzz/corpus/<target>/, and at the end the two are merged and minimised
+# (libFuzzer -merge) into the committed one. A crash, a leak, a broken invariant or an input that
+# runs over 10 s stops the target; the input that did it is kept in build-fuzz/artifacts/ and
+# named.
 # Usage: deploy/fuzz.sh [seconds per target, default 600] [target ...]   (default: all three)
 # Targets run two at a time (one per core here).
 set -euo pipefail
@@ -39,14 +40,15 @@ mkdir -p "$BUILD/artifacts"
 cd "$ROOT"  # the targets read configs/ relative to the checkout
 
 fuzz_one() {
-  local t="$1" corpus="$ROOT/tests/fuzz/corpus/$1" bin
+  local t="$1" corpus="$ROOT/tests/fuzz/corpus/$1" work="$BUILD/corpus/$1" bin
   bin="$(find "$BUILD" -name "$t" -type f -executable | head -1)"
-  mkdir -p "$corpus"
-  if [[ "$t" == fuzz_checkpoint ]]; then TRUAV_FUZZ_SEEDS="$corpus" "$bin" -runs=0 "$corpus" > /dev/null 2>&1; fi
+  mkdir -p "$corpus" "$work"
+  if [[ "$t" == fuzz_checkpoint ]]; then TRUAV_FUZZ_SEEDS="$work" "$bin" -runs=0 "$work" > /dev/null 2>&1; fi
   echo "$t: fuzzing for $SECONDS_PER s from $(ls "$corpus" | wc -l) corpus inputs"
   local rc=0
-  "$bin" "$corpus" -max_total_time="$SECONDS_PER" -timeout=10 -rss_limit_mb=4096 -max_len=65536 \
-    -print_final_stats=1 -artifact_prefix="$BUILD/artifacts/$t-" > "$BUILD/$t.log" 2>&1 || rc=$?
+  "$bin" "$work" "$corpus" -max_total_time="$SECONDS_PER" -timeout=10 -rss_limit_mb=4096 \
+    -max_len=65536 -print_final_stats=1 -artifact_prefix="$BUILD/artifacts/$t-" \
+    > "$BUILD/$t.log" 2>&1 || rc=$?
   grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb" "$BUILD/$t.log" | sed "s/^/$t: /" || true
   if [[ $rc -ne 0 ]]; then
     echo "$t: FAILED (exit $rc); see $BUILD/$t.log and $BUILD/artifacts/" >&2
@@ -56,8 +58,8 @@ fuzz_one() {
   # Keep the corpus small: only inputs that add coverage.
   local merged="$BUILD/$t.merged"
   rm -rf "$merged" && mkdir -p "$merged"
-  "$bin" -merge=1 "$merged" "$corpus" > "$BUILD/$t.merge.log" 2>&1
-  rm -rf "$corpus" && mv "$merged" "$corpus"
+  "$bin" -merge=1 "$merged" "$corpus" "$work" > "$BUILD/$t.merge.log" 2>&1
+  rm -rf "$corpus" "$work" && mv "$merged" "$corpus"
   echo "$t: passed; corpus now $(ls "$corpus" | wc -l) inputs"
 }
 
