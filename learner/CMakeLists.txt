@@ -16,6 +16,7 @@ add_library(truav_learner STATIC
   train.cc
   checkpoint.cc
   policy_controller.cc
+  export.cc
 )
 target_link_libraries(truav_learner PUBLIC truav_common Threads::Threads)
 # The numbers quoted in the issue are single-core; keep Eigen's products on one thread.
@@ -26,4 +27,7 @@ add_library(truav_policy_eval STATIC eval_factory.cc)
 target_link_libraries(truav_policy_eval PUBLIC truav_learner truav_eval)
 add_executable(truav-eval eval_main.cc)
 target_link_libraries(truav-eval PRIVATE truav_policy_eval)
+# truav-export: a trained policy as a dependency-free C++17 header for flight software.
+add_executable(truav-export export_main.cc)
+target_link_libraries(truav-export PRIVATE truav_learner CLI11::CLI11 spdlog::spdlog)
 add_subdirectory(dist)

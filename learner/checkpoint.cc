@@ -103,6 +103,15 @@ StatusOr<Policy> LoadPolicy(const std::string& path) {
   return DecodePolicy(bytes.value(), path);
 }
 
+StatusOr<Policy> LoadAnyPolicy(const std::string& path) {
+  StatusOr<Policy> policy = LoadPolicy(path);
+  if (policy.ok()) return policy;
+  StatusOr<Learner> learner = LoadLearner(path);
+  if (learner.ok()) return learner.value().policy();
+  return Status::Error("--policy: refused as a policy file (" + policy.message() +
+                       ") and as a learner checkpoint (" + learner.message() + ")");
+}
+
 StatusOr<Learner> LoadLearner(const std::string& path, const config::LearnConfig* expected) {
   StatusOr<std::string> bytes = ReadFile(path);
   if (!bytes.ok()) return bytes.status();

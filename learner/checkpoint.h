@@ -25,6 +25,9 @@ StatusOr<Learner> DecodeLearner(const std::string& bytes, const std::string& nam
 Status SavePolicy(const Policy& policy, const std::string& path);
 Status SaveLearner(const Learner& learner, const std::string& path);
 StatusOr<Policy> LoadPolicy(const std::string& path);
+// The policy of a policy file or, failing that, of a learner checkpoint; the error names the
+// file and why it was refused as either.
+StatusOr<Policy> LoadAnyPolicy(const std::string& path);
 // When `expected` is given, the stored networks must have its widths and depths.
 StatusOr<Learner> LoadLearner(const std::string& path,
                               const config::LearnConfig* expected = nullptr);

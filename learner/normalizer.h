@@ -27,6 +27,10 @@ class ObsNormalizer {
   double clip() const { return clip_; }
   const Eigen::VectorXd& mean() const { return mean_; }
   const Eigen::VectorXd& var() const { return var_; }
+  // What Apply computes with, in float: (obs - shift) * scale, clipped to +-clip when enabled
+  // (the identity when disabled).
+  const Eigen::VectorXf& shift() const { return shift_; }
+  const Eigen::VectorXf& scale() const { return scale_; }
   // Restores saved statistics (sizes must equal dim(); checked by the caller).
   void Set(double count, const Eigen::VectorXd& mean, const Eigen::VectorXd& var);
 

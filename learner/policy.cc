@@ -1,5 +1,6 @@
 #include "learner/policy.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <string>
@@ -66,6 +67,11 @@ void Policy::Mean(const double* obs, int n, double* actions) {
   a = ws_.output().cast<double>().cwiseMax(-1.0).cwiseMin(1.0);
 }
 
+// Loader limits that keep a loaded policy's actions finite (Policy::FromProto).
+constexpr double kMaxParamMagnitude = 1e6;
+constexpr double kMaxObservation = 1e6;
+constexpr double kMaxOutputBound = 1e30;
+
 learn::Normalizer NormalizerToProto(const ObsNormalizer& n) {
   learn::Normalizer p;
   p.set_enabled(n.enabled());
@@ -98,8 +104,19 @@ StatusOr<ObsNormalizer> NormalizerFromProto(const learn::Normalizer& p, int dim,
                            ": mean must be finite and variance finite and >= 0");
     }
   }
+  if (p.enabled() && p.clip() > kMaxObservation) {
+    return Status::Error(where + ".normalizer: clip " + std::to_string(p.clip()) +
+                         " beyond 1e6");
+  }
   ObsNormalizer n(dim, p.enabled(), p.clip());
   n.Set(p.count(), mean, var);
+  // What Apply computes with is float: statistics finite in double can still overflow it.
+  for (int i = 0; i < dim; ++i) {
+    if (!std::isfinite(n.shift()[i]) || !std::isfinite(n.scale()[i]) || !(n.scale()[i] > 0)) {
+      return Status::Error(where + ".normalizer: component " + std::to_string(i) +
+                           ": mean or variance beyond float range");
+    }
+  }
   return n;
 }
 
@@ -121,8 +138,11 @@ StatusOr<std::vector<float>> MlpFromProto(const learn::Mlp& p, int in, int out,
     return Status::Error(where + ": network sizes [" + got + "] do not go from " +
                          std::to_string(in) + " inputs to " + std::to_string(out) + " outputs");
   }
+  // The config's limits (learn.*_net: at most 16 hidden layers of at most 4096 units), which
+  // also keep the parameter count far from int overflow.
+  if (p.sizes_size() > 18) return Status::Error(where + ": more than 16 hidden layers");
   for (int s : p.sizes()) {
-    if (s < 1 || s > 65536) return Status::Error(where + ": layer size out of range");
+    if (s < 1 || s > 4096) return Status::Error(where + ": layer size out of range [1, 4096]");
   }
   *shape = MlpShape(std::vector<int>(p.sizes().begin(), p.sizes().end()));
   if (p.params_size() != shape->num_params()) {
@@ -133,8 +153,28 @@ StatusOr<std::vector<float>> MlpFromProto(const learn::Mlp& p, int in, int out,
   std::vector<float> params(p.params().begin(), p.params().end());
   for (float v : params) {
     if (!std::isfinite(v)) return Status::Error(where + ": non-finite parameter");
+    // A trained network's weights are below 100; far larger ones only overflow.
+    if (std::abs(v) > kMaxParamMagnitude)
+      return Status::Error(where + ": parameter " + std::to_string(v) + " beyond +-1e6");
   }
   return params;
+}
+
+// An upper bound of |output| over every input with |x_i| <= input_bound (interval arithmetic:
+// a layer maps |x| <= m to |W x + b| <= |W| m + |b|; ReLU does not increase it), in double.
+static double OutputBound(const MlpShape& shape, const float* params, double input_bound) {
+  std::vector<double> m(static_cast<size_t>(shape.in()), input_bound), next;
+  for (int l = 0; l < shape.layers(); ++l) {
+    const int in = shape.sizes()[l], out = shape.sizes()[l + 1];
+    next.assign(static_cast<size_t>(out), 0.0);
+    for (int j = 0; j < out; ++j) {
+      double sum = std::abs(params[shape.bias_offset(l) + j]);
+      for (int i = 0; i < in; ++i) sum += std::abs(params[shape.weight_offset(l) + i * out + j]) * m[i];
+      next[j] = sum;
+    }
+    m.swap(next);
+  }
+  return *std::max_element(m.begin(), m.end());
 }
 
 learn::PolicyState Policy::ToProto() const {
@@ -167,6 +207,17 @@ StatusOr<Policy> Policy::FromProto(const learn::PolicyState& p) {
   }
   StatusOr<ObsNormalizer> norm = NormalizerFromProto(p.normalizer(), kObsDim, "policy");
   if (!norm.ok()) return norm.status();
+  // Finite actions for every observation: the normaliser clips (else observations of a physical
+  // vehicle stay below 1e6 in SI units), and the network cannot overflow float from there.
+  const double bound = OutputBound(shape, params.value().data(),
+                                   norm.value().enabled() ? norm.value().clip() : kMaxObservation);
+  if (!(bound < kMaxOutputBound)) {
+    return Status::Error("policy.net: outputs can overflow (bound " + std::to_string(bound) +
+                         " for inputs within +-" +
+                         std::to_string(norm.value().enabled() ? norm.value().clip()
+                                                               : kMaxObservation) +
+                         "): weights far beyond a trained network's");
+  }
   return Policy(std::move(shape), std::move(params).value(), std::move(log_std),
                 std::move(norm).value(), p.version());
 }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -22,7 +23,7 @@ namespace {
 
 void Require(bool ok, const char* what) {
   if (!ok) {
-    __builtin_printf("fuzz_checkpoint: invariant broken: %s\n", what);
+    std::fprintf(stderr, "fuzz_checkpoint: invariant broken: %s\n", what);
     std::abort();
   }
 }
@@ -60,7 +61,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   if (dir == nullptr) return 0;
   StatusOr<config::RunConfig> c = config::LoadRunConfig("configs/paper.pbtxt", {"sim", "learn"});
   if (!c.ok()) {
-    __builtin_printf("fuzz_checkpoint: %s\n", c.message().c_str());
+    std::fprintf(stderr, "fuzz_checkpoint: %s\n", c.message().c_str());
     std::abort();
   }
   config::LearnConfig l = c.value().learn();

@@ -5,6 +5,7 @@
 // goes non-finite must end as a failure, not poison anything).
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -17,7 +18,7 @@ namespace {
 
 void Require(bool ok, const char* what) {
   if (!ok) {
-    __builtin_printf("fuzz_config: invariant broken: %s\n", what);
+    std::fprintf(stderr, "fuzz_config: invariant broken: %s\n", what);
     std::abort();
   }
 }

@@ -5,6 +5,7 @@
 // sample that is accepted again and converts to the same message.
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string_view>
@@ -20,7 +21,7 @@ constexpr std::string_view kTag = "fuzz";
 
 void Require(bool ok, const char* what) {
   if (!ok) {
-    __builtin_printf("fuzz_dds_messages: invariant broken: %s\n", what);
+    std::fprintf(stderr, "fuzz_dds_messages: invariant broken: %s\n", what);
     std::abort();
   }
 }

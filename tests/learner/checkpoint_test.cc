@@ -280,3 +280,55 @@ TEST(Checkpoint, AnotherFormatVersionIsRefusedNamingBoth) {
 
 }  // namespace
 }  // namespace truav::learner
+
+namespace truav::learner {
+namespace {
+
+// Found by fuzzing (tests/fuzz/corpus/fuzz_checkpoint/regression_*): policy files whose every
+// value is finite but whose actions are not. They are refused at load, naming why.
+TEST(Checkpoint, APolicyThatCouldActNonFinitelyIsRefused) {
+  auto policy = [](int width, int layers, float weight) {
+    const MlpShape shape = MlpShape::Make(kObsDim, width, layers, kActDim);
+    ObsNormalizer norm(kObsDim, true, 10.0);
+    return Policy(shape, std::vector<float>(static_cast<size_t>(shape.num_params()), weight),
+                  std::vector<float>(kActDim, 0.0f), norm, 1);
+  };
+  ASSERT_TRUE(Policy::FromProto(policy(64, 4, 0.1f).ToProto()).ok());
+  // Weights of 1e5 through four layers of 64 can overflow float from clipped inputs.
+  StatusOr<Policy> p = Policy::FromProto(policy(64, 4, 1e5f).ToProto());
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.message().find("outputs can overflow"), std::string::npos) << p.message();
+  // A weight beyond any trained network's.
+  learn::PolicyState s = policy(8, 1, 0.1f).ToProto();
+  s.mutable_net()->set_params(5, 3e7f);
+  p = Policy::FromProto(s);
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.message().find("beyond +-1e6"), std::string::npos) << p.message();
+  // Statistics finite in double that float cannot hold.
+  s = policy(8, 1, 0.1f).ToProto();
+  s.mutable_normalizer()->set_mean(3, 1e300);
+  p = Policy::FromProto(s);
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.message().find("component 3: mean or variance beyond float range"), std::string::npos)
+      << p.message();
+  s = policy(8, 1, 0.1f).ToProto();
+  s.mutable_normalizer()->set_var(4, 1e300);
+  p = Policy::FromProto(s);
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.message().find("component 4"), std::string::npos) << p.message();
+  s = policy(8, 1, 0.1f).ToProto();
+  s.mutable_normalizer()->set_clip(1e7);
+  p = Policy::FromProto(s);
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.message().find("clip"), std::string::npos) << p.message();
+  // Layers beyond the config's limit (which also keeps the parameter count from overflowing).
+  s = policy(8, 1, 0.1f).ToProto();
+  s.mutable_net()->set_sizes(1, 5000);
+  p = Policy::FromProto(s);
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.message().find("layer size out of range [1, 4096]"), std::string::npos)
+      << p.message();
+}
+
+}  // namespace
+}  // namespace truav::learner
