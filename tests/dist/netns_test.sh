@@ -36,6 +36,17 @@ for tool in ip nft timeout; do
   command -v "$tool" > /dev/null || skip "$tool is missing (Debian packages iproute2, nftables)"
 done
 
+# Namespaces of an earlier run whose script is gone (killed by a timeout before its cleanup):
+# removed with their processes.
+for stale in $(ip netns list 2> /dev/null | awk '{ print $1 }' | grep -E '^tv[0-9]+-(sw|l|a1|a2)$' || true); do
+  owner="${stale#tv}"
+  owner="${owner%%-*}"
+  if ! kill -0 "$owner" 2> /dev/null; then
+    for pid in $(ip netns pids "$stale" 2> /dev/null); do kill -9 "$pid" 2> /dev/null || true; done
+    ip netns del "$stale" 2> /dev/null || true
+  fi
+done
+
 P="tv$$"
 NS_SW="$P-sw"
 HOSTS=("$P-l" "$P-a1" "$P-a2")
