@@ -242,6 +242,15 @@ TEST_F(ConfigFiles, MissingClosingBraceNamesTheUnclosedBlock) {
   EXPECT_NE(c.message().find("[in: airframe {]"), std::string::npos) << c.message();
 }
 
+// Text given as a string (the fuzz target, tools) has no directory to resolve a base against.
+TEST_F(ConfigFiles, ABaseInConfigTextIsRefused) {
+  StatusOr<RunConfig> c = ParseRunConfig("base: \"paper.pbtxt\"\n", "given.pbtxt", {});
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.message().find("given.pbtxt: base: not allowed in a config given as text"),
+            std::string::npos)
+      << c.message();
+}
+
 TEST_F(ConfigFiles, ADirectoryIsNotAConfigFile) {
   std::filesystem::create_directories(dir_ / "configs.d");
   auto c = LoadRunConfig((dir_ / "configs.d").string());

@@ -175,6 +175,26 @@ TEST(WireTest, StatusValuesOutsideTheirDomainAreRefused) {
   EXPECT_EQ(r->detail, "host not terminated");
 }
 
+// What Cyclone never hands over, but a validator must not trust: a length without a buffer; and
+// an ended episode of length 0.
+TEST(WireTest, SequenceWithoutBufferAndZeroLengthEpisodeAreRefused) {
+  const Segment s = MakeSegment(5, 1);
+  Wire<Segment>::C c;
+  Wire<Segment>::ToWire(s, kTag, 1, &c);
+  ASSERT_FALSE(Wire<Segment>::Validate(c, kTag).has_value());
+  c.rewards._buffer = nullptr;
+  auto r = Wire<Segment>::Validate(c, kTag);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->detail, "sequence without buffer");
+  Segment z = MakeSegment(5, 1);
+  ASSERT_FALSE(z.episode_lengths.empty());
+  z.episode_lengths[0] = 0;
+  Wire<Segment>::ToWire(z, kTag, 1, &c);
+  r = Wire<Segment>::Validate(c, kTag);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->detail, "episode_lengths[0] = 0");
+}
+
 TEST(WireTest, EveryRejectReasonAndTopicHasItsName) {
   const std::set<std::string> reasons = {
       RejectReasonName(RejectReason::kSchemaVersion), RejectReasonName(RejectReason::kSizes),

@@ -265,6 +265,18 @@ TEST(Learner, InvalidBatchIsRefused) {
   auto u = learner.Update(b);
   ASSERT_FALSE(u.ok());
   EXPECT_NE(u.message().find("reward"), std::string::npos) << u.message();
+  // An empty batch, and one smaller than the configured number of minibatches (4).
+  SegmentBatch empty;
+  u = learner.Update(empty);
+  ASSERT_FALSE(u.ok());
+  EXPECT_NE(u.message().find("needs >= 1 segment"), std::string::npos) << u.message();
+  SegmentBatch tiny;
+  tiny.Resize(1, 3);
+  u = learner.Update(tiny);
+  ASSERT_FALSE(u.ok());
+  EXPECT_NE(u.message().find("batch of 3 rows is smaller than learn.num_minibatches (4)"),
+            std::string::npos)
+      << u.message();
 }
 
 }  // namespace
