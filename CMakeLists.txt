@@ -21,6 +21,12 @@ if(TRUAV_SANITIZE)
   add_compile_options(-fsanitize=${TRUAV_SANITIZE} -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${TRUAV_SANITIZE})
+  if(TRUAV_SANITIZE MATCHES "thread")
+    # Protobuf's map_field.h adds two members to MapFieldBase when __SANITIZE_THREAD__ is
+    # defined; Debian's libprotobuf is built without, so the layouts would disagree (seen: a
+    # SEGV in Map::operator[] of a Struct in truav-monitor). Keep the library's layout.
+    add_compile_options(-U__SANITIZE_THREAD__)
+  endif()
 endif()
 # deploy/test.sh --coverage: gcov counters (lines and branches) in a build folder of its own.
 # Counters are updated atomically, as the learner updates from several threads.

@@ -7,9 +7,10 @@
 #        runs/soak-<date>]
 # Writes <run dir>/soak.csv (samples), soak.png (memory and throughput over time) and prints
 # per process the RSS slope after warm-up (a least-squares fit over the samples after the first
-# 2 minutes), the ranges of threads and descriptors, and the throughput per minute. Fails when
-# an RSS grows by more than 8 MB over the fitted window, a thread or descriptor count changes
-# after warm-up, or the stop is not clean (launcher exit code 0 and a final checkpoint).
+# 2 minutes), the most threads and descriptors in each half of that window, and the throughput
+# per minute. Fails when an RSS grows by more than 8 MB over the fitted window, the second half
+# holds more threads or descriptors than the first, or the stop is not clean (launcher exit code
+# 0 and a final checkpoint).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 MINUTES="${1:-10}"
@@ -53,7 +54,7 @@ while ((SECONDS < END)); do
   for pid in $(pgrep -P "$LAUNCH" || true); do
     [[ -r /proc/$pid/status ]] || continue
     exe="$(basename "$(readlink "/proc/$pid/exe" 2> /dev/null || echo unknown)")"
-    role="$exe"
+    role="${exe#truav-}"
     if [[ "$exe" == truav-actor ]]; then
       role="actor-$(tr '\0' ' ' < "/proc/$pid/cmdline" | sed -n 's/.*--actor-id \([0-9]*\).*/\1/p')"
     fi
@@ -63,7 +64,9 @@ while ((SECONDS < END)); do
     echo "$t,$pid,$role,$rss,$threads,$fds" >> "$RUN/soak.csv"
   done
   if ((t % 60 < 10)); then
-    echo "[soak] $((t / 60)) of $MINUTES min: $(($(wc -l < "$RUN/run/metrics.csv" 2> /dev/null || echo 1) - 1)) iterations"
+    rows=0
+    [[ -f "$RUN/run/metrics.csv" ]] && rows=$(($(wc -l < "$RUN/run/metrics.csv") - 1))
+    echo "[soak] $((t / 60)) of $MINUTES min: $rows iterations"
   fi
   sleep 10
 done
@@ -77,23 +80,24 @@ status=0
 [[ $code -eq 0 ]] || { echo "[soak] FAILED: not a clean stop (exit $code)"; status=1; }
 [[ -f "$RUN/run/checkpoint.bin" ]] || { echo "[soak] FAILED: no final checkpoint"; status=1; }
 
-# Per process after warm-up (t >= 120 s): RSS slope, growth over the window, thread and fd ranges.
-awk -F, -v warm=120 '
+# Per process after warm-up (t >= 120 s): the RSS slope (least squares) and the growth it means
+# over the window; threads and descriptors: the most in the window's second half may not exceed
+# the most in its first (the learner's update threads come and go within an iteration).
+awk -F, -v warm=120 -v mid=$(( (120 + MINUTES * 60) / 2 )) '
   NR == 1 || $1 < warm { next }
   { k = $3; n[k]++; sx[k] += $1; sy[k] += $4; sxx[k] += $1 * $1; sxy[k] += $1 * $4;
     if (!(k in t0) || $1 < t0[k]) t0[k] = $1; if ($1 > t1[k]) t1[k] = $1;
-    if (!(k in thmin) || $5 < thmin[k]) thmin[k] = $5; if ($5 > thmax[k]) thmax[k] = $5;
-    if (!(k in fdmin) || $6 < fdmin[k]) fdmin[k] = $6; if ($6 > fdmax[k]) fdmax[k] = $6;
-    if (!(k in rss0)) rss0[k] = $4; rss1[k] = $4 }
+    if (!(k in rss0)) rss0[k] = $4; rss1[k] = $4;
+    h = $1 < mid ? 1 : 2; if ($5 > th[k, h]) th[k, h] = $5; if ($6 > fd[k, h]) fd[k, h] = $6 }
   END {
     bad = 0;
     for (k in n) {
       d = n[k] * sxx[k] - sx[k] * sx[k];
       slope = d > 0 ? (n[k] * sxy[k] - sx[k] * sy[k]) / d : 0;  # KB per s
       grow = slope * (t1[k] - t0[k]) / 1024;                      # MB over the window
-      printf "[soak] %-10s RSS %6.1f -> %6.1f MB, slope %+7.1f KB/min (%+.2f MB over %d s); threads %d-%d; fds %d-%d\n",
-             k, rss0[k] / 1024, rss1[k] / 1024, slope * 60, grow, t1[k] - t0[k], thmin[k], thmax[k], fdmin[k], fdmax[k] | "sort";
-      if (grow > 8 || thmin[k] != thmax[k] || fdmin[k] != fdmax[k]) bad = 1;
+      printf "[soak] %-10s RSS %6.1f -> %6.1f MB, slope %+7.1f KB/min (%+.2f MB over %d s); most threads %d then %d; most fds %d then %d\n",
+             k, rss0[k] / 1024, rss1[k] / 1024, slope * 60, grow, t1[k] - t0[k], th[k, 1], th[k, 2], fd[k, 1], fd[k, 2] | "sort";
+      if (grow > 8 || th[k, 2] > th[k, 1] || fd[k, 2] > fd[k, 1]) bad = 1;
     }
     close("sort");
     exit bad;

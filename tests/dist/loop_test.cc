@@ -333,6 +333,9 @@ struct LoopRig {
     io.segments_invalid = [this] { return segments_invalid; };
     io.status_invalid = [] { return uint64_t{2}; };
     std::atomic<bool> actor_stop{false}, learner_stop{false};
+    // spdlog makes its default logger on first use, inside libspdlog, which ThreadSanitizer does
+    // not see synchronise; the programs log before they start threads, and so does this rig.
+    (void)spdlog::default_logger_raw();
     std::thread actor([&] { (void)rig.a->Run(actor_stop); });
     Status s = dist::RunLearner(l, o, io, learner_stop);
     actor_stop = true;
