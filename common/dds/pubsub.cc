@@ -188,6 +188,7 @@ StatusOr<std::unique_ptr<Subscriber<Msg>>> Subscriber<Msg>::Create(
     filter.mode = DDS_TOPIC_FILTER_SAMPLE_ARG;
     filter.f.sample_arg = &Subscriber::Filter;
     filter.arg = s.get();
+    s->filter_run_tag_.store(&s->participant_->run_tag(), std::memory_order_release);
     const dds_return_t frc = dds_set_topic_filter_extended(s->topic_, &filter);
     if (frc < 0) return DdsError("setting the validation filter on " + s->topic_name_, frc);
   }
@@ -226,7 +227,8 @@ template <class Msg>
 bool Subscriber<Msg>::Filter(const void* sample, void* arg) {
   auto* self = static_cast<Subscriber*>(arg);
   const auto& c = *static_cast<const typename Wire<Msg>::C*>(sample);
-  if (auto rej = Wire<Msg>::Validate(c, self->participant_->run_tag())) {
+  const std::string* run_tag = self->filter_run_tag_.load(std::memory_order_acquire);
+  if (auto rej = Wire<Msg>::Validate(c, *run_tag)) {
     self->CountRejection(*rej);
     return false;
   }

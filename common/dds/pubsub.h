@@ -136,6 +136,10 @@ class Subscriber final : public Source<Msg> {
   static bool Filter(const void* sample, void* arg);
 
   std::shared_ptr<Participant> participant_;
+  // The run tag the filter validates against, published to Cyclone's receive thread with
+  // release/acquire: the filter is handed over inside Cyclone, whose own synchronisation this
+  // code does not rely on.
+  std::atomic<const std::string*> filter_run_tag_{nullptr};
   std::string topic_name_;
   dds_entity_t topic_ = 0, reader_ = 0, readcond_ = 0, guard_ = 0, ws_ = 0, match_ws_ = 0;
   std::atomic<uint64_t> received_{0};
