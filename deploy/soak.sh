@@ -54,6 +54,7 @@ while ((SECONDS < END)); do
   for pid in $(pgrep -P "$LAUNCH" || true); do
     [[ -r /proc/$pid/status ]] || continue
     exe="$(basename "$(readlink "/proc/$pid/exe" 2> /dev/null || echo unknown)")"
+    exe="${exe% (deleted)}"  # the binary was rebuilt while it runs
     role="${exe#truav-}"
     if [[ "$exe" == truav-actor ]]; then
       role="actor-$(tr '\0' ' ' < "/proc/$pid/cmdline" | sed -n 's/.*--actor-id \([0-9]*\).*/\1/p')"
