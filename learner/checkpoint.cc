@@ -10,18 +10,6 @@
 namespace truav::learner {
 namespace {
 
-constexpr char kPolicyKind[] = "truav.policy";
-constexpr char kLearnerKind[] = "truav.learner";
-
-std::string Wrap(const std::string& kind, const std::string& payload) {
-  learn::Envelope e;
-  e.set_kind(kind);
-  e.set_format_version(kCheckpointFormatVersion);
-  e.set_payload(payload);
-  e.set_checksum(Fnv1a64(payload));
-  return e.SerializeAsString();
-}
-
 StatusOr<std::string> Unwrap(const std::string& bytes, const std::string& kind,
                              const std::string& name) {
   learn::Envelope e;
@@ -61,12 +49,21 @@ uint64_t Fnv1a64(const std::string& bytes) {
   return h;
 }
 
+std::string WrapPayload(const std::string& kind, const std::string& payload) {
+  learn::Envelope e;
+  e.set_kind(kind);
+  e.set_format_version(kCheckpointFormatVersion);
+  e.set_payload(payload);
+  e.set_checksum(Fnv1a64(payload));
+  return e.SerializeAsString();
+}
+
 std::string EncodePolicy(const Policy& policy) {
-  return Wrap(kPolicyKind, policy.ToProto().SerializeAsString());
+  return WrapPayload(kPolicyKind, policy.ToProto().SerializeAsString());
 }
 
 std::string EncodeLearner(const Learner& learner) {
-  return Wrap(kLearnerKind, learner.ToProto().SerializeAsString());
+  return WrapPayload(kLearnerKind, learner.ToProto().SerializeAsString());
 }
 
 StatusOr<Policy> DecodePolicy(const std::string& bytes, const std::string& name) {

@@ -14,6 +14,12 @@ namespace truav::learner {
 
 inline constexpr uint32_t kCheckpointFormatVersion = 1;
 
+inline constexpr char kPolicyKind[] = "truav.policy";
+inline constexpr char kLearnerKind[] = "truav.learner";
+
+// A file's bytes: `payload` (a serialised PolicyState or LearnerState) in the envelope of
+// `kind` (kPolicyKind or kLearnerKind), with this build's format version and its checksum.
+std::string WrapPayload(const std::string& kind, const std::string& payload);
 // The bytes of a file holding `policy` / `learner`.
 std::string EncodePolicy(const Policy& policy);
 std::string EncodeLearner(const Learner& learner);

@@ -28,15 +28,6 @@ void Require(bool ok, const char* what) {
   }
 }
 
-std::string Envelope(const std::string& kind, const std::string& payload) {
-  learn::Envelope e;
-  e.set_kind(kind);
-  e.set_format_version(kCheckpointFormatVersion);
-  e.set_payload(payload);
-  e.set_checksum(Fnv1a64(payload));
-  return e.SerializeAsString();
-}
-
 void CheckPolicy(Policy& p) {
   // Acting on an ordinary and an extreme observation gives finite actions (the normaliser clips).
   for (double x : {0.0, 1e6}) {
@@ -88,8 +79,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
   const std::string rest(reinterpret_cast<const char*>(data + 1), size - 1);
   const bool payload_only = (data[0] & 1) != 0;
-  const std::string policy_bytes = payload_only ? Envelope("truav.policy", rest) : rest;
-  const std::string learner_bytes = payload_only ? Envelope("truav.learner", rest) : rest;
+  const std::string policy_bytes = payload_only ? WrapPayload(kPolicyKind, rest) : rest;
+  const std::string learner_bytes = payload_only ? WrapPayload(kLearnerKind, rest) : rest;
   if (truav::StatusOr<Policy> p = DecodePolicy(policy_bytes, "fuzz"); p.ok()) {
     CheckPolicy(p.value());
   }

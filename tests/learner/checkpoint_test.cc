@@ -270,10 +270,7 @@ TEST(Checkpoint, AnotherFormatVersionIsRefusedNamingBoth) {
             std::string::npos)
       << p.message();
   // A payload that is not a policy, in a sound envelope.
-  e.set_format_version(kCheckpointFormatVersion);
-  e.set_payload("\xff\xff\xff");
-  e.set_checksum(Fnv1a64(e.payload()));
-  p = DecodePolicy(e.SerializeAsString(), "garbled.pb");
+  p = DecodePolicy(WrapPayload(kPolicyKind, "\xff\xff\xff"), "garbled.pb");
   ASSERT_FALSE(p.ok());
   EXPECT_NE(p.message().find("garbled.pb: bad policy payload"), std::string::npos) << p.message();
 }
