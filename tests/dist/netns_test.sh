@@ -177,18 +177,28 @@ throughput() {  # <run dir>: env steps per second of wall time, over the whole r
            { steps = $s; wall = $w } END { printf "%.0f", steps / wall }' "$1/metrics.csv"
 }
 
+# The learner and both actors on <config>, into <run dir>.
+start_run() {  # <config> <run dir>
+  start_learner "$1" "$2"
+  start_actor 1 "$1"
+  start_actor 2 "$1"
+}
+# A run of <iterations> to its end: the learner exits 0 by itself, every iteration is in
+# metrics.csv and the audit is clean.
+train_to_end() {  # <scenario> <config> <run dir> <iterations>
+  start_run "$2" "$3"
+  wait_exit "$LEARNER_PID" 900 || fail "$1: $4 iterations not done in 900 s"
+  [[ "$EXIT_CODE" == 0 ]] || fail "$1: the learner exited with $EXIT_CODE"
+  LEARNER_PID=""
+  stop_all
+  [[ "$(rows "$3")" == "$4" ]] || fail "$1: $(rows "$3") iterations, expected $4"
+  audit "$3" 32
+}
+
 # ---- scenarios -----------------------------------------------------------------------------
 scenario_learn() {
   local run="$WORK/learn" config="$ROOT/tests/dist/netns.pbtxt"
-  start_learner "$config" "$run"
-  start_actor 1 "$config"
-  start_actor 2 "$config"
-  wait_exit "$LEARNER_PID" 900 || fail "learn: 150 iterations not done in 900 s"
-  [[ "$EXIT_CODE" == 0 ]] || fail "learn: the learner exited with $EXIT_CODE"
-  LEARNER_PID=""
-  stop_all
-  [[ "$(rows "$run")" == 150 ]] || fail "learn: $(rows "$run") iterations, expected 150"
-  audit "$run" 32
+  train_to_end learn "$config" "$run" 150
   # The learning test's thresholds: the start below 70 steps and a return of 2, the last ten
   # iterations' mean above 115 steps and a return of 9.
   awk -F, '
@@ -214,15 +224,7 @@ EOF
   done
   local run="$WORK/loss" config
   config="$(config_with loss 'dist { max_iterations: 20 }')"
-  start_learner "$config" "$run"
-  start_actor 1 "$config"
-  start_actor 2 "$config"
-  wait_exit "$LEARNER_PID" 900 || fail "loss: 20 iterations not done in 900 s"
-  [[ "$EXIT_CODE" == 0 ]] || fail "loss: the learner exited with $EXIT_CODE"
-  LEARNER_PID=""
-  stop_all
-  [[ "$(rows "$run")" == 20 ]] || fail "loss: $(rows "$run") iterations, expected 20"
-  audit "$run" 32
+  train_to_end loss "$config" "$run" 20
   local dropped=0 n
   for ns in "${HOSTS[@]}"; do
     n="$(ip netns exec "$ns" nft list table inet truav_loss | grep -o 'packets [0-9]*' | grep -o '[0-9]*' | head -1)"
@@ -237,9 +239,7 @@ EOF
 scenario_partition() {
   local run="$WORK/partition" config
   config="$(config_with partition 'dist { max_iterations: 100000 }')"
-  start_learner "$config" "$run"
-  start_actor 1 "$config"
-  start_actor 2 "$config"
+  start_run "$config" "$run"
   wait_rows "$run" 3 300
   ip -n "$NS_SW" link set sw-a2 down
   local cut_at
@@ -269,9 +269,7 @@ scenario_partition() {
 scenario_resume() {
   local run="$WORK/resume" config
   config="$(config_with resume 'dist { max_iterations: 100000 }')"
-  start_learner "$config" "$run"
-  start_actor 1 "$config"
-  start_actor 2 "$config"
+  start_run "$config" "$run"
   wait_rows "$run" 6 300
   kill -9 "$LEARNER_PID"
   wait "$LEARNER_PID" 2> /dev/null || true
@@ -300,18 +298,10 @@ scenario_secure() {
     > "$WORK/make_identities.log" 2>&1 || fail "secure: make_identities.sh failed"
   local run="$WORK/secure" config
   config="$(config_with secure 'dist { max_iterations: 20 }')"
-  start_learner "$config" "$run"
-  start_actor 1 "$config"
-  start_actor 2 "$config"
-  wait_exit "$LEARNER_PID" 900 || fail "secure: 20 iterations not done in 900 s"
-  [[ "$EXIT_CODE" == 0 ]] || fail "secure: the learner exited with $EXIT_CODE"
-  LEARNER_PID=""
-  stop_all
+  train_to_end secure "$config" "$run" 20
   SECURITY=""
   grep -q "CYCLONEDDS_URI=file://$WORK/$P-l.xml,file://$WORK/security/learner.xml" \
     "$WORK/learner.log" || fail "secure: the learner did not run with its Security file"
-  [[ "$(rows "$run")" == 20 ]] || fail "secure: $(rows "$run") iterations, expected 20"
-  audit "$run" 32
   say "secure: passed (20 iterations with DDS Security, $(throughput "$run") env steps/s)"
 }
 
