@@ -24,6 +24,7 @@ bool DdsExperienceSource::AdvanceStream(const dds::Segment& msg) {
   const auto key = std::make_tuple(msg.actor_id, msg.env_instance, msg.incarnation);
   auto it = streams_.find(key);
   if (it == streams_.end()) {
+    // Bounds the memory of a peer that invents streams; no test makes the 65,537 streams it takes.
     if (streams_.size() >= kMaxStreams) {
       auto oldest = streams_.begin();
       for (auto j = streams_.begin(); j != streams_.end(); ++j) {

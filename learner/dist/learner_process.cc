@@ -146,9 +146,11 @@ StatusOr<RunDirLock> RunDirLock::Acquire(const std::string& run_dir) {
       return Status::Error(run_dir + ": the run directory is in use by another learner (pid " +
                            pid + ", lock " + path + "); stop it first, or use another run dir");
     }
+    // flock fails otherwise only on a file system without locks (ENOLCK): not reproduced in tests.
     return Status::Error(path + ": cannot lock: " + std::strerror(err));
   }
   const std::string pid = std::to_string(::getpid()) + "\n";
+  // Fails only on a full or failing file system after the open succeeded: not reproduced in tests.
   if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
     const int err = errno;
     ::close(fd);
