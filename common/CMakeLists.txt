@@ -11,6 +11,7 @@ add_library(truav_common STATIC
   sim/tilt.cc
   sim/dynamics.cc
   sim/batch_env.cc
+  sim/disturbances.cc
 )
 target_include_directories(truav_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(truav_common PUBLIC truav_proto Eigen3::Eigen spdlog::spdlog)

@@ -159,7 +159,8 @@ Status ParseOne(const std::string& text, ParsedFile& out) {
   return Status::Ok();
 }
 
-// Every singular field with presence must be set, recursively; enums must be known and not 0;
+// Every singular field with presence must be set, recursively, except a section marked
+// may_be_absent that is left out; enums must be known and not 0;
 // every double finite.
 Status CheckComplete(const pb::Message& m, FieldPath& path, const Locator& where) {
   const pb::Descriptor* d = m.GetDescriptor();
@@ -168,6 +169,7 @@ Status CheckComplete(const pb::Message& m, FieldPath& path, const Locator& where
     const pb::FieldDescriptor* f = d->field(i);
     if (f->is_repeated()) continue;
     if (f->containing_type() == RunConfig::descriptor() && f->name() == "base") continue;
+    if (!r->HasField(m, f) && f->options().GetExtension(may_be_absent)) continue;
     path.push_back(f);
     if (!r->HasField(m, f)) {
       return Status::Error(where.Where(path) + ": " + PathName(path) + ": missing (every field " +

@@ -36,6 +36,21 @@ class RuleSet {
            std::string requirement) {
     rules_.push_back({std::move(field), std::move(ok), std::move(requirement), std::move(get)});
   }
+  // The same for a field of a section that may be left out (may_be_absent): the rule holds when
+  // `given` says the section is there.
+  using Given = std::function<bool(const RunConfig&)>;
+  void InRangeWhen(Given given, std::string field, Getter get, double lo, double hi) {
+    Add(std::move(field), get,
+        [given, get, lo, hi](const RunConfig& c) {
+          return !given(c) || (get(c) >= lo && get(c) <= hi);
+        },
+        "must be in [" + Fmt(lo) + ", " + Fmt(hi) + "]");
+  }
+  void AddWhen(Given given, std::string field, Getter get,
+               std::function<bool(const RunConfig&)> ok, std::string requirement) {
+    Add(std::move(field), get, [given, ok](const RunConfig& c) { return !given(c) || ok(c); },
+        std::move(requirement));
+  }
   const std::vector<Rule>& rules() const { return rules_; }
 
  private:

@@ -3,32 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/sim/episode_rng.h"
 #include "common/sim/tilt.h"
 
 namespace truav::sim {
 namespace {
-
-// SplitMix64 (Steele, Lea, Flood 2014): a counter-based generator, so that an episode's initial
-// state is a pure function of (seed, episode id) and costs a few nanoseconds to draw.
-class EpisodeRng {
- public:
-  EpisodeRng(uint64_t seed, uint64_t episode_id)
-      : state_(seed * 0x9E3779B97F4A7C15ull ^ (episode_id + 0x632BE59BD9B4E019ull)) {
-    Next();
-  }
-  uint64_t Next() {
-    uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  // Uniform in [-1, 1) from 53 random bits (the same on every platform, unlike std
-  // distributions).
-  double UniformSym() { return static_cast<double>(Next() >> 11) * 0x1.0p-52 - 1.0; }
-
- private:
-  uint64_t state_;
-};
 
 template <class T>
 Vec3<T> BodyToWorld(const Rotation<T>& R, const T& x, const T& y, const T& z) {
@@ -45,8 +24,11 @@ std::array<double, kObsDim> Observe(const State<double>& x, double tilt_rad) {
 }
 
 BatchEnv::BatchEnv(const SimParams& params, const Options& options)
-    : p_(params), opt_(options), n_(std::max(1, options.num_envs)) {
-  cap_ = (n_ + kLanes - 1) / kLanes * kLanes;
+    : p_(params),
+      opt_(options),
+      n_(std::max(1, options.num_envs)),
+      cap_((n_ + kLanes - 1) / kLanes * kLanes),
+      dist_(p_, cap_) {
   x_.assign(static_cast<size_t>(kStateSize) * cap_, 0.0);
   prev_action_.assign(static_cast<size_t>(kActDim) * cap_, 0.0);
   step_.assign(cap_, 0);
@@ -55,14 +37,25 @@ BatchEnv::BatchEnv(const SimParams& params, const Options& options)
   obs_.assign(static_cast<size_t>(n_) * kObsDim, 0.0);
   const int halves = 2 * p_.substeps;
   const size_t len = static_cast<size_t>(p_.max_steps) * halves + 1;
-  tilt_.resize(len);
-  tilt_sin_.resize(len);
-  tilt_cos_.resize(len);
+  tilt_len_ = len;
+  tilt_offset_.assign(cap_, 0);
+  // With random schedules, the tables of Eq. 12's four in the order of EpisodeDraw's index.
+  const std::vector<config::TiltSchedule> schedules =
+      dist_.random_tilt() ? std::vector<config::TiltSchedule>{config::TILT_LINEAR,
+                                                              config::TILT_POWER, config::TILT_SINE,
+                                                              config::TILT_QUADRATIC}
+                          : std::vector<config::TiltSchedule>{p_.tilt_schedule};
+  tilt_.resize(len * schedules.size());
+  tilt_sin_.resize(tilt_.size());
+  tilt_cos_.resize(tilt_.size());
   const double half_h = p_.dt_s / halves;
-  for (size_t k = 0; k < len; ++k) {
-    tilt_[k] = TiltAngle(p_.tilt_schedule, static_cast<double>(k) * half_h, p_.tilt_duration_s);
-    tilt_sin_[k] = std::sin(tilt_[k]);
-    tilt_cos_[k] = std::cos(tilt_[k]);
+  for (size_t t = 0; t < schedules.size(); ++t) {
+    for (size_t k = 0; k < len; ++k) {
+      const size_t j = t * len + k;
+      tilt_[j] = TiltAngle(schedules[t], static_cast<double>(k) * half_h, p_.tilt_duration_s);
+      tilt_sin_[j] = std::sin(tilt_[j]);
+      tilt_cos_[j] = std::cos(tilt_[j]);
+    }
   }
   // Padding lanes hold a level hover state and are never active.
   for (int i = 0; i < cap_; ++i) {
@@ -82,8 +75,10 @@ void BatchEnv::Reset(int i, uint64_t episode_id) {
   const auto& target = p_.episode.target();
   double roll = 0, pitch = 0, yaw = 0, y = target.y_m(), z = target.z_m();
   Eigen::Vector3d v_W = Eigen::Vector3d::Zero();
+  dist_.Reset(i, opt_.seed, episode_id);
+  tilt_offset_[i] = static_cast<size_t>(dist_.tilt_index(i)) * tilt_len_;
   if (opt_.initial == InitialMode::kRandom) {
-    EpisodeRng rng(opt_.seed, episode_id);
+    EpisodeRng rng(opt_.seed, episode_id, kStreamInitialState);
     roll = init.euler_max_abs_rad() * rng.UniformSym();
     pitch = init.euler_max_abs_rad() * rng.UniformSym();
     yaw = init.euler_max_abs_rad() * rng.UniformSym();
@@ -97,11 +92,11 @@ void BatchEnv::Reset(int i, uint64_t episode_id) {
   const double u = R.r00 * v_W.x() + R.r10 * v_W.y() + R.r20 * v_W.z();
   const double v = R.r01 * v_W.x() + R.r11 * v_W.y() + R.r21 * v_W.z();
   const double w = R.r02 * v_W.x() + R.r12 * v_W.y() + R.r22 * v_W.z();
-  const double hover_n = std::min(p_.mass_kg * p_.gravity_m_s2 / 4.0, p_.max_thrust_n);
+  const double hover_n = dist_.hover_thrust_n(i);
   const State<double> s = {0.0, y,    z,    u,    v,    w,       q[0],    q[1],   q[2],
                            q[3], 0.0, 0.0,  0.0,  hover_n, hover_n, hover_n, hover_n};
   for (int k = 0; k < kStateSize; ++k) x_[k * cap_ + i] = s[k];
-  for (int m = 0; m < kActDim; ++m) prev_action_[m * cap_ + i] = p_.hover_action();
+  for (int m = 0; m < kActDim; ++m) prev_action_[m * cap_ + i] = dist_.hover_action(i);
   step_[i] = 0;
   active_[i] = 1;
   episode_id_[i] = episode_id;
@@ -115,7 +110,8 @@ State<double> BatchEnv::state(int i) const {
 }
 
 void BatchEnv::WriteObservation(int i) {
-  const auto o = Observe(state(i), tilt_[static_cast<size_t>(step_[i]) * 2 * p_.substeps]);
+  auto o = Observe(state(i), tilt_[TiltAt(i, static_cast<size_t>(step_[i]) * 2 * p_.substeps)]);
+  dist_.Observe(i, o.data(), /*first=*/true);
   std::copy(o.begin(), o.end(), obs_.begin() + static_cast<size_t>(i) * kObsDim);
 }
 
@@ -127,7 +123,7 @@ Snapshot BatchEnv::snapshot(int i) const {
   Snapshot s;
   s.step = step_[i];
   s.time_s = step_[i] * p_.dt_s;
-  s.tilt_rad = tilt_[static_cast<size_t>(step_[i]) * 2 * p_.substeps];
+  s.tilt_rad = tilt_[TiltAt(i, static_cast<size_t>(step_[i]) * 2 * p_.substeps)];
   s.position_W = {x[kPx], x[kPy], x[kPz]};
   s.velocity_W = {vw.x, vw.y, vw.z};
   s.velocity_B = {x[kVx], x[kVy], x[kVz]};
@@ -151,11 +147,13 @@ void BatchEnv::Step(const double* actions, StepResult* out) {
 
 void BatchEnv::StepPacket(int base, const double* actions, StepResult* out) {
   const int halves = 2 * p_.substeps;
-  const size_t last = tilt_.size() - 1;
+  const size_t last = tilt_len_ - 1;
   bool lane_active[kLanes];
+  int lane_step[kLanes];
   bool any = false;
   for (int l = 0; l < kLanes; ++l) {
     lane_active[l] = base + l < n_ && active_[base + l];
+    lane_step[l] = step_[base + l];
     any = any || lane_active[l];
   }
   if (!any) return;
@@ -169,8 +167,9 @@ void BatchEnv::StepPacket(int base, const double* actions, StepResult* out) {
       a[m][l] = lane_active[l] ? std::clamp(actions[(base + l) * kActDim + m], -1.0, 1.0)
                                : prev[m][l];
     }
-    cmd[m] = (a[m] + 1.0) * (0.5 * p_.max_thrust_n);
   }
+  dist_.Commands(base, lane_step, a, &cmd);
+  const Model<Packet>& model = dist_.PacketModel(base, lane_step, lane_active);
 
   const double h = p_.dt_s / p_.substeps;
   for (int j = 0; j < p_.substeps; ++j) {
@@ -178,18 +177,19 @@ void BatchEnv::StepPacket(int base, const double* actions, StepResult* out) {
     for (int l = 0; l < kLanes; ++l) {
       const size_t k0 = static_cast<size_t>(step_[base + l]) * halves + 2 * j;
       for (int st = 0; st < 3; ++st) {
-        const size_t k = std::min(k0 + st, last);
+        const size_t k = TiltAt(base + l, std::min(k0 + st, last));
         tilt.s[st][l] = tilt_sin_[k];
         tilt.c[st][l] = tilt_cos_[k];
       }
     }
-    Rk4Step(p_, x, cmd, h, tilt);
+    Rk4Step(p_, model, x, cmd, h, tilt);
   }
 
   // Observation and reward of the new state, vectorised.
   Packet tilt_now;
   for (int l = 0; l < kLanes; ++l) {
-    tilt_now[l] = tilt_[std::min(static_cast<size_t>(step_[base + l] + 1) * halves, last)];
+    tilt_now[l] =
+        tilt_[TiltAt(base + l, std::min(static_cast<size_t>(step_[base + l] + 1) * halves, last))];
   }
   const Rotation<Packet> R = RotationFromQuaternion(x[kQw], x[kQx], x[kQy], x[kQz]);
   const Vec3<Packet> v_W = BodyToWorld(R, x[kVx], x[kVy], x[kVz]);
@@ -226,9 +226,10 @@ void BatchEnv::StepPacket(int base, const double* actions, StepResult* out) {
       out->reward_terms[static_cast<size_t>(i) * kRewardTerms + t] = terms[t][l];
       total += terms[t][l];
     }
-    const double obs[kObsDim] = {x[kPy][l],      x[kPz][l],      x[kVx][l],      x[kVy][l],
+    double obs[kObsDim] = {x[kPy][l],      x[kPz][l],      x[kVx][l],      x[kVy][l],
                                  x[kVz][l],      in.euler.x[l],  in.euler.y[l],  in.euler.z[l],
                                  x[kWx][l],      x[kWy][l],      x[kWz][l],      tilt_now[l]};
+    dist_.Observe(i, obs, /*first=*/false);
     std::copy(obs, obs + kObsDim, obs_.begin() + static_cast<size_t>(i) * kObsDim);
 
     bool finite = std::isfinite(total);

@@ -6,13 +6,11 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/sim/disturbances.h"
 #include "common/sim/dynamics.h"
 #include "common/sim/reward.h"
 
 namespace truav::sim {
-
-inline constexpr int kObsDim = 12;  // (y, z, u, v, w, roll, pitch, yaw, p, q, r, i_t), Eq. 10
-inline constexpr int kActDim = 4;   // throttle of r1..r4
 
 enum class InitialMode {
   kRandom,  // Table 2's ranges (config episode.initial), uniform
@@ -70,11 +68,17 @@ class BatchEnv {
   Snapshot snapshot(int i) const;
   // Full state of instance i (see StateIndex).
   State<double> state(int i) const;
+  // What instance i's episode drew (sim.disturbances), and the air velocity it flew in last.
+  EpisodeDraw draw(int i) const { return dist_.draw(i); }
+  std::array<double, 3> wind_W(int i) const { return dist_.wind_W(i); }
+  const Disturbances& disturbances() const { return dist_; }
 
  private:
   int Lanes() const { return cap_; }
   void StepPacket(int base, const double* actions, StepResult* out);
   void WriteObservation(int i);
+  // Index of instance i's tilt table entry k (the table of its schedule).
+  size_t TiltAt(int i, size_t k) const { return tilt_offset_[i] + k; }
 
   SimParams p_;
   Options opt_;
@@ -87,8 +91,12 @@ class BatchEnv {
   uint64_t next_episode_id_ = 0;
   std::vector<double> obs_;           // n_ x kObsDim
   // sin, cos and angle of the tilt at every half substep of an episode, index
-  // step * 2 * substeps + 2 * j + stage.
+  // step * 2 * substeps + 2 * j + stage; with random schedules one table per schedule, one after
+  // the other, and each instance's offset into them.
   std::vector<double> tilt_sin_, tilt_cos_, tilt_;
+  size_t tilt_len_ = 0;
+  std::vector<size_t> tilt_offset_;
+  Disturbances dist_;
 };
 
 // The observation (Eq. 10) of a state at tilt i_t.

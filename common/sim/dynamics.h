@@ -60,19 +60,77 @@ Rotation<T> RotationFromQuaternion(const T& w, const T& x, const T& y, const T& 
   return R;
 }
 
+// The parameters of one instance (T = double) or of each lane of a packet (T = Packet) that an
+// episode may draw (sim.disturbances.randomisation and .actuators), with the air's velocity.
+// NominalModel gives the config's values, so without disturbances every lane holds the same
+// numbers in the same operations as before the model existed (bit for bit).
+template <class T>
+struct Model {
+  T inv_mass, mg;                    // 1 / m, m g
+  T J[3][3], Ji[3][3];               // inertia about the CoM and its inverse
+  T lx, ly;                          // rotor arms
+  T inv_tau[kNumMotors];             // 1 / motor time constant (0: instant, see Rk4Step)
+  // The aerodynamic coefficients that randomisation scales.
+  T cl0, cl_alpha, cl_q, cd0, cm0, cm_alpha, cm_q, cy_beta, cl_beta, cn_beta, cl_p, cn_r;
+  T wind_x, wind_y, wind_z;          // air velocity in W (m/s)
+  bool has_cg_offset = false;        // when true, moments act about (cg_x, cg_y, cg_z) in B
+  T cg_x, cg_y, cg_z;
+};
+
+template <class T>
+Model<T> NominalModel(const SimParams& p, const T& like) {
+  Model<T> m;
+  auto b = [&](double v) { return Broadcast(v, like); };
+  m.inv_mass = b(1.0 / p.mass_kg);
+  m.mg = b(p.mass_kg * p.gravity_m_s2);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      m.J[i][j] = b(p.inertia_kg_m2(i, j));
+      m.Ji[i][j] = b(p.inertia_inv(i, j));
+    }
+  }
+  m.lx = b(p.lx_m);
+  m.ly = b(p.ly_m);
+  const double inv_tau = p.motor_tau_s > 0 ? 1.0 / p.motor_tau_s : 0.0;
+  for (int i = 0; i < kNumMotors; ++i) m.inv_tau[i] = b(inv_tau);
+  const config::Aero& a = p.aero;
+  m.cl0 = b(a.cl0());
+  m.cl_alpha = b(a.cl_alpha_per_rad());
+  m.cl_q = b(a.cl_q());
+  m.cd0 = b(a.cd0());
+  m.cm0 = b(a.cm0());
+  m.cm_alpha = b(a.cm_alpha_per_rad());
+  m.cm_q = b(a.cm_q());
+  m.cy_beta = b(a.cy_beta_per_rad());
+  m.cl_beta = b(a.cl_beta_per_rad());
+  m.cn_beta = b(a.cn_beta_per_rad());
+  m.cl_p = b(a.cl_p());
+  m.cn_r = b(a.cn_r());
+  m.wind_x = b(p.wind_W_m_s.x());
+  m.wind_y = b(p.wind_W_m_s.y());
+  m.wind_z = b(p.wind_W_m_s.z());
+  m.cg_x = m.cg_y = m.cg_z = b(0.0);
+  return m;
+}
+
 // Eq. 3-4: rotor force and moment F_T^B, M_T^B = A(i_t) T, with sin/cos of the tilt angle.
 template <class T>
-Wrench<T> RotorWrench(const SimParams& p, const T& s, const T& c, const T& t1, const T& t2,
-                      const T& t3, const T& t4) {
+Wrench<T> RotorWrench(const SimParams& p, const Model<T>& md, const T& s, const T& c,
+                      const T& t1, const T& t2, const T& t3, const T& t4) {
   const T front = t1 + t2, front_diff = t1 - t2;
   Wrench<T> w;
   w.force_B.x = s * front;                                     // row 1
   w.force_B.y = 0.0 * front;                                   // row 2
   w.force_B.z = c * front + t3 + t4;                           // row 3
-  w.moment_B.x = (p.ly_m * c - p.k_m * s) * front_diff - p.ly_m * (t3 - t4);   // row 4
-  w.moment_B.y = -p.lx_m * c * front + p.lx_m * (t3 + t4);                     // row 5
-  w.moment_B.z = -(p.ly_m * s + p.k_m * c) * front_diff - p.k_m * (t3 - t4);   // row 6
+  w.moment_B.x = (md.ly * c - p.k_m * s) * front_diff - md.ly * (t3 - t4);     // row 4
+  w.moment_B.y = -md.lx * c * front + md.lx * (t3 + t4);                       // row 5
+  w.moment_B.z = -(md.ly * s + p.k_m * c) * front_diff - p.k_m * (t3 - t4);    // row 6
   return w;
+}
+template <class T>
+Wrench<T> RotorWrench(const SimParams& p, const T& s, const T& c, const T& t1, const T& t2,
+                      const T& t3, const T& t4) {
+  return RotorWrench(p, NominalModel(p, s), s, c, t1, t2, t3, t4);
 }
 
 // Eq. 5: aerodynamic force and moment in B for the air-relative velocity (u, v, w)_B and body
@@ -80,8 +138,8 @@ Wrench<T> RotorWrench(const SimParams& p, const T& s, const T& c, const T& t1, c
 // and pitching moment; wing alpha = body alpha + incidence. Rate damping is written as (0.25 rho V S) * chord * rate, i.e. Q S c / (2V) * rate,
 // so it stays finite (and vanishes) as V -> 0.
 template <class T>
-Wrench<T> AeroWrench(const SimParams& p, const T& u, const T& v_flu, const T& w_flu,
-                     const T& p_rate, const T& q_flu, const T& r_flu) {
+Wrench<T> AeroWrench(const SimParams& p, const Model<T>& md, const T& u, const T& v_flu,
+                     const T& w_flu, const T& p_rate, const T& q_flu, const T& r_flu) {
   const config::Aero& a = p.aero;
   // FRD components.
   const T v = -v_flu, w = -w_flu, q = -q_flu, r = -r_flu;
@@ -109,14 +167,13 @@ Wrench<T> AeroWrench(const SimParams& p, const T& u, const T& v_flu, const T& w_
   // flat plate with normal-force coefficient 2 sin^2(aw), i.e. lift 2 sign sin^2 cos (B&M 4.10)
   // and drag 2 |sin|^3, and a restoring moment cm_alpha sin(aw). The blend makes every
   // coefficient continuous at any angle, including aw = +-pi when flying backwards.
-  const T cl_lin = a.cl0() + a.cl_alpha_per_rad() * aw;
+  const T cl_lin = md.cl0 + md.cl_alpha * aw;
   const T cl_plate = 2.0 * saw * Abs(saw) * caw;
   const T cl = (1.0 - sigma) * cl_lin + sigma * cl_plate;
-  const T cd_att = a.cd0() + cl_lin * cl_lin / (kPi * a.oswald_efficiency() * p.aspect_ratio);
-  const T cd_plate = a.cd0() + 2.0 * Abs(T(saw * saw * saw));
+  const T cd_att = md.cd0 + cl_lin * cl_lin / (kPi * a.oswald_efficiency() * p.aspect_ratio);
+  const T cd_plate = md.cd0 + 2.0 * Abs(T(saw * saw * saw));
   const T cd = (1.0 - sigma) * cd_att + sigma * cd_plate;
-  const T cm = (1.0 - sigma) * (a.cm0() + a.cm_alpha_per_rad() * aw) +
-               sigma * (a.cm_alpha_per_rad() * saw);
+  const T cm = (1.0 - sigma) * (md.cm0 + md.cm_alpha * aw) + sigma * (md.cm_alpha * saw);
 
   // Longitudinal forces and the pitching moment see the flow normal to the span (simple sweep
   // theory: a yawed wing's section forces follow V cos(beta) = |(u, w)|); lateral ones see V.
@@ -129,82 +186,105 @@ Wrench<T> AeroWrench(const SimParams& p, const T& u, const T& v_flu, const T& w_
   const T qs = 0.5 * rho_s * V2;         // Q S
   const T damp = 0.25 * rho_s * V;       // Q S / (2 V)
   const double b = a.wing_span_m(), c = a.wing_chord_m();
-  const T lift = qs_lon * cl + damp_lon * c * a.cl_q() * q;
+  const T lift = qs_lon * cl + damp_lon * c * md.cl_q * q;
   const T drag = qs_lon * cd;
   // Stability axes to body (FRD): R_A^B of Eq. 5, rotation by the body alpha (sa, ca).
   const T fx = -drag * ca + lift * sa;
   const T fz = -drag * sa - lift * ca;
-  const T fy = qs * a.cy_beta_per_rad() * beta;
-  const T l = qs * b * a.cl_beta_per_rad() * beta + damp * b * b * a.cl_p() * p_rate;
-  const T m = qs_lon * c * cm + damp_lon * c * c * a.cm_q() * q;
-  const T n = qs * b * a.cn_beta_per_rad() * beta + damp * b * b * a.cn_r() * r;
+  const T fy = qs * md.cy_beta * beta;
+  const T l = qs * b * md.cl_beta * beta + damp * b * b * md.cl_p * p_rate;
+  const T m = qs_lon * c * cm + damp_lon * c * c * md.cm_q * q;
+  const T n = qs * b * md.cn_beta * beta + damp * b * b * md.cn_r * r;
   Wrench<T> out;
   out.force_B = {fx, -fy, -fz};     // back to FLU
   out.moment_B = {l, -m, -n};
   return out;
 }
+template <class T>
+Wrench<T> AeroWrench(const SimParams& p, const T& u, const T& v_flu, const T& w_flu,
+                     const T& p_rate, const T& q_flu, const T& r_flu) {
+  return AeroWrench(p, NominalModel(p, u), u, v_flu, w_flu, p_rate, q_flu, r_flu);
+}
 
 // Total force and moment in B (Eq. 2): gravity + rotors + aerodynamics; sin/cos of the tilt.
 // R is R_WB of x's quaternion (the caller has it already).
 template <class T>
-Wrench<T> TotalWrench(const SimParams& p, const State<T>& x, const Rotation<T>& R,
-                      const T& sin_tilt, const T& cos_tilt) {
+Wrench<T> TotalWrench(const SimParams& p, const Model<T>& md, const State<T>& x,
+                      const Rotation<T>& R, const T& sin_tilt, const T& cos_tilt) {
   // Wind in B: R^T wind_W. Air-relative velocity v_air_B = v_B - wind_B.
-  const Eigen::Vector3d& wind = p.wind_W_m_s;
-  const T wind_u = R.r00 * wind.x() + R.r10 * wind.y() + R.r20 * wind.z();
-  const T wind_v = R.r01 * wind.x() + R.r11 * wind.y() + R.r21 * wind.z();
-  const T wind_w = R.r02 * wind.x() + R.r12 * wind.y() + R.r22 * wind.z();
-  Wrench<T> total = RotorWrench(p, sin_tilt, cos_tilt, x[kT1], x[kT2], x[kT3], x[kT4]);
-  const Wrench<T> aero = AeroWrench(p, T(x[kVx] - wind_u), T(x[kVy] - wind_v),
+  const T wind_u = R.r00 * md.wind_x + R.r10 * md.wind_y + R.r20 * md.wind_z;
+  const T wind_v = R.r01 * md.wind_x + R.r11 * md.wind_y + R.r21 * md.wind_z;
+  const T wind_w = R.r02 * md.wind_x + R.r12 * md.wind_y + R.r22 * md.wind_z;
+  Wrench<T> total = RotorWrench(p, md, sin_tilt, cos_tilt, x[kT1], x[kT2], x[kT3], x[kT4]);
+  const Wrench<T> aero = AeroWrench(p, md, T(x[kVx] - wind_u), T(x[kVy] - wind_v),
                                     T(x[kVz] - wind_w), x[kWx], x[kWy], x[kWz]);
+  const T rotor_fx = total.force_B.x, rotor_fy = total.force_B.y, rotor_fz = total.force_B.z;
   // Gravity in B: R^T (0, 0, -m g).
-  const double mg = p.mass_kg * p.gravity_m_s2;
+  const T& mg = md.mg;
   total.force_B.x = total.force_B.x + aero.force_B.x - mg * R.r20;
   total.force_B.y = total.force_B.y + aero.force_B.y - mg * R.r21;
   total.force_B.z = total.force_B.z + aero.force_B.z - mg * R.r22;
   total.moment_B.x = total.moment_B.x + aero.moment_B.x;
   total.moment_B.y = total.moment_B.y + aero.moment_B.y;
   total.moment_B.z = total.moment_B.z + aero.moment_B.z;
+  if (md.has_cg_offset) {
+    // Rotor and aerodynamic forces act at points fixed to the rotor frame, whose moments above
+    // are about its centre; about the CoM at d they gain -d x F (gravity acts at the CoM).
+    const T fx = rotor_fx + aero.force_B.x, fy = rotor_fy + aero.force_B.y,
+            fz = rotor_fz + aero.force_B.z;
+    total.moment_B.x = total.moment_B.x - (md.cg_y * fz - md.cg_z * fy);
+    total.moment_B.y = total.moment_B.y - (md.cg_z * fx - md.cg_x * fz);
+    total.moment_B.z = total.moment_B.z - (md.cg_x * fy - md.cg_y * fx);
+  }
   return total;
+}
+template <class T>
+Wrench<T> TotalWrench(const SimParams& p, const State<T>& x, const Rotation<T>& R,
+                      const T& sin_tilt, const T& cos_tilt) {
+  return TotalWrench(p, NominalModel(p, sin_tilt), x, R, sin_tilt, cos_tilt);
 }
 
 // dx/dt for thrust commands cmd (N) (Eq. 1 solved for the accelerations):
 //   v_B' = F_B / m - w_B x v_B,   w_B' = J^-1 (M_B - w_B x J w_B),   p_W' = R_WB v_B,
 //   q' = 0.5 q (0, w_B),          T' = (cmd - T) / tau  (0 when tau = 0: T follows cmd at once).
 template <class T>
-State<T> Derivative(const SimParams& p, const State<T>& x, const std::array<T, 4>& cmd,
-                    const T& sin_tilt, const T& cos_tilt) {
+State<T> Derivative(const SimParams& p, const Model<T>& md, const State<T>& x,
+                    const std::array<T, 4>& cmd, const T& sin_tilt, const T& cos_tilt) {
   const Rotation<T> R = RotationFromQuaternion(x[kQw], x[kQx], x[kQy], x[kQz]);
-  const Wrench<T> f = TotalWrench(p, x, R, sin_tilt, cos_tilt);
+  const Wrench<T> f = TotalWrench(p, md, x, R, sin_tilt, cos_tilt);
   const T &u = x[kVx], &v = x[kVy], &w = x[kVz];
   const T &wx = x[kWx], &wy = x[kWy], &wz = x[kWz];
   State<T> d;
   d[kPx] = R.r00 * u + R.r01 * v + R.r02 * w;
   d[kPy] = R.r10 * u + R.r11 * v + R.r12 * w;
   d[kPz] = R.r20 * u + R.r21 * v + R.r22 * w;
-  const double inv_m = 1.0 / p.mass_kg;
+  const T& inv_m = md.inv_mass;
   d[kVx] = f.force_B.x * inv_m - (wy * w - wz * v);
   d[kVy] = f.force_B.y * inv_m - (wz * u - wx * w);
   d[kVz] = f.force_B.z * inv_m - (wx * v - wy * u);
-  const Eigen::Matrix3d& J = p.inertia_kg_m2;
-  const Eigen::Matrix3d& Ji = p.inertia_inv;
-  const T hx = J(0, 0) * wx + J(0, 1) * wy + J(0, 2) * wz;
-  const T hy = J(1, 0) * wx + J(1, 1) * wy + J(1, 2) * wz;
-  const T hz = J(2, 0) * wx + J(2, 1) * wy + J(2, 2) * wz;
+  const auto& J = md.J;
+  const auto& Ji = md.Ji;
+  const T hx = J[0][0] * wx + J[0][1] * wy + J[0][2] * wz;
+  const T hy = J[1][0] * wx + J[1][1] * wy + J[1][2] * wz;
+  const T hz = J[2][0] * wx + J[2][1] * wy + J[2][2] * wz;
   const T mx = f.moment_B.x - (wy * hz - wz * hy);
   const T my = f.moment_B.y - (wz * hx - wx * hz);
   const T mz = f.moment_B.z - (wx * hy - wy * hx);
-  d[kWx] = Ji(0, 0) * mx + Ji(0, 1) * my + Ji(0, 2) * mz;
-  d[kWy] = Ji(1, 0) * mx + Ji(1, 1) * my + Ji(1, 2) * mz;
-  d[kWz] = Ji(2, 0) * mx + Ji(2, 1) * my + Ji(2, 2) * mz;
+  d[kWx] = Ji[0][0] * mx + Ji[0][1] * my + Ji[0][2] * mz;
+  d[kWy] = Ji[1][0] * mx + Ji[1][1] * my + Ji[1][2] * mz;
+  d[kWz] = Ji[2][0] * mx + Ji[2][1] * my + Ji[2][2] * mz;
   const T &qw = x[kQw], &qx = x[kQx], &qy = x[kQy], &qz = x[kQz];
   d[kQw] = -0.5 * (qx * wx + qy * wy + qz * wz);
   d[kQx] = 0.5 * (qw * wx + qy * wz - qz * wy);
   d[kQy] = 0.5 * (qw * wy - qx * wz + qz * wx);
   d[kQz] = 0.5 * (qw * wz + qx * wy - qy * wx);
-  const double inv_tau = p.motor_tau_s > 0 ? 1.0 / p.motor_tau_s : 0.0;
-  for (int i = 0; i < kNumMotors; ++i) d[kT1 + i] = (cmd[i] - x[kT1 + i]) * inv_tau;
+  for (int i = 0; i < kNumMotors; ++i) d[kT1 + i] = (cmd[i] - x[kT1 + i]) * md.inv_tau[i];
   return d;
+}
+template <class T>
+State<T> Derivative(const SimParams& p, const State<T>& x, const std::array<T, 4>& cmd,
+                    const T& sin_tilt, const T& cos_tilt) {
+  return Derivative(p, NominalModel(p, sin_tilt), x, cmd, sin_tilt, cos_tilt);
 }
 
 // Tilt sine and cosine at the three RK4 stage times t, t + h/2, t + h of one substep.
@@ -216,8 +296,8 @@ struct StageTilt {
 // One classical RK4 step of length h with the commands held; normalises the quaternion after.
 // With tau = 0 the motors are set to the command first and stay there.
 template <class T>
-void Rk4Step(const SimParams& p, State<T>& x, const std::array<T, 4>& cmd, double h,
-             const StageTilt<T>& tilt) {
+void Rk4Step(const SimParams& p, const Model<T>& md, State<T>& x, const std::array<T, 4>& cmd,
+             double h, const StageTilt<T>& tilt) {
   if (p.motor_tau_s <= 0) {
     for (int i = 0; i < kNumMotors; ++i) x[kT1 + i] = cmd[i];
   }
@@ -226,16 +306,21 @@ void Rk4Step(const SimParams& p, State<T>& x, const std::array<T, 4>& cmd, doubl
     for (int i = 0; i < kStateSize; ++i) r[i] = a[i] + s * k[i];
     return r;
   };
-  const State<T> k1 = Derivative(p, x, cmd, tilt.s[0], tilt.c[0]);
-  const State<T> k2 = Derivative(p, axpy(x, k1, h / 2), cmd, tilt.s[1], tilt.c[1]);
-  const State<T> k3 = Derivative(p, axpy(x, k2, h / 2), cmd, tilt.s[1], tilt.c[1]);
-  const State<T> k4 = Derivative(p, axpy(x, k3, h), cmd, tilt.s[2], tilt.c[2]);
+  const State<T> k1 = Derivative(p, md, x, cmd, tilt.s[0], tilt.c[0]);
+  const State<T> k2 = Derivative(p, md, axpy(x, k1, h / 2), cmd, tilt.s[1], tilt.c[1]);
+  const State<T> k3 = Derivative(p, md, axpy(x, k2, h / 2), cmd, tilt.s[1], tilt.c[1]);
+  const State<T> k4 = Derivative(p, md, axpy(x, k3, h), cmd, tilt.s[2], tilt.c[2]);
   for (int i = 0; i < kStateSize; ++i) {
     x[i] = x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   }
   const T n = Sqrt(x[kQw] * x[kQw] + x[kQx] * x[kQx] + x[kQy] * x[kQy] + x[kQz] * x[kQz]);
   const T inv_n = 1.0 / n;
   for (int i = kQw; i <= kQz; ++i) x[i] = x[i] * inv_n;
+}
+template <class T>
+void Rk4Step(const SimParams& p, State<T>& x, const std::array<T, 4>& cmd, double h,
+             const StageTilt<T>& tilt) {
+  Rk4Step(p, NominalModel(p, x[0]), x, cmd, h, tilt);
 }
 
 // ZYX Euler angles (roll, pitch, yaw) of q_WB: R_WB = Rz(yaw) Ry(pitch) Rx(roll).

@@ -40,6 +40,7 @@ SimParams MakeParams(const config::SimConfig& sim, const Scenario& scenario) {
   p.episode = sim.episode();
   p.reward = sim.reward();
   p.success = sim.success();
+  p.disturbances = sim.disturbances();
   return p;
 }
 

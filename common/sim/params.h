@@ -40,6 +40,8 @@ struct SimParams {
   config::Episode episode;
   config::Reward reward;
   config::Success success;
+  // Disturbances and model error (all off when absent); common/sim/disturbances.h applies them.
+  config::Disturbances disturbances;
 
   // The action that holds each motor at a quarter of the (scaled) weight, clipped to [-1, 1].
   double hover_action() const;

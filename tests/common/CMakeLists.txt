@@ -7,7 +7,23 @@ truav_test(truav_common_tests LIBS truav_common SOURCES
   tilt_test.cc
   reward_test.cc
   batch_env_test.cc
+  disturbances_test.cc
+  sim_golden_test.cc
 )
+# The recorded simulator digests (tests/data/sim_golden.txt) are kept per build: floating-point
+# results depend on the compiler, its flags and the instruction set (the test adds the latter).
+set(truav_fingerprint "${CMAKE_CXX_COMPILER_ID}-${CMAKE_CXX_COMPILER_VERSION}-${CMAKE_BUILD_TYPE}")
+if(TRUAV_SANITIZE)
+  string(APPEND truav_fingerprint "-sanitize-${TRUAV_SANITIZE}")
+endif()
+if(TRUAV_COVERAGE)
+  string(APPEND truav_fingerprint "-coverage")
+endif()
+if(NOT TRUAV_NATIVE)
+  string(APPEND truav_fingerprint "-generic")
+endif()
+target_compile_definitions(truav_common_tests PRIVATE
+                           TRUAV_BUILD_FINGERPRINT="${truav_fingerprint}")
 
 truav_bench(truav_env_bench LIBS truav_common SOURCES env_bench.cc)
 

@@ -33,6 +33,31 @@ const std::string kNotTruav =
 const std::string kBigInertia =
     "sim { airframe { ixx_kg_m2: 10000 iyy_kg_m2: 10000 izz_kg_m2: 10000 } }";
 
+// Complete, valid disturbance parts, for the rows of their fields (a part that is given must give
+// every field).
+const std::string kTurbulence =
+    "sim { disturbances { turbulence { intensity: TURBULENCE_BY_WIND_SPEED "
+    "wind_speed_at_6m_m_s: 5 } } }";
+const std::string kTurbulenceModerate =
+    "sim { disturbances { turbulence { intensity: TURBULENCE_MODERATE "
+    "wind_speed_at_6m_m_s: 0 } } }";
+const std::string kGusts =
+    "sim { disturbances { gusts { probability: 0.5 amplitude_m_s: 3 duration_min_s: 1 "
+    "duration_max_s: 2 } } }";
+const std::string kSensors =
+    "sim { disturbances { sensor_noise { position_noise_m: 0.01 position_bias_m: 0.01 "
+    "velocity_noise_m_s: 0.01 velocity_bias_m_s: 0.01 attitude_noise_rad: 0.01 "
+    "attitude_bias_rad: 0.01 rate_noise_rad_s: 0.01 rate_bias_rad_s: 0.01 delay_steps: 1 } } }";
+const std::string kActuators =
+    "sim { disturbances { actuators { thrust_scatter: 0.1 time_constant_scatter: 0.1 "
+    "failure_probability: 0.5 failure_efficiency_min: 0.5 failure_efficiency_max: 1 "
+    "throttle_levels: 0 } } }";
+const std::string kRandomisation =
+    "sim { disturbances { randomisation { mass_scale_min: 0.8 mass_scale_max: 1.2 "
+    "inertia_scale_min: 0.8 inertia_scale_max: 1.2 wheelbase_scale_min: 0.8 "
+    "wheelbase_scale_max: 1.2 cg_offset_max_m: 0.01 aero_scale_max_fraction: 0.1 "
+    "random_tilt_schedule: false } } }";
+
 const std::vector<Row>& Rows() {
   static const std::vector<Row> rows = {
       // sim.airframe
@@ -118,6 +143,55 @@ const std::vector<Row>& Rows() {
       {"sim.reward.k_speed", "0.01", "0", kNotTruav},
       {"sim.reward.k_attitude", "0.01", "0", kNotTruav},
       {"sim.reward.k_transition_success", "0.01", "0", kNotTruav},
+      // sim.disturbances (each row on a complete part: a part that is given gives every field)
+      {"sim.disturbances.turbulence.wind_speed_at_6m_m_s", "50.1", "50", kTurbulence},
+      {"sim.disturbances.turbulence.wind_speed_at_6m_m_s", "-0.1", "0", kTurbulence},
+      {"sim.disturbances.turbulence.wind_speed_at_6m_m_s", "1", "0", kTurbulenceModerate},
+      {"sim.disturbances.gusts.probability", "-0.01", "0", kGusts},
+      {"sim.disturbances.gusts.probability", "1.01", "1", kGusts},
+      {"sim.disturbances.gusts.amplitude_m_s", "50.1", "50", kGusts},
+      {"sim.disturbances.gusts.amplitude_m_s", "-0.1", "0", kGusts},
+      {"sim.disturbances.gusts.duration_min_s", "0", "0.001", kGusts},
+      {"sim.disturbances.gusts.duration_max_s", "0.9", "1", kGusts},
+      {"sim.disturbances.gusts.duration_max_s", "100.1", "100", kGusts},
+      {"sim.disturbances.sensor_noise.position_noise_m", "10.1", "10", kSensors},
+      {"sim.disturbances.sensor_noise.position_noise_m", "-0.001", "0", kSensors},
+      {"sim.disturbances.sensor_noise.position_bias_m", "10.1", "10", kSensors},
+      {"sim.disturbances.sensor_noise.position_bias_m", "-0.001", "0", kSensors},
+      {"sim.disturbances.sensor_noise.velocity_noise_m_s", "10.1", "10", kSensors},
+      {"sim.disturbances.sensor_noise.velocity_noise_m_s", "-0.001", "0", kSensors},
+      {"sim.disturbances.sensor_noise.velocity_bias_m_s", "10.1", "10", kSensors},
+      {"sim.disturbances.sensor_noise.velocity_bias_m_s", "-0.001", "0", kSensors},
+      {"sim.disturbances.sensor_noise.attitude_noise_rad", "10.1", "10", kSensors},
+      {"sim.disturbances.sensor_noise.attitude_noise_rad", "-0.001", "0", kSensors},
+      {"sim.disturbances.sensor_noise.attitude_bias_rad", "10.1", "10", kSensors},
+      {"sim.disturbances.sensor_noise.attitude_bias_rad", "-0.001", "0", kSensors},
+      {"sim.disturbances.sensor_noise.rate_noise_rad_s", "10.1", "10", kSensors},
+      {"sim.disturbances.sensor_noise.rate_noise_rad_s", "-0.001", "0", kSensors},
+      {"sim.disturbances.sensor_noise.rate_bias_rad_s", "10.1", "10", kSensors},
+      {"sim.disturbances.sensor_noise.rate_bias_rad_s", "-0.001", "0", kSensors},
+      {"sim.disturbances.sensor_noise.delay_steps", "11", "10", kSensors},
+      {"sim.disturbances.sensor_noise.delay_steps", "-1", "0", kSensors},
+      {"sim.disturbances.actuators.thrust_scatter", "0.51", "0.5", kActuators},
+      {"sim.disturbances.actuators.time_constant_scatter", "0.91", "0.9", kActuators},
+      {"sim.disturbances.actuators.failure_probability", "1.01", "1", kActuators},
+      {"sim.disturbances.actuators.failure_efficiency_min", "-0.01", "0", kActuators},
+      {"sim.disturbances.actuators.failure_efficiency_max", "0.49", "0.5", kActuators},
+      {"sim.disturbances.actuators.failure_efficiency_max", "1.01", "1", kActuators},
+      {"sim.disturbances.actuators.throttle_levels", "1", "2", kActuators},
+      {"sim.disturbances.actuators.throttle_levels", "65537", "65536", kActuators},
+      {"sim.disturbances.randomisation.mass_scale_min", "0.09", "0.1", kRandomisation},
+      {"sim.disturbances.randomisation.mass_scale_max", "0.79", "0.8", kRandomisation},
+      {"sim.disturbances.randomisation.mass_scale_max", "10.1", "10", kRandomisation},
+      {"sim.disturbances.randomisation.inertia_scale_min", "0.09", "0.1", kRandomisation},
+      {"sim.disturbances.randomisation.inertia_scale_max", "0.79", "0.8", kRandomisation},
+      {"sim.disturbances.randomisation.inertia_scale_max", "10.1", "10", kRandomisation},
+      {"sim.disturbances.randomisation.wheelbase_scale_min", "0.09", "0.1", kRandomisation},
+      {"sim.disturbances.randomisation.wheelbase_scale_max", "0.79", "0.8", kRandomisation},
+      {"sim.disturbances.randomisation.wheelbase_scale_max", "10.1", "10", kRandomisation},
+      {"sim.disturbances.randomisation.cg_offset_max_m", "0.126", "0.125", kRandomisation},
+      {"sim.disturbances.randomisation.cg_offset_max_m", "-0.001", "0", kRandomisation},
+      {"sim.disturbances.randomisation.aero_scale_max_fraction", "0.91", "0.9", kRandomisation},
       // learn
       {"learn.policy_net.hidden_width", "0", "1"},
       {"learn.policy_net.hidden_width", "4097", "4096"},
@@ -281,6 +355,20 @@ TEST(ConfigRules, EveryRuleHasARefusingAndAnAcceptingRow) {
         << "no row is refused by the rule \"" << r.field << ": " << r.requirement << "\"";
     EXPECT_TRUE(accepted.count(r.field)) << "no row accepts a limit of " << r.field;
   }
+}
+
+// A disturbance part that is given must give every field; one that is left out is off.
+TEST(ConfigRules, ADisturbancePartThatIsGivenGivesEveryField) {
+  RunConfig c = Base();
+  ASSERT_TRUE(google::protobuf::TextFormat::MergeFromString(
+      "sim { disturbances { gusts { probability: 0.5 } } }", &c));
+  const Status s = ValidateRunConfig(c, {"sim", "learn", "dist"}, "row");
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("sim.disturbances.gusts.amplitude_m_s: missing"), std::string::npos)
+      << s.message();
+  RunConfig absent = Base();
+  ASSERT_TRUE(google::protobuf::TextFormat::MergeFromString("sim { disturbances { } }", &absent));
+  EXPECT_TRUE(ValidateRunConfig(absent, {"sim", "learn", "dist"}, "row").ok());
 }
 
 // The base itself is valid, so every refusal above is the row's doing.

@@ -2,6 +2,8 @@
 // observation, no policy. Reported as environment steps per second (items_per_second).
 #include <benchmark/benchmark.h>
 
+#include <google/protobuf/text_format.h>
+
 #include <cmath>
 
 #include "common/config/load.h"
@@ -10,9 +12,24 @@
 namespace truav::sim {
 namespace {
 
+// Every part of sim.disturbances on: the robust controller's training conditions and more.
+const char* kAllDisturbances =
+    "disturbances { "
+    "turbulence { intensity: TURBULENCE_MODERATE wind_speed_at_6m_m_s: 0 } "
+    "gusts { probability: 0.5 amplitude_m_s: 3 duration_min_s: 0.5 duration_max_s: 2 } "
+    "sensor_noise { position_noise_m: 0.1 position_bias_m: 0.1 velocity_noise_m_s: 0.1 "
+    "  velocity_bias_m_s: 0.05 attitude_noise_rad: 0.01 attitude_bias_rad: 0.01 "
+    "  rate_noise_rad_s: 0.02 rate_bias_rad_s: 0.005 delay_steps: 1 } "
+    "actuators { thrust_scatter: 0.05 time_constant_scatter: 0.2 failure_probability: 0.5 "
+    "  failure_efficiency_min: 0.5 failure_efficiency_max: 1 throttle_levels: 256 } "
+    "randomisation { mass_scale_min: 0.7 mass_scale_max: 1.3 inertia_scale_min: 0.8 "
+    "  inertia_scale_max: 1.2 wheelbase_scale_min: 0.7 wheelbase_scale_max: 1.5 "
+    "  cg_offset_max_m: 0.02 aero_scale_max_fraction: 0.2 random_tilt_schedule: true } }";
+
 void BM_BatchEnvStep(benchmark::State& state) {
   const int num_envs = static_cast<int>(state.range(0));
   const int substeps = static_cast<int>(state.range(1));
+  const bool disturbed = state.range(2) != 0;
   auto config = config::LoadRunConfig("configs/paper.pbtxt");
   if (!config.ok()) {
     state.SkipWithError(config.message().c_str());
@@ -20,6 +37,10 @@ void BM_BatchEnvStep(benchmark::State& state) {
   }
   config::SimConfig sim = config.value().sim();
   if (substeps > 0) sim.mutable_integration()->set_substeps(substeps);
+  if (disturbed && !google::protobuf::TextFormat::MergeFromString(kAllDisturbances, &sim)) {
+    state.SkipWithError("the disturbances text does not parse");
+    return;
+  }
   const SimParams p = MakeParams(sim);
   BatchEnv env(p, {.num_envs = num_envs, .seed = 1, .auto_reset = true});
   StepResult result;
@@ -38,10 +59,12 @@ void BM_BatchEnvStep(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * num_envs);
   state.counters["substeps"] = p.substeps;
+  state.counters["disturbed"] = disturbed;
 }
-// (instances, substeps; 0 = the config's default)
-BENCHMARK(BM_BatchEnvStep)->Args({256, 0})->Args({64, 0})->Args({1024, 0})->Args({256, 1})
-    ->Args({256, 2})->Args({256, 4})->Unit(benchmark::kMicrosecond);
+// (instances, substeps (0 = the config's default), every disturbance on)
+BENCHMARK(BM_BatchEnvStep)->Args({256, 0, 0})->Args({64, 0, 0})->Args({1024, 0, 0})
+    ->Args({256, 1, 0})->Args({256, 2, 0})->Args({256, 4, 0})->Args({256, 0, 1})
+    ->Args({1024, 0, 1})->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace truav::sim
