@@ -67,7 +67,10 @@ TEST_F(ConfigFiles, EveryShippedConfigLoads) {
     ASSERT_TRUE(c.ok()) << c.message();
     const Reward& r = c.value().sim().reward();
     const std::string name = e.path().lexically_relative("configs").string();
-    const bool truav = name == "default.pbtxt" || name == "compare/truav.pbtxt";
+    // truav's reward: the default controller, its comparison run, the robust controller and the
+    // robustness cases (built on the default).
+    const bool truav = name == "default.pbtxt" || name == "compare/truav.pbtxt" ||
+                       name == "robust.pbtxt" || name.rfind("cases/", 0) == 0;
     EXPECT_EQ(r.variant() == REWARD_TRUAV, truav) << name;
     if (!truav) {
       EXPECT_EQ(r.d(), 0.1) << name;
@@ -80,7 +83,7 @@ TEST_F(ConfigFiles, EveryShippedConfigLoads) {
       EXPECT_EQ(r.c_da(), name == "compare/no_jitter.pbtxt" ? 0.0 : -0.00002) << name;
     }
   }
-  EXPECT_GE(n, 10);
+  EXPECT_GE(n, 15);
 }
 
 TEST_F(ConfigFiles, MissingFileIsNamed) {

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Evaluates one controller on every robustness case (docs/robustness.md) and prints the table,
+# with the bar of each case: >= 95 % success and every mean |final angle| < 3 deg; the nominal
+# task >= 99 %.
+# Usage: deploy/robustness.sh OUT_DIR [--seed N] CONTROLLER...
+#   CONTROLLER: --policy FILE (a policy or learner checkpoint) or --controller pid
+# Writes OUT_DIR/<case>/summary.json for each case and OUT_DIR/table.md.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+if (($# < 3)); then
+  echo "usage: deploy/robustness.sh OUT_DIR [--seed N] --policy FILE | --controller pid" >&2
+  exit 2
+fi
+OUT="$1"
+shift
+SEED=0
+if [[ "$1" == "--seed" ]]; then
+  SEED="$2"
+  shift 2
+fi
+EVAL="$ROOT/build/learner/truav-eval"
+[[ -x "$EVAL" ]] || { echo "deploy/robustness.sh: $EVAL is missing (run deploy/setup.sh)" >&2; exit 2; }
+mkdir -p "$OUT"
+# name | config | extra truav-eval flags
+CASES=(
+  "nominal|configs/cases/nominal.pbtxt|"
+  "mass_0.7|configs/cases/nominal.pbtxt|--mass-scale 0.7"
+  "mass_1.3|configs/cases/nominal.pbtxt|--mass-scale 1.3"
+  "wheelbase_0.7|configs/cases/nominal.pbtxt|--wheelbase-scale 0.7"
+  "wheelbase_1.5|configs/cases/nominal.pbtxt|--wheelbase-scale 1.5"
+  "tilt_linear|configs/cases/nominal.pbtxt|--tilt-schedule linear"
+  "tilt_power|configs/cases/nominal.pbtxt|--tilt-schedule power"
+  "tilt_sine|configs/cases/nominal.pbtxt|--tilt-schedule sine"
+  "tilt_quadratic|configs/cases/nominal.pbtxt|--tilt-schedule quadratic"
+  "turbulence_moderate|configs/cases/turbulence_moderate.pbtxt|"
+  "sensor_noise|configs/cases/sensor_noise.pbtxt|"
+  "motor_70|configs/cases/motor_70.pbtxt|"
+)
+i=0
+for c in "${CASES[@]}"; do
+  IFS='|' read -r name config extra <<<"$c"
+  i=$((i + 1))
+  echo "[robustness] $i/${#CASES[@]} $name" >&2
+  # shellcheck disable=SC2086
+  "$EVAL" "$@" --config "$ROOT/$config" $extra --episodes 1000 --seed "$SEED" \
+    --out "$OUT/$name" --force --log-level warn
+done
+/usr/bin/python3 "$ROOT/deploy/robustness_table.py" "$OUT" | tee "$OUT/table.md"
