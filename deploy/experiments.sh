@@ -27,6 +27,10 @@
 #   Fig. 12   the four tilt schedules of Eq. 12, same policies
 #   Fig. 13-15 final Euler angles at step 200 and throttle energy: proposed, standard, A2C (every
 #             seed) and the PID baseline, all from the same initial states (--seed 0)
+#   robustness configs/robust.pbtxt trained for each seed (its own wall-time bound, 14 min), then
+#             deploy/robustness_sweep.py: the robust controller (seed 1), the default controller
+#             (truav seed 1), the paper's (proposed seed 1) and PID on every robustness case, each
+#             swept to where it breaks (docs/robustness.md); its section ends report.md
 # Every evaluation uses EPISODES (1000, as the paper) episodes from Table 2's random initial
 # states with --seed 0. Then deploy/report.py writes DIR/plots/*.png, DIR/data/*.csv|json (the
 # numbers behind each plot) and DIR/report.md.
@@ -135,7 +139,7 @@ json.dump({
 }, open(sys.argv[1], "w"), indent=1)
 PY
 
-N_TRAIN=$(( ${#METHODS[@]} * ${#SEEDS[@]} + 1 ))
+N_TRAIN=$(( (${#METHODS[@]} + 1) * ${#SEEDS[@]} + 1 ))
 RUN_NO=0
 LAUNCH_PID=""
 trap 'if [[ -n "$LAUNCH_PID" ]]; then kill -TERM "$LAUNCH_PID" 2>/dev/null; wait "$LAUNCH_PID" 2>/dev/null; fi; echo "[exp] interrupted; rerun the same command to resume" >&2; exit 130' INT TERM
@@ -265,6 +269,36 @@ for s in "${SEEDS[@]}"; do
   done
 done
 
+# ---- Robustness: the robust controller against the others, every case swept ----
+if [[ $QUICK == 1 ]]; then ROBUST_ITERS=$ITERS; else ROBUST_ITERS=$(config_int configs/robust.pbtxt max_iterations); fi
+for s in "${SEEDS[@]}"; do
+  train "robust_s$s" configs/robust.pbtxt "$s" 0 "$ROBUST_ITERS" ""
+done
+say "eval robustness: robust, default (truav), paper's (proposed), PID on every case and sweep"
+"$PY" "$ROOT/deploy/robustness_sweep.py" "$OUT/robustness" --episodes "$EPISODES" --seed 0 \
+  --controller robust="--policy $OUT/train/robust_s${SEEDS[0]}/snapshots/iter_$ROBUST_ITERS.bin" \
+  --controller default="--policy $OUT/train/truav_s${SEEDS[0]}/snapshots/iter_$ITERS.bin" \
+  --controller paper="--policy $OUT/train/proposed_s${SEEDS[0]}/snapshots/iter_$ITERS.bin" \
+  --controller pid="--controller pid" > "$OUT/logs/robustness.log" 2>&1 || {
+  echo "experiments.sh: deploy/robustness_sweep.py failed (see $OUT/logs/robustness.log)" >&2; exit 1; }
+# The other robust seeds on the table's cases, so that its numbers are not one seed's.
+for s in "${SEEDS[@]:1}"; do
+  "$ROOT/deploy/robustness.sh" "$OUT/robustness/robust_s$s" --policy \
+    "$OUT/train/robust_s$s/snapshots/iter_$ROBUST_ITERS.bin" > "$OUT/logs/robustness_s$s.log" 2>&1 || {
+    echo "experiments.sh: deploy/robustness.sh failed on robust_s$s (see $OUT/logs/robustness_s$s.log)" >&2; exit 1; }
+done
+
 say "$N_EVAL evaluations done; writing plots and report"
 "$PY" "$ROOT/deploy/report.py" "$OUT"
+# The robustness section, its plots referred to from report.md's folder.
+{
+  echo
+  sed 's|(plots/sweep_|(robustness/plots/sweep_|' "$OUT/robustness/robustness.md"
+  for s in "${SEEDS[@]:1}"; do
+    echo
+    echo "Robust controller, seed $s, on the same cases (deploy/robustness.sh):"
+    echo
+    cat "$OUT/robustness/robust_s$s/table.md"
+  done
+} >> "$OUT/report.md"
 say "done: $OUT/report.md"

@@ -36,8 +36,10 @@ elif [[ "${1:-}" == "--sanitize" ]]; then
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/deploy/tsan.supp"
   export LSAN_OPTIONS="suppressions=$ROOT/deploy/lsan.supp"
-  # Instrumented code runs about 10x slower: the learning test trains for minutes.
+  # Instrumented code runs about 10x slower: the learning test trains for minutes. The
+  # multi-host scripts multiply their own time bounds by TRUAV_TIME_SCALE.
   TIMEOUT=3000
+  if [[ "$2" == thread ]]; then export TRUAV_TIME_SCALE=10; else export TRUAV_TIME_SCALE=4; fi
   shift 2
 fi
 source "$ROOT/deploy/setup.sh"

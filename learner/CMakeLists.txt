@@ -19,7 +19,8 @@ add_library(truav_learner STATIC
   export.cc
 )
 target_link_libraries(truav_learner PUBLIC truav_common Threads::Threads)
-# The numbers quoted in the issue are single-core; keep Eigen's products on one thread.
+# Eigen stays on one thread: the learner parallelises the update itself (learn.update_threads),
+# and the speed figures in the docs are per core.
 target_compile_definitions(truav_learner PUBLIC EIGEN_DONT_PARALLELIZE)
 
 # truav-eval: the evaluation tool of common/eval with trained policies added.

@@ -22,8 +22,25 @@ PidController::PidController(const sim::SimParams& params, const PidGains& gains
 void PidController::Reset(int i) { mem_[i] = Memory{}; }
 
 void PidController::Act(const sim::BatchEnv& env, double* actions) {
+  const bool sensed = env.disturbances().changes_observations();
   for (int i = 0; i < env.num_envs(); ++i) {
-    const auto a = ActOne(i, env.state(i), env.snapshot(i).time_s);
+    sim::State<double> x = env.state(i);
+    if (sensed) {
+      // With sensor noise, the controller flies on what it observes, as a policy does: the
+      // observed position, velocity, attitude and rates in place of the true ones.
+      const double* o = env.observations() + static_cast<size_t>(i) * sim::kObsDim;
+      x[sim::kPy] = o[0];
+      x[sim::kPz] = o[1];
+      x[sim::kVx] = o[2];
+      x[sim::kVy] = o[3];
+      x[sim::kVz] = o[4];
+      const std::array<double, 4> q = sim::QuaternionFromEuler(o[5], o[6], o[7]);
+      for (int k = 0; k < 4; ++k) x[sim::kQw + k] = q[k];
+      x[sim::kWx] = o[8];
+      x[sim::kWy] = o[9];
+      x[sim::kWz] = o[10];
+    }
+    const auto a = ActOne(i, x, env.snapshot(i).time_s);
     std::copy(a.begin(), a.end(), actions + static_cast<size_t>(i) * sim::kActDim);
   }
 }

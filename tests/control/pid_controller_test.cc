@@ -63,6 +63,41 @@ TEST(PidControllerTest, ResetClearsIntegrators) {
   EXPECT_EQ(first, again);
 }
 
+// With sensor noise the PID flies on what it observes, as a policy does: a roll bias in the
+// observation changes its command, and equals its command for the true state rolled by the bias.
+TEST(PidControllerTest, WithSensorNoiseItActsOnTheObservation) {
+  auto cfg = config::LoadRunConfig("configs/paper.pbtxt");
+  ASSERT_TRUE(cfg.ok()) << cfg.message();
+  config::SimConfig sim = cfg.value().sim();
+  auto* s = sim.mutable_disturbances()->mutable_sensor_noise();
+  s->set_position_noise_m(0);
+  s->set_position_bias_m(0);
+  s->set_velocity_noise_m_s(0);
+  s->set_velocity_bias_m_s(0);
+  s->set_attitude_noise_rad(0);
+  s->set_attitude_bias_rad(0.1);
+  s->set_rate_noise_rad_s(0);
+  s->set_rate_bias_rad_s(0);
+  s->set_delay_steps(0);
+  const sim::SimParams p = sim::MakeParams(sim);
+  sim::BatchEnv env(p, {.num_envs = 1, .seed = 4, .auto_reset = false,
+                        .initial = sim::InitialMode::kLevel});
+  const double roll_bias = env.draw(0).obs_bias[5];
+  ASSERT_GT(std::abs(roll_bias), 0.01);
+  PidController pid(p, PidGains{}, 1), reference(p, PidGains{}, 1);
+  double a[4];
+  pid.Act(env, a);
+  sim::State<double> x = env.state(0);
+  const double* o = env.observations();
+  const std::array<double, 4> q = sim::QuaternionFromEuler(o[5], o[6], o[7]);
+  for (int k = 0; k < 4; ++k) x[sim::kQw + k] = q[k];
+  EXPECT_NEAR(o[5], roll_bias, 1e-12);  // level start: the observed roll is the bias
+  const auto expected = reference.ActOne(0, x, 0.0);
+  const auto truth = PidController(p, PidGains{}, 1).ActOne(0, env.state(0), 0.0);
+  for (int k = 0; k < 4; ++k) EXPECT_DOUBLE_EQ(a[k], expected[k]);
+  EXPECT_NE(expected, truth);
+}
+
 TEST(ScheduledTest, PiecewiseLinearInTilt) {
   const Scheduled s{{1.0, 2.0, 4.0, 8.0}};
   EXPECT_DOUBLE_EQ(s.At(0.0), 1.0);

@@ -25,11 +25,17 @@ add_dependencies(truav_dist_security_tests truav-learner truav-actor truav-launc
 
 # Multi-host runs over network namespaces and veth links (root only; skipped otherwise), one
 # ctest per scenario, one at a time (each trains with two actors).
+# Sanitizer builds run several times slower: deploy/test.sh scales the script's own bounds by
+# TRUAV_TIME_SCALE, and ctest's by this.
+set(truav_netns_timeout 1200)
+if(TRUAV_SANITIZE)
+  set(truav_netns_timeout 12000)
+endif()
 foreach(scenario learn loss partition resume secure)
   add_test(NAME NetnsTest.${scenario}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns_test.sh $<TARGET_FILE:truav-learner>
                    $<TARGET_FILE:truav-actor> ${scenario}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(NetnsTest.${scenario} PROPERTIES LABELS netns SKIP_RETURN_CODE 77
-                       TIMEOUT 1200 RESOURCE_LOCK netns)
+                       TIMEOUT ${truav_netns_timeout} RESOURCE_LOCK netns)
 endforeach()

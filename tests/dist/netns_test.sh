@@ -132,8 +132,14 @@ stop_all() {
 # Waits up to <seconds> for <pid> (a child of this shell) to exit and sets EXIT_CODE; fails
 # (returns 1) on timeout.
 EXIT_CODE=""
+# Every time bound below is multiplied by TRUAV_TIME_SCALE (deploy/test.sh sets it for the
+# sanitizer builds, whose processes run several times slower).
+TIME_SCALE="${TRUAV_TIME_SCALE:-1}"
+[[ "$TIME_SCALE" =~ ^[1-9][0-9]*$ ]] || { echo "netns_test: TRUAV_TIME_SCALE must be a positive integer (got '$TIME_SCALE')" >&2; exit 2; }
+scaled() { echo $(($1 * TIME_SCALE)); }
+
 wait_exit() {
-  local pid="$1" deadline=$((SECONDS + $2))
+  local pid="$1" deadline=$((SECONDS + $(scaled "$2")))
   while kill -0 "$pid" 2> /dev/null; do
     if ((SECONDS >= deadline)); then return 1; fi
     sleep 0.2
@@ -143,9 +149,9 @@ wait_exit() {
 }
 rows() { [[ -f "$1/metrics.csv" ]] && echo $(($(wc -l < "$1/metrics.csv") - 1)) || echo 0; }
 wait_rows() {  # <run dir> <rows> <seconds>
-  local deadline=$((SECONDS + $3))
+  local deadline=$((SECONDS + $(scaled "$3")))
   while (($(rows "$1") < $2)); do
-    ((SECONDS < deadline)) || fail "$1: $(rows "$1") of $2 iterations after $3 s"
+    ((SECONDS < deadline)) || fail "$1: $(rows "$1") of $2 iterations after $(scaled "$3") s"
     kill -0 "$LEARNER_PID" 2> /dev/null || fail "the learner exited"
     sleep 0.5
   done
@@ -187,7 +193,7 @@ start_run() {  # <config> <run dir>
 # metrics.csv and the audit is clean.
 train_to_end() {  # <scenario> <config> <run dir> <iterations>
   start_run "$2" "$3"
-  wait_exit "$LEARNER_PID" 900 || fail "$1: $4 iterations not done in 900 s"
+  wait_exit "$LEARNER_PID" 900 || fail "$1: $4 iterations not done in $(scaled 900) s"
   [[ "$EXIT_CODE" == 0 ]] || fail "$1: the learner exited with $EXIT_CODE"
   LEARNER_PID=""
   stop_all
@@ -252,10 +258,10 @@ scenario_partition() {
   back_at="$(rows "$run")"
   ((during >= 1)) || fail "partition: the learner made no iteration in the 15 s without actor 2"
   # Actor 2 rejoins: its segments are used again after the link came back.
-  local deadline=$((SECONDS + 120))
+  local deadline=$((SECONDS + $(scaled 120)))
   until awk -F, -v after="$back_at" '$2 == 2 && $1 > after { found = 1 } END { exit !found }' \
       "$run/segments.csv"; do
-    ((SECONDS < deadline)) || fail "partition: actor 2 not back 120 s after its link returned"
+    ((SECONDS < deadline)) || fail "partition: actor 2 not back $(scaled 120) s after its link returned"
     kill -0 "${ACTOR_PID[2]}" 2> /dev/null || fail "partition: actor 2 exited"
     sleep 0.5
   done
@@ -277,10 +283,10 @@ scenario_resume() {
   killed_at="$(rows "$run")"
   start_learner "$config" "$run" --resume
   # Both remote actors (not restarted) are used by the resumed learner.
-  local deadline=$((SECONDS + 180))
+  local deadline=$((SECONDS + $(scaled 180)))
   until awk -F, -v after="$killed_at" '$1 > after + 1 { a[$2] = 1 } END { exit !(1 in a && 2 in a) }' \
       "$run/segments.csv"; do
-    ((SECONDS < deadline)) || fail "resume: the resumed learner did not get both actors back in 180 s"
+    ((SECONDS < deadline)) || fail "resume: the resumed learner did not get both actors back in $(scaled 180) s"
     kill -0 "$LEARNER_PID" 2> /dev/null || fail "resume: the resumed learner exited"
     for id in 1 2; do kill -0 "${ACTOR_PID[$id]}" 2> /dev/null || fail "resume: actor $id exited"; done
     sleep 0.5
