@@ -70,7 +70,7 @@ TEST_F(ConfigFiles, EveryShippedConfigLoads) {
     // truav's reward: the default controller, its comparison run, the robust controller and the
     // robustness cases (built on the default).
     const bool truav = name == "default.pbtxt" || name == "compare/truav.pbtxt" ||
-                       name == "robust.pbtxt" || name.rfind("cases/", 0) == 0;
+                       name.rfind("robust", 0) == 0 || name.rfind("cases/", 0) == 0;
     EXPECT_EQ(r.variant() == REWARD_TRUAV, truav) << name;
     if (!truav) {
       EXPECT_EQ(r.d(), 0.1) << name;
