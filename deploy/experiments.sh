@@ -3,7 +3,8 @@
 #
 # Usage: deploy/experiments.sh [--quick] [--out DIR] [--keep-steps]
 #   --quick       shrink everything (2 seeds, 120 iterations, 200 evaluation episodes, fewer
-#                 scales) so the whole pipeline runs in about 5 minutes (5 min 3 s here), for checking
+#                 scales) so the whole pipeline runs in minutes, for checking (15 min 16 s here
+#                 with the robustness stage, while a ThreadSanitizer suite shared the machine)
 #   --out DIR     output directory (default runs/experiments, or runs/experiments-quick with
 #                 --quick)
 #   --keep-steps  keep every evaluation's raw steps.csv (about 50 MB per 1000 episodes);
@@ -40,9 +41,11 @@
 # output each: summary.json, steps_agg.csv, finals.csv), logs/, plots/, data/, report.md.
 # Resumable: rerun the same command; finished trainings (snapshots present) and evaluations
 # (finals.csv present) are skipped, an interrupted training resumes from its checkpoint.
-# Measured full run on a 2-core machine: 44 min 54 s (12 trainings of default.pbtxt's 750
-# iterations, 3-3.5 min each for PPO and under 1 min for A2C; the capped paper run about 5.5 min;
-# about 95 evaluations and the criterion scans in about 4 min).
+# Measured full run on a 2-core machine, before the robustness stage: 44 min 54 s (12 trainings
+# of default.pbtxt's 750 iterations, 3-3.5 min each for PPO and under 1 min for A2C; the capped
+# paper run about 5.5 min; about 95 evaluations and the criterion scans in about 4 min). The
+# robustness stage adds three trainings bounded at 14 min each (configs/robust.pbtxt's
+# dist.max_wall_time_s) and 176 sweep evaluations (about 3 min here for 1000 episodes each).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
@@ -279,8 +282,8 @@ say "eval robustness: robust, default (truav), paper's (proposed), PID on every 
   --controller robust="--policy $OUT/train/robust_s${SEEDS[0]}/snapshots/iter_$ROBUST_ITERS.bin" \
   --controller default="--policy $OUT/train/truav_s${SEEDS[0]}/snapshots/iter_$ITERS.bin" \
   --controller paper="--policy $OUT/train/proposed_s${SEEDS[0]}/snapshots/iter_$ITERS.bin" \
-  --controller pid="--controller pid" > "$OUT/logs/robustness.log" 2>&1 || {
-  echo "experiments.sh: deploy/robustness_sweep.py failed (see $OUT/logs/robustness.log)" >&2; exit 1; }
+  --controller pid="--controller pid" > "$OUT/logs/robustness.log" || {
+  echo "experiments.sh: deploy/robustness_sweep.py failed (its message is above)" >&2; exit 1; }
 # The other robust seeds on the table's cases, so that its numbers are not one seed's.
 for s in "${SEEDS[@]:1}"; do
   "$ROOT/deploy/robustness.sh" "$OUT/robustness/robust_s$s" --policy \
