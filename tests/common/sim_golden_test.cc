@@ -85,25 +85,6 @@ config::SimConfig Load(const std::string& path) {
   return c.ok() ? c.value().sim() : config::SimConfig();
 }
 
-// The cases: the paper's config, the default one (truav's reward), the paper's with a steady
-// wind, a scaled airframe and another schedule, and with instant motors.
-std::map<std::string, uint64_t> Digests() {
-  std::map<std::string, uint64_t> d;
-  const config::SimConfig paper = Load("configs/paper.pbtxt");
-  d["paper"] = Digest(MakeParams(paper));
-  d["default"] = Digest(MakeParams(Load("configs/default.pbtxt")));
-  config::SimConfig windy = paper;
-  windy.mutable_episode()->set_wind_x_m_s(-3.0);
-  windy.mutable_episode()->set_wind_y_m_s(1.0);
-  windy.mutable_episode()->set_wind_z_m_s(0.5);
-  d["wind_scaled_sine"] = Digest(MakeParams(
-      windy, {.mass_scale = 1.1, .wheelbase_scale = 0.8, .tilt_schedule = config::TILT_SINE}));
-  config::SimConfig instant = paper;
-  instant.mutable_motors()->set_time_constant_s(0.0);
-  d["instant_motors"] = Digest(MakeParams(instant));
-  return d;
-}
-
 // Every part of sim.disturbances given, each at zero strength.
 config::SimConfig WithZeroDisturbances(config::SimConfig c) {
   config::Disturbances* d = c.mutable_disturbances();
