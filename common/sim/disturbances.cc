@@ -174,6 +174,24 @@ double DrydenStep(const DrydenAxis& a, double x[2], double n0, double n1) {
   return a.c[0] * x0 + a.c[1] * x1;
 }
 
+namespace {
+// The nominal aerodynamic coefficients, in EpisodeDraw::aero's order.
+std::array<double, 12> NominalAero(const config::Aero& a) {
+  return {a.cl0(), a.cl_alpha_per_rad(), a.cl_q(), a.cd0(), a.cm0(), a.cm_alpha_per_rad(),
+          a.cm_q(), a.cy_beta_per_rad(), a.cl_beta_per_rad(), a.cn_beta_per_rad(), a.cl_p(),
+          a.cn_r()};
+}
+// The standard deviation of each observation component's noise (or bias): position for y, z,
+// velocity for u, v, w, attitude for the Euler angles, rates for p, q, r; none for the tilt.
+std::array<double, kObsDim> PerComponent(const config::SensorNoise& s, bool bias) {
+  const double pos = bias ? s.position_bias_m() : s.position_noise_m();
+  const double vel = bias ? s.velocity_bias_m_s() : s.velocity_noise_m_s();
+  const double att = bias ? s.attitude_bias_rad() : s.attitude_noise_rad();
+  const double rate = bias ? s.rate_bias_rad_s() : s.rate_noise_rad_s();
+  return {pos, pos, vel, vel, vel, att, att, att, rate, rate, rate, 0.0};
+}
+}  // namespace
+
 Disturbances::Disturbances(const SimParams& p, int lanes)
     : p_(p), d_(p.disturbances), lanes_(lanes) {
   nominal_ = NominalModel(p_, Packet::Zero().eval());
@@ -225,7 +243,8 @@ Disturbances::Disturbances(const SimParams& p, int lanes)
   bias_.assign(kObsDim * n, 0);
   delay_line_.assign(static_cast<size_t>(delay_ + 1) * kObsDim * n, 0);
   delay_head_.assign(n, 0);
-  // Nominal per-lane fields, for lanes (padding) that never reset.
+  // Nominal per-lane fields: what a lane keeps where no part draws it, and for padding lanes.
+  const std::array<double, 12> aero = NominalAero(p_.aero);
   for (int i = 0; i < lanes; ++i) {
     at(kInvMass, i) = nominal_.inv_mass[0];
     at(kMg, i) = nominal_.mg[0];
@@ -235,6 +254,7 @@ Disturbances::Disturbances(const SimParams& p, int lanes)
     }
     at(kLx, i) = p_.lx_m;
     at(kLy, i) = p_.ly_m;
+    for (int k = 0; k < 12; ++k) at(kAero + k, i) = aero[k];
     for (int m = 0; m < 4; ++m) {
       at(kInvTau + m, i) = nominal_.inv_tau[m][0];
       at(kGain + m, i) = 1.0;
@@ -243,14 +263,6 @@ Disturbances::Disturbances(const SimParams& p, int lanes)
   }
 }
 
-namespace {
-// The nominal aerodynamic coefficients, in EpisodeDraw::aero's order.
-std::array<double, 12> NominalAero(const config::Aero& a) {
-  return {a.cl0(), a.cl_alpha_per_rad(), a.cl_q(), a.cd0(), a.cm0(), a.cm_alpha_per_rad(),
-          a.cm_q(), a.cy_beta_per_rad(), a.cl_beta_per_rad(), a.cn_beta_per_rad(), a.cl_p(),
-          a.cn_r()};
-}
-}  // namespace
 
 void Disturbances::Reset(int i, uint64_t seed, uint64_t episode_id) {
   const double episode_s = p_.max_steps * p_.dt_s;
@@ -285,8 +297,6 @@ void Disturbances::Reset(int i, uint64_t seed, uint64_t episode_id) {
       for (int k = 0; k < 12; ++k) at(kAero + k, i) = coeff[k];
     }
     tilt_index_[i] = schedule;
-  } else if (model_per_lane_) {
-    for (int k = 0; k < 12; ++k) at(kAero + k, i) = aero[k];
   }
   if (d_.has_actuators()) {
     const auto& a = d_.actuators();
@@ -337,12 +347,7 @@ void Disturbances::Reset(int i, uint64_t seed, uint64_t episode_id) {
   if (observations_) {
     const auto& s = d_.sensor_noise();
     EpisodeRng rng(seed, episode_id, kStreamSensorBias);
-    const double bias_sd[kObsDim] = {s.position_bias_m(),   s.position_bias_m(),
-                                     s.velocity_bias_m_s(), s.velocity_bias_m_s(),
-                                     s.velocity_bias_m_s(), s.attitude_bias_rad(),
-                                     s.attitude_bias_rad(), s.attitude_bias_rad(),
-                                     s.rate_bias_rad_s(),   s.rate_bias_rad_s(),
-                                     s.rate_bias_rad_s(),   0.0};
+    const std::array<double, kObsDim> bias_sd = PerComponent(s, /*bias=*/true);
     for (int k = 0; k < kObsDim; ++k) bias_[i * kObsDim + k] = bias_sd[k] * rng.Normal();
     noise_rng_[i] = EpisodeRng(seed, episode_id, kStreamSensorNoise).state();
   }
@@ -460,13 +465,7 @@ void Disturbances::Observe(int i, double* obs, bool first) {
   std::copy(obs, obs + kObsDim, line + head * kObsDim);
   head = (head + 1) % (delay_ + 1);
   std::copy(line + head * kObsDim, line + (head + 1) * kObsDim, obs);  // the oldest
-  const auto& s = d_.sensor_noise();
-  const double sd[kObsDim - 1] = {s.position_noise_m(),   s.position_noise_m(),
-                                  s.velocity_noise_m_s(), s.velocity_noise_m_s(),
-                                  s.velocity_noise_m_s(), s.attitude_noise_rad(),
-                                  s.attitude_noise_rad(), s.attitude_noise_rad(),
-                                  s.rate_noise_rad_s(),   s.rate_noise_rad_s(),
-                                  s.rate_noise_rad_s()};
+  const std::array<double, kObsDim> sd = PerComponent(d_.sensor_noise(), /*bias=*/false);
   EpisodeRng rng(0, 0);
   rng.set_state(noise_rng_[i]);
   for (int k = 0; k < kObsDim - 1; ++k) {

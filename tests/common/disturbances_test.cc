@@ -13,6 +13,7 @@
 
 #include "common/sim/batch_env.h"
 #include "common/sim/tilt.h"
+#include "tests/common/all_disturbances.h"
 #include "tests/common/test_util.h"
 
 namespace truav::sim {
@@ -35,17 +36,7 @@ SimParams WithDisturbances(const std::string& text, double motor_tau_s = -1, boo
   return MakeParams(c);
 }
 
-const char* kAllOn =
-    "turbulence { intensity: TURBULENCE_MODERATE wind_speed_at_6m_m_s: 0 } "
-    "gusts { probability: 0.5 amplitude_m_s: 3 duration_min_s: 0.5 duration_max_s: 2 } "
-    "sensor_noise { position_noise_m: 0.1 position_bias_m: 0.1 velocity_noise_m_s: 0.1 "
-    "  velocity_bias_m_s: 0.05 attitude_noise_rad: 0.01 attitude_bias_rad: 0.01 "
-    "  rate_noise_rad_s: 0.02 rate_bias_rad_s: 0.005 delay_steps: 1 } "
-    "actuators { thrust_scatter: 0.05 time_constant_scatter: 0.2 failure_probability: 0.5 "
-    "  failure_efficiency_min: 0.5 failure_efficiency_max: 1 throttle_levels: 256 } "
-    "randomisation { mass_scale_min: 0.7 mass_scale_max: 1.3 inertia_scale_min: 0.8 "
-    "  inertia_scale_max: 1.2 wheelbase_scale_min: 0.7 wheelbase_scale_max: 1.5 "
-    "  cg_offset_max_m: 0.02 aero_scale_max_fraction: 0.2 random_tilt_schedule: true }";
+const char* const kAllOn = testing::kAllDisturbances;
 
 std::vector<double> Hover(const BatchEnv& env) {
   return std::vector<double>(static_cast<size_t>(env.num_envs()) * kActDim,
