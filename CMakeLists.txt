@@ -14,7 +14,6 @@ option(TRUAV_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
 if(TRUAV_NATIVE)
   add_compile_options(-march=native)
 endif()
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # deploy/test.sh --sanitize: e.g. "address,undefined" or "thread", in a build folder of its own.
 set(TRUAV_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=...), empty for none")
 if(TRUAV_SANITIZE)
@@ -46,27 +45,81 @@ if(TRUAV_FUZZ)
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
-# GCC 12 reports "'__Y' is (may be) used uninitialized" inside its own AVX-512 intrinsics when it
-# inlines Eigen's packet code (avx512fintrin.h: _mm512_unpacklo_pd, _mm512_max_pd, ...): a false
-# positive of the intrinsics' undefined-vector idiom, not of truav's code. With -march=native on
-# an AVX-512 machine only; a TRUAV_NATIVE=OFF build keeps both warnings.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND TRUAV_NATIVE)
-  add_compile_options(-Wno-maybe-uninitialized -Wno-uninitialized)
+option(TRUAV_BUILD_TESTS "Build the tests (tests/, GoogleTest)" ON)
+option(TRUAV_BUILD_BENCHMARKS "Build the benchmarks (tests/*/*_bench.cc, Google Benchmark)" ON)
+# CI turns warnings into errors, so that the next real warning is seen.
+option(TRUAV_WERROR "Treat compiler warnings as errors" OFF)
+
+# Every program lands in one folder, <build>/bin, as in an install's bin/; the run-time files
+# they look for (common/data_files.h) are copied to <build>/share/truav, as in share/truav/.
+include(GNUInstallDirs)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(TRUAV_DATA_DIR ${PROJECT_BINARY_DIR}/share/truav)
+
+# truav_warnings: the warning flags of truav's own targets (linked PRIVATE by each of them).
+add_library(truav_warnings INTERFACE)
+target_compile_options(truav_warnings INTERFACE -Wall -Wextra -Wno-unused-parameter
+                       $<$<BOOL:${TRUAV_WERROR}>:-Werror>)
+# truav_simd_warnings: for the targets that inline Eigen's packet code (the simulator, the
+# networks and what instantiates them). GCC 12 with -march=native on an AVX-512 machine reports
+# "'__Y' is (may be) used uninitialized" inside its own avx512fintrin.h (_mm512_unpacklo_pd,
+# _mm512_max_pd, ...): the intrinsics' undefined-vector idiom, GCC bug 105593, not truav's code.
+# Only there are the two warnings off; every other target and compiler keeps them.
+add_library(truav_simd_warnings INTERFACE)
+target_link_libraries(truav_simd_warnings INTERFACE truav_warnings)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
+   AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13 AND TRUAV_NATIVE)
+  target_compile_options(truav_simd_warnings INTERFACE -Wno-maybe-uninitialized
+                         -Wno-uninitialized)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
 find_package(Protobuf 3.21 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(CycloneDDS REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
+if(TRUAV_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(TRUAV_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
 
-enable_testing()
-
-add_subdirectory(common)
-add_subdirectory(learner)
+# The rooms, along the data flow: common/ (the simulator, the policy, evaluation, DDS, process
+# start-up, the launcher and the monitor) is used by both processes; actor/ and learner/ use
+# common/ and nothing else uses them.
 add_subdirectory(idl)
+add_subdirectory(common)
 add_subdirectory(actor)
-add_subdirectory(tests)
+add_subdirectory(learner)
+
+# Run-time files, in the build tree and in an install.
+set(TRUAV_RUNTIME_FILES
+  deploy/cyclonedds-local.xml:cyclonedds-local.xml
+  deploy/cyclonedds-multihost.xml.example:cyclonedds-multihost.xml.example
+  deploy/security/make_identities.sh:security/make_identities.sh
+  deploy/plot_eval.py:plot_eval.py
+  deploy/plot_metrics.py:plot_metrics.py)
+foreach(entry IN LISTS TRUAV_RUNTIME_FILES)
+  string(REPLACE ":" ";" pair "${entry}")
+  list(GET pair 0 src)
+  list(GET pair 1 dst)
+  configure_file(${src} ${TRUAV_DATA_DIR}/${dst} COPYONLY)
+  get_filename_component(dst_dir ${dst} DIRECTORY)
+  if(src MATCHES "\\.(sh|py)$")
+    install(PROGRAMS ${src} DESTINATION ${CMAKE_INSTALL_DATADIR}/truav/${dst_dir})
+  else()
+    install(FILES ${src} DESTINATION ${CMAKE_INSTALL_DATADIR}/truav/${dst_dir})
+  endif()
+endforeach()
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/truav/configs
+        FILES_MATCHING PATTERN "*.pbtxt")
+install(TARGETS truav-learner truav-actor truav-launch truav-monitor truav-eval truav-export
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(TRUAV_BUILD_TESTS OR TRUAV_BUILD_BENCHMARKS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -6,7 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/sim/params.h"
-#include "learner/checkpoint.h"
+#include "common/policy/policy_file.h"
 
 namespace truav::actor {
 namespace {
@@ -14,13 +14,6 @@ namespace {
 // How long one wait for weights lasts at most, so that *stop is noticed promptly.
 constexpr auto kStopCheckPeriod = std::chrono::milliseconds(200);
 
-// splitmix64 of (seed, actor, stream): independent seeds per actor and per purpose.
-uint64_t DeriveSeed(uint64_t seed, uint64_t actor, uint64_t stream) {
-  uint64_t z = seed ^ (actor * 0x9e3779b97f4a7c15ull) ^ (stream * 0xbf58476d1ce4e5b9ull);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
 
 dds::Duration FromSeconds(double s) {
   return std::chrono::duration_cast<dds::Duration>(std::chrono::duration<double>(s));
@@ -42,8 +35,8 @@ ActorOptions OptionsFromConfig(const config::RunConfig& config, uint32_t actor_i
   o.max_policy_lag = config.dist().max_policy_lag();
   o.weights_log_period = FromSeconds(config.dist().weights_wait_timeout_s());
   o.status_period = FromSeconds(config.dist().status_period_s());
-  o.env_seed = DeriveSeed(config.learn().seed(), actor_id, 1);
-  o.action_seed = DeriveSeed(config.learn().seed(), actor_id, 2);
+  o.env_seed = random::DeriveSeed(config.learn().seed(), actor_id, 1);
+  o.action_seed = random::DeriveSeed(config.learn().seed(), actor_id, 2);
   return o;
 }
 
@@ -65,7 +58,7 @@ Actor::Actor(const sim::SimParams& params, const ActorOptions& options,
 Status Actor::TakeWeights(dds::Duration timeout) {
   taken_.clear();
   StatusOr<size_t> n = weights_->Take(&taken_, 16, timeout);
-  if (!n.ok()) return Status::Error("taking weights: " + n.message());
+  if (!n.ok()) return n.status().WithPrefix("taking weights");
   // Newest first: the first one that is adopted wins.
   constexpr size_t kMaxSessions = 1024;
   for (auto it = taken_.rbegin(); it != taken_.rend(); ++it) {
@@ -91,8 +84,8 @@ Status Actor::TakeWeights(dds::Duration timeout) {
       refuse("from an earlier learner session");
       continue;
     }
-    StatusOr<learner::Policy> p =
-        learner::DecodePolicy(w.policy, "weights version " + std::to_string(w.version));
+    StatusOr<policy::Policy> p =
+        policy::DecodePolicy(w.policy, "weights version " + std::to_string(w.version));
     if (!p.ok()) {
       ++counters_.weights_refused;
       spdlog::error("actor {}: refused weights: {}", options_.actor_id, p.message());

@@ -23,8 +23,8 @@
 #include "common/dds/transport.h"
 #include "common/sim/batch_env.h"
 #include "common/status.h"
-#include "learner/policy.h"
-#include "learner/rng.h"
+#include "common/policy/policy.h"
+#include "common/random/rng.h"
 #include "truav/config.pb.h"
 
 namespace truav::actor {
@@ -104,13 +104,13 @@ class Actor {
   const dds::Clock* clock_;
   std::function<uint64_t()> rejected_messages_;
 
-  learner::Policy policy_;
+  policy::Policy policy_;
   bool has_policy_ = false;
   uint64_t session_ = 0;              // learner_session of the current policy
   uint64_t checksum_ = 0;             // of the current policy's sample
   std::deque<uint64_t> sessions_seen_;  // the most recent kMaxSessions, current last
   int rollouts_left_ = 0;  // with the current weights
-  learner::Rng rng_;
+  random::Rng rng_;
   uint64_t next_seq_ = 0;
   ActorCounters counters_;
 

@@ -15,7 +15,7 @@
 #include "common/config/load.h"
 #include "common/dds/dds.h"
 #include "common/sim/params.h"
-#include "learner/dist/process.h"
+#include "common/proc/process.h"
 
 using namespace truav;
 
@@ -34,22 +34,22 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
   CLI11_PARSE(app, argc, argv);
 
-  Status s = dist::SetLogLevel(log_level);
-  if (!s.ok()) return dist::Fail(s.message());
-  const std::atomic<bool>& stop = dist::InstallStopSignals();
+  Status s = proc::SetLogLevel(log_level);
+  if (!s.ok()) return proc::Fail(s.message());
+  const std::atomic<bool>& stop = proc::InstallStopSignals();
 
   StatusOr<config::RunConfig> config =
       config::LoadRunConfig(config_path, {"sim", "learn", "dist"});
-  if (!config.ok()) return dist::Fail(config.message());
-  StatusOr<dist::RunIdentity> run = dist::ResolveRun(config.value().dist(), domain, tag);
-  if (!run.ok()) return dist::Fail(run.message());
+  if (!config.ok()) return proc::Fail(config.message());
+  StatusOr<proc::RunIdentity> run = proc::ResolveRun(config.value().dist(), domain, tag);
+  if (!run.ok()) return proc::Fail(run.message());
 
-  auto participant = dist::JoinRun(
-      run.value(), dist::MakeUserData("actor", run.value(), "id=" + std::to_string(actor_id)));
-  if (!participant.ok()) return dist::Fail(participant.message());
+  auto participant = proc::JoinRun(
+      run.value(), proc::MakeUserData("actor", run.value(), "id=" + std::to_string(actor_id)));
+  if (!participant.ok()) return proc::Fail(participant.message());
   auto p = participant.value();
   auto weights = dds::WeightsSubscriber::Create(p);
-  if (!weights.ok()) return dist::Fail(weights.message());
+  if (!weights.ok()) return proc::Fail(weights.message());
   // The writer's history holds at least two versions' worth of this actor's segments, so a
   // burst is never overwritten before the learner has acknowledged it.
   dds::PublisherOptions segment_options;
@@ -57,12 +57,12 @@ int main(int argc, char** argv) {
       segment_options.max_samples,
       2 * config.value().dist().envs_per_actor() * (config.value().dist().max_policy_lag() + 1));
   auto segments = dds::SegmentPublisher::Create(p, segment_options);
-  if (!segments.ok()) return dist::Fail(segments.message());
+  if (!segments.ok()) return proc::Fail(segments.message());
   auto status = dds::ActorStatusPublisher::Create(p);
-  if (!status.ok()) return dist::Fail(status.message());
+  if (!status.ok()) return proc::Fail(status.message());
 
   actor::ActorOptions options = actor::OptionsFromConfig(config.value(), actor_id);
-  options.host = dist::HostName();
+  options.host = proc::HostName();
   options.pid = static_cast<int32_t>(getpid());
   options.incarnation = 0;
   while (options.incarnation == 0)
@@ -81,6 +81,6 @@ int main(int argc, char** argv) {
                actor_id, c.rollouts, c.segments_sent, c.segments_failed, c.env_steps, c.episodes);
   // Deliver what is still in flight before the participant goes.
   (void)segments.value()->WaitForAcknowledgements(std::chrono::seconds(1));
-  if (!s.ok()) return dist::Fail(s.message());
+  if (!s.ok()) return proc::Fail(s.message());
   return 0;
 }

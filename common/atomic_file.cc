@@ -12,13 +12,13 @@ namespace truav {
 namespace {
 
 Status Fail(const std::string& path, const char* what, int err) {
-  return Status::Error(path + ": " + what + ": " + std::strerror(err));
+  return Status::Unavailable("{}: {}: {}", path, what, std::strerror(err));
 }
 
 }  // namespace
 
 Status WriteFileAtomically(const std::string& path, const std::string& bytes) {
-  if (path.empty()) return Status::Error("cannot write a file with an empty path");
+  if (path.empty()) return Status::InvalidArgument("cannot write a file with an empty path");
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) return Fail(path, "cannot open a temporary file for writing", errno);

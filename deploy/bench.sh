@@ -5,7 +5,7 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$ROOT/deploy/setup.sh"
 cd "$ROOT"
-for bench in tests/common/truav_env_bench tests/learner/truav_learner_bench tests/dds/truav_dds_bench; do
+for bench in truav_env_bench truav_learner_bench truav_dds_bench truav_export_bench; do
   echo "== $bench"
-  taskset -c 0 "$ROOT/build/$bench" "$@"
+  taskset -c 0 "$ROOT/build/bin/$bench" "$@"
 done

@@ -15,7 +15,7 @@ Writes <run>/criterion/criterion.csv (one row per policy), criterion.png and cri
 answer), and prints progress. Evaluations already in <run>/criterion/ are reused, so a second call
 only evaluates new policies.
 
-Usage: deploy/criterion.py RUN_DIR [--episodes 1000] [--seed 0] [--eval build/learner/truav-eval]
+Usage: deploy/criterion.py RUN_DIR [--episodes 1000] [--seed 0] [--eval build/bin/truav-eval]
 """
 import argparse
 import csv

@@ -50,8 +50,8 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 PY=/usr/bin/python3
-LAUNCH="$ROOT/build/actor/truav-launch"
-EVAL="$ROOT/build/learner/truav-eval"
+LAUNCH="$ROOT/build/bin/truav-launch"
+EVAL="$ROOT/build/bin/truav-eval"
 
 QUICK=0
 OUT=""

@@ -18,7 +18,7 @@ if [[ "$1" == "--seed" ]]; then
   SEED="$2"
   shift 2
 fi
-EVAL="$ROOT/build/learner/truav-eval"
+EVAL="$ROOT/build/bin/truav-eval"
 [[ -x "$EVAL" ]] || { echo "deploy/robustness.sh: $EVAL is missing (run deploy/setup.sh)" >&2; exit 2; }
 mkdir -p "$OUT"
 # name | config | extra truav-eval flags

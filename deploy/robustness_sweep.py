@@ -23,7 +23,7 @@ import subprocess
 import sys
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-EVAL = ROOT / "build" / "learner" / "truav-eval"
+EVAL = ROOT / "build" / "bin" / "truav-eval"
 NOMINAL = ROOT / "configs" / "cases" / "nominal.pbtxt"
 
 # The sensor levels of configs/cases/sensor_noise.pbtxt, scaled by the sweep.

@@ -19,15 +19,15 @@ RUN="$ROOT/runs/$NAME"
 CONFIG="${TRUAV_CONFIG:-configs/default.pbtxt}"
 if [[ -e "$RUN" ]]; then
   echo "[run] $RUN exists: pick another name, or resume it with" >&2
-  echo "      build/actor/truav-launch --config $RUN/config.pbtxt --run-dir $RUN --resume" >&2
+  echo "      build/bin/truav-launch --config $RUN/config.pbtxt --run-dir $RUN --resume" >&2
   exit 2
 fi
 mkdir -p "$ROOT/runs"
 echo "[run] training on $CONFIG into $RUN (Ctrl-C stops with a checkpoint)"
-"$ROOT/build/actor/truav-launch" --config "$CONFIG" --run-dir "$RUN" "$@"
+"$ROOT/build/bin/truav-launch" --config "$CONFIG" --run-dir "$RUN" "$@"
 /usr/bin/python3 "$ROOT/deploy/plot_metrics.py" "$RUN/metrics.csv" "$RUN/training.png"
 echo "[run] evaluating the trained policy over 1000 episodes (test seed 0)"
-"$ROOT/build/learner/truav-eval" --policy "$RUN/checkpoint.bin" --config "$CONFIG" \
+"$ROOT/build/bin/truav-eval" --policy "$RUN/checkpoint.bin" --config "$CONFIG" \
   --episodes 1000 --seed 0 --out "$RUN/eval" --plot --log-level warn
 echo "[run] results in $RUN: metrics.csv, validation.csv, training.png, checkpoint.bin, policy.bin, criterion.json, logs/, eval/summary.json, eval/plot.png"
 /usr/bin/python3 "$ROOT/deploy/verdict.py" "$RUN"

@@ -39,7 +39,7 @@ dist {
   stop_at_criterion { every_iterations: 0 }
 }
 EOF
-"$ROOT/build/actor/truav-launch" --config "$RUN/soak.pbtxt" --run-dir "$RUN/run" \
+"$ROOT/build/bin/truav-launch" --config "$RUN/soak.pbtxt" --run-dir "$RUN/run" \
   --actors "$ACTORS" --log-level warn > "$RUN/launch.log" 2>&1 &
 LAUNCH=$!
 trap 'kill -INT $LAUNCH 2> /dev/null || true' EXIT

@@ -1,13 +1,12 @@
-# truav_learner: networks, PPO and A2C, the training loop and checkpoints.
+# truav_learner (namespace truav::learner): what only learning needs: the actor-critic, losses,
+# GAE, Adam, PPO and A2C behind one algorithm interface, learner checkpoints, and the learner
+# process's loop (segments in over DDS, weights and metrics out). truav-learner is its thin main.
 add_library(truav_learner STATIC
-  rng.cc
-  mlp.cc
   init.cc
-  normalizer.cc
   adam.cc
   actor_critic.cc
+  algorithm.cc
   loss.cc
-  policy.cc
   segment.cc
   gae.cc
   reward_scaler.cc
@@ -15,20 +14,12 @@ add_library(truav_learner STATIC
   env_source.cc
   train.cc
   checkpoint.cc
-  policy_controller.cc
-  export.cc
+  dds_experience_source.cc
+  metrics_csv.cc
+  learner_process.cc
+  criterion.cc
 )
-target_link_libraries(truav_learner PUBLIC truav_common Threads::Threads)
-# Eigen stays on one thread: the learner parallelises the update itself (learn.update_threads),
-# and the speed figures in the docs are per core.
-target_compile_definitions(truav_learner PUBLIC EIGEN_DONT_PARALLELIZE)
-
-# truav-eval: the evaluation tool of common/eval with trained policies added.
-add_library(truav_policy_eval STATIC eval_factory.cc)
-target_link_libraries(truav_policy_eval PUBLIC truav_learner truav_eval)
-add_executable(truav-eval eval_main.cc)
-target_link_libraries(truav-eval PRIVATE truav_policy_eval)
-# truav-export: a trained policy as a dependency-free C++17 header for flight software.
-add_executable(truav-export export_main.cc)
-target_link_libraries(truav-export PRIVATE truav_learner CLI11::CLI11 spdlog::spdlog)
-add_subdirectory(dist)
+target_link_libraries(truav_learner PUBLIC truav_policy truav_eval truav_dds truav_proc
+                      Threads::Threads PRIVATE truav_simd_warnings)
+add_executable(truav-learner main.cc)
+target_link_libraries(truav-learner PRIVATE truav_learner CLI11::CLI11 truav_warnings)

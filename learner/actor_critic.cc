@@ -2,18 +2,18 @@
 
 namespace truav::learner {
 
-ActorCriticLayout::ActorCriticLayout(MlpShape policy_shape, MlpShape value_shape)
+ActorCriticLayout::ActorCriticLayout(policy::MlpShape policy_shape, policy::MlpShape value_shape)
     : policy(std::move(policy_shape)), value(std::move(value_shape)) {
   log_std_offset = policy.num_params();
-  value_offset = log_std_offset + kActDim;
+  value_offset = log_std_offset + policy::kActDim;
   num_params = value_offset + value.num_params();
 }
 
 ActorCriticLayout ActorCriticLayout::FromConfig(const config::LearnConfig& c) {
   return ActorCriticLayout(
-      MlpShape::Make(kObsDim, c.policy_net().hidden_width(), c.policy_net().hidden_layers(),
-                     kActDim),
-      MlpShape::Make(kObsDim, c.value_net().hidden_width(), c.value_net().hidden_layers(), 1));
+      policy::MlpShape::Make(policy::kObsDim, c.policy_net().hidden_width(), c.policy_net().hidden_layers(),
+                     policy::kActDim),
+      policy::MlpShape::Make(policy::kObsDim, c.value_net().hidden_width(), c.value_net().hidden_layers(), 1));
 }
 
 }  // namespace truav::learner

@@ -3,21 +3,21 @@
 // the gradient checks all work on this vector.
 #pragma once
 
-#include "learner/dims.h"
-#include "learner/mlp.h"
+#include "common/policy/dims.h"
+#include "common/policy/mlp.h"
 #include "truav/learn.pb.h"
 
 namespace truav::learner {
 
 struct ActorCriticLayout {
-  MlpShape policy;  // kObsDim -> ... -> kActDim (action means)
-  MlpShape value;   // kObsDim -> ... -> 1
+  policy::MlpShape policy;  // policy::kObsDim -> ... -> policy::kActDim (action means)
+  policy::MlpShape value;   // policy::kObsDim -> ... -> 1
   int log_std_offset = 0;
   int value_offset = 0;
   int num_params = 0;
 
   ActorCriticLayout() = default;
-  ActorCriticLayout(MlpShape policy_shape, MlpShape value_shape);
+  ActorCriticLayout(policy::MlpShape policy_shape, policy::MlpShape value_shape);
   // The shapes a LearnConfig asks for.
   static ActorCriticLayout FromConfig(const config::LearnConfig& c);
 };

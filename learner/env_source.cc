@@ -7,10 +7,10 @@ namespace truav::learner {
 EnvSource::EnvSource(const sim::SimParams& params, int num_envs, int steps, uint64_t env_seed,
                      uint64_t action_seed)
     : env_(params, sim::BatchEnv::Options{num_envs, env_seed, true, sim::InitialMode::kRandom}),
-      steps_(steps), rng_(action_seed), actions_(static_cast<size_t>(num_envs) * kActDim),
+      steps_(steps), rng_(action_seed), actions_(static_cast<size_t>(num_envs) * policy::kActDim),
       log_prob_(num_envs), episode_return_(num_envs, 0.0), episode_length_(num_envs, 0) {}
 
-Status EnvSource::Collect(const Policy& policy, SegmentBatch* out) {
+Status EnvSource::Collect(const policy::Policy& policy, SegmentBatch* out) {
   const int n = env_.num_envs(), T = steps_;
   acting_.CopyFrom(policy);
   out->Resize(n, T);
@@ -21,14 +21,14 @@ Status EnvSource::Collect(const Policy& policy, SegmentBatch* out) {
     const double* obs = env_.observations();
     for (int s = 0; s < n; ++s) {
       const size_t k = static_cast<size_t>(s) * T + t;
-      std::copy_n(obs + static_cast<size_t>(s) * kObsDim, kObsDim, out->obs.begin() + k * kObsDim);
+      std::copy_n(obs + static_cast<size_t>(s) * policy::kObsDim, policy::kObsDim, out->obs.begin() + k * policy::kObsDim);
     }
     acting_.Act(obs, n, rng_, actions_.data(), log_prob_.data());
     env_.Step(actions_.data(), &result_);
     for (int s = 0; s < n; ++s) {
       const size_t k = static_cast<size_t>(s) * T + t;
-      std::copy_n(actions_.begin() + static_cast<size_t>(s) * kActDim, kActDim,
-                  out->actions.begin() + k * kActDim);
+      std::copy_n(actions_.begin() + static_cast<size_t>(s) * policy::kActDim, policy::kActDim,
+                  out->actions.begin() + k * policy::kActDim);
       out->log_prob[k] = log_prob_[s];
       out->reward[k] = result_.reward[s];
       out->terminated[k] = result_.terminated[s];
@@ -37,8 +37,8 @@ Status EnvSource::Collect(const Policy& policy, SegmentBatch* out) {
       ++episode_length_[s];
       if (result_.terminated[s] || result_.truncated[s]) {
         if (result_.truncated[s]) {
-          std::copy_n(result_.final_obs.begin() + static_cast<size_t>(s) * kObsDim, kObsDim,
-                      out->final_obs.begin() + k * kObsDim);
+          std::copy_n(result_.final_obs.begin() + static_cast<size_t>(s) * policy::kObsDim, policy::kObsDim,
+                      out->final_obs.begin() + k * policy::kObsDim);
         }
         out->episodes.push_back({episode_return_[s], episode_length_[s], result_.terminated[s] != 0});
         episode_return_[s] = 0;
@@ -46,7 +46,7 @@ Status EnvSource::Collect(const Policy& policy, SegmentBatch* out) {
       }
     }
   }
-  std::copy_n(env_.observations(), static_cast<size_t>(n) * kObsDim, out->last_obs.begin());
+  std::copy_n(env_.observations(), static_cast<size_t>(n) * policy::kObsDim, out->last_obs.begin());
   return Status::Ok();
 }
 

@@ -7,7 +7,7 @@
 
 #include "common/sim/batch_env.h"
 #include "learner/experience_source.h"
-#include "learner/rng.h"
+#include "common/random/rng.h"
 
 namespace truav::learner {
 
@@ -18,13 +18,13 @@ class EnvSource : public ExperienceSource {
             uint64_t action_seed);
 
   // Always ok.
-  Status Collect(const Policy& policy, SegmentBatch* out) override;
+  Status Collect(const policy::Policy& policy, SegmentBatch* out) override;
 
  private:
   sim::BatchEnv env_;
   int steps_;
-  Rng rng_;
-  Policy acting_;
+  random::Rng rng_;
+  policy::Policy acting_;
   sim::StepResult result_;
   std::vector<double> actions_, log_prob_;
   std::vector<double> episode_return_;  // per environment, so far

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "common/status.h"
-#include "learner/policy.h"
+#include "common/policy/policy.h"
 #include "learner/segment.h"
 
 namespace truav::learner {
@@ -15,7 +15,7 @@ class ExperienceSource {
   // actors lag) a recent version of it, each segment recording the version that acted. `policy`
   // need only live for the call. Returns an error when no experience can be produced (e.g. the
   // transport failed); *out is then unspecified.
-  virtual Status Collect(const Policy& policy, SegmentBatch* out) = 0;
+  virtual Status Collect(const policy::Policy& policy, SegmentBatch* out) = 0;
 };
 
 }  // namespace truav::learner

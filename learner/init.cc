@@ -5,7 +5,7 @@
 
 namespace truav::learner {
 
-void OrthogonalInit(const MlpShape& shape, double hidden_gain, double output_gain, Rng& rng,
+void OrthogonalInit(const policy::MlpShape& shape, double hidden_gain, double output_gain, random::Rng& rng,
                     float* params) {
   for (int l = 0; l < shape.layers(); ++l) {
     const int rows = shape.sizes()[l + 1], cols = shape.sizes()[l];
@@ -21,9 +21,9 @@ void OrthogonalInit(const MlpShape& shape, double hidden_gain, double output_gai
     }
     const double gain = l + 1 == shape.layers() ? output_gain : hidden_gain;
     Eigen::MatrixXd w = rows >= cols ? Eigen::MatrixXd(q) : Eigen::MatrixXd(q.transpose());
-    Eigen::Map<Mat<float>>(params + shape.weight_offset(l), rows, cols) =
+    Eigen::Map<policy::Mat<float>>(params + shape.weight_offset(l), rows, cols) =
         (gain * w).cast<float>();
-    Eigen::Map<Vec<float>>(params + shape.bias_offset(l), rows).setZero();
+    Eigen::Map<policy::Vec<float>>(params + shape.bias_offset(l), rows).setZero();
   }
 }
 

@@ -14,14 +14,14 @@
 namespace truav::learner {
 
 Learner::Learner(const config::LearnConfig& config)
-    : config_(config), layout_(ActorCriticLayout::FromConfig(config)),
+    : config_(config), algorithm_(MakeAlgorithm(config)), layout_(ActorCriticLayout::FromConfig(config)),
       params_(layout_.num_params, 0.0f), grad_(layout_.num_params, 0.0f),
       adam_(layout_.num_params, config.adam_beta1(), config.adam_beta2(), config.adam_epsilon()),
       rng_(config.seed()),
-      normalizer_(kObsDim, config.normalize_observations(), config.observation_clip()),
+      normalizer_(policy::kObsDim, config.normalize_observations(), config.observation_clip()),
       reward_scaler_(config.scale_rewards(), config.gamma()) {
   OrthogonalInit(layout_.policy, std::sqrt(2.0), 0.01, rng_, params_.data());
-  std::fill_n(params_.begin() + layout_.log_std_offset, kActDim,
+  std::fill_n(params_.begin() + layout_.log_std_offset, policy::kActDim,
               static_cast<float>(config.initial_log_std()));
   OrthogonalInit(layout_.value, std::sqrt(2.0), 1.0, rng_, params_.data() + layout_.value_offset);
   SyncPolicy();
@@ -30,8 +30,8 @@ Learner::Learner(const config::LearnConfig& config)
 void Learner::SyncPolicy() {
   std::vector<float> net(params_.begin(), params_.begin() + layout_.policy.num_params());
   std::vector<float> log_std(params_.begin() + layout_.log_std_offset,
-                             params_.begin() + layout_.log_std_offset + kActDim);
-  policy_ = Policy(layout_.policy, std::move(net), std::move(log_std), normalizer_,
+                             params_.begin() + layout_.log_std_offset + policy::kActDim);
+  policy_ = policy::Policy(layout_.policy, std::move(net), std::move(log_std), normalizer_,
                    static_cast<uint64_t>(iteration_));
 }
 
@@ -42,32 +42,22 @@ double Learner::CurrentLearningRate() const {
   return lr * std::max(0.0, 1.0 - frac);
 }
 
-LossOptions Learner::MakeLossOptions() const {
-  LossOptions o;
-  o.kind = config_.algorithm() == config::ALGORITHM_A2C ? LossKind::kA2c : LossKind::kPpo;
-  o.clip_range = config_.clip_range();
-  o.value_clip_range = config_.value_clip_range();
-  o.entropy_coef = config_.entropy_coef();
-  o.value_coef = config_.value_coef();
-  return o;
-}
-
 void Learner::Values(const double* obs, int n, double* values) {
-  Mat<float> x(kObsDim, n);
+  policy::Mat<float> x(policy::kObsDim, n);
   normalizer_.Apply(obs, n, &x);
-  MlpWorkspace<float> ws;
+  policy::MlpWorkspace<float> ws;
   ws.Resize(layout_.value, n);
-  MlpForward(layout_.value, params_.data() + layout_.value_offset, x, &ws);
+  policy::MlpForward(layout_.value, params_.data() + layout_.value_offset, x, &ws);
   for (int i = 0; i < n; ++i) values[i] = ws.output()(0, i);
 }
 
 void Learner::Prepare(const SegmentBatch& b, UpdateStats* stats) {
   const int N = b.rows(), S = b.num_segments, T = b.steps;
   const float* vp = params_.data() + layout_.value_offset;
-  x_.resize(kObsDim, N);
+  x_.resize(policy::kObsDim, N);
   normalizer_.Apply(b.obs.data(), N, &x_);
   eval_ws_.Resize(layout_.value, N);
-  MlpForward(layout_.value, vp, x_, &eval_ws_);
+  policy::MlpForward(layout_.value, vp, x_, &eval_ws_);
   values_.resize(N);
   for (int k = 0; k < N; ++k) values_[k] = eval_ws_.output()(0, k);
 
@@ -75,16 +65,16 @@ void Learner::Prepare(const SegmentBatch& b, UpdateStats* stats) {
   boot_obs_.assign(b.last_obs.begin(), b.last_obs.end());
   for (int k = 0; k < N; ++k) {
     if (b.truncated[k] && !b.terminated[k]) {
-      boot_obs_.insert(boot_obs_.end(), b.final_obs.begin() + static_cast<size_t>(k) * kObsDim,
-                       b.final_obs.begin() + static_cast<size_t>(k + 1) * kObsDim);
+      boot_obs_.insert(boot_obs_.end(), b.final_obs.begin() + static_cast<size_t>(k) * policy::kObsDim,
+                       b.final_obs.begin() + static_cast<size_t>(k + 1) * policy::kObsDim);
     }
   }
-  const int M = static_cast<int>(boot_obs_.size() / kObsDim);
-  x_boot_.resize(kObsDim, M);
+  const int M = static_cast<int>(boot_obs_.size() / policy::kObsDim);
+  x_boot_.resize(policy::kObsDim, M);
   normalizer_.Apply(boot_obs_.data(), M, &x_boot_);
-  MlpWorkspace<float>& ws = loss_ws_.value;  // scratch; resized again by the loss
+  policy::MlpWorkspace<float>& ws = loss_ws_.value;  // scratch; resized again by the loss
   ws.Resize(layout_.value, M);
-  MlpForward(layout_.value, vp, x_boot_, &ws);
+  policy::MlpForward(layout_.value, vp, x_boot_, &ws);
   boot_values_.assign(N, 0.0);
   int j = S;
   for (int k = 0; k < N; ++k) {
@@ -122,7 +112,7 @@ void Learner::Prepare(const SegmentBatch& b, UpdateStats* stats) {
 }
 
 LossStats Learner::MinibatchGradient() {
-  const LossOptions options = MakeLossOptions();
+  const LossOptions options = algorithm_->Loss();
   const int n = mb_.size();
   const int threads = std::clamp(config_.update_threads(), 1, n);
   if (threads == 1) {
@@ -177,8 +167,8 @@ bool Learner::Step(const SegmentBatch& b, const int* idx, int n, double lr, Upda
   mb_.Resize(n);
   for (int i = 0; i < n; ++i) {
     const int k = idx[i];
-    for (int j = 0; j < kActDim; ++j) {
-      mb_.actions(j, i) = static_cast<float>(b.actions[static_cast<size_t>(k) * kActDim + j]);
+    for (int j = 0; j < policy::kActDim; ++j) {
+      mb_.actions(j, i) = static_cast<float>(b.actions[static_cast<size_t>(k) * policy::kActDim + j]);
     }
     mb_.old_log_prob[i] = static_cast<float>(b.log_prob[k]);
     mb_.obs.col(i) = x_.col(k);
@@ -209,26 +199,25 @@ StatusOr<UpdateStats> Learner::Update(const SegmentBatch& b) {
   UpdateStats stats;
   stats.learning_rate = CurrentLearningRate();
   const int N = b.rows();
-  const bool ppo = config_.algorithm() == config::ALGORITHM_PPO;
-  const int epochs = ppo ? config_.epochs() : 1;
-  const int mbs = ppo ? config_.num_minibatches() : 1;
+  const UpdatePlan plan = algorithm_->Plan();
+  const int epochs = plan.epochs;
+  const int mbs = plan.minibatches;
   const int n = N / mbs;  // minibatch size; N % mbs rows (different each epoch) are left out
   if (n < 1) {
-    return Status::Error("learner: batch of " + std::to_string(N) + " rows is smaller than " +
-                         "learn.num_minibatches (" + std::to_string(mbs) + ")");
+    return Status::InvalidArgument("learner: batch of {} rows is smaller than learn.num_minibatches ({})", N, mbs);
   }
   // The state before the update, restored if the update goes non-finite (a learning rate far too
   // high, say): the learner never holds, broadcasts or checkpoints non-finite parameters.
   const ParamVector params_before = params_;
   const Adam adam_before = adam_;
-  const Rng rng_before = rng_;
+  const random::Rng rng_before = rng_;
   const RewardScaler scaler_before = reward_scaler_;
   Prepare(b, &stats);
   index_.resize(N);
   std::iota(index_.begin(), index_.end(), 0);
   for (int e = 0; e < epochs && !stats.stopped_early; ++e) {
     ++stats.epochs;
-    if (ppo) rng_.Shuffle(index_);
+    if (plan.shuffle) rng_.Shuffle(index_);
     for (int m = 0; m < mbs; ++m) {
       const int* idx = index_.data() + static_cast<size_t>(m) * n;
       if (!Step(b, idx, n, stats.learning_rate, &stats)) break;
@@ -258,11 +247,7 @@ StatusOr<UpdateStats> Learner::Update(const SegmentBatch& b) {
     adam_ = adam_before;
     rng_ = rng_before;
     reward_scaler_ = scaler_before;
-    return Status::Error("learner: the update of iteration " + std::to_string(iteration_ + 1) +
-                         " gave a non-finite " + bad + " (learning rate " +
-                         std::to_string(stats.learning_rate) +
-                         " too high?); the learner keeps the state of iteration " +
-                         std::to_string(iteration_));
+    return Status::Internal("learner: the update of iteration {} gave a non-finite {} (learning rate {} too high?); the learner keeps the state of iteration {}", iteration_ + 1, bad, stats.learning_rate, iteration_);
   }
   normalizer_.Update(b.obs.data(), N);
   ++iteration_;
@@ -274,7 +259,7 @@ learn::LearnerState Learner::ToProto() const {
   learn::LearnerState p;
   *p.mutable_config() = config_;
   *p.mutable_policy() = policy_.ToProto();
-  *p.mutable_value_net() = MlpToProto(layout_.value, params_.data() + layout_.value_offset);
+  *p.mutable_value_net() = policy::MlpToProto(layout_.value, params_.data() + layout_.value_offset);
   p.mutable_adam_m()->Add(adam_.m().data(), adam_.m().data() + adam_.m().size());
   p.mutable_adam_v()->Add(adam_.v().data(), adam_.v().data() + adam_.v().size());
   p.set_adam_steps(adam_.steps());
@@ -290,42 +275,40 @@ StatusOr<Learner> Learner::FromProto(const learn::LearnerState& p) {
   Status s = config::ValidateRunConfig(run, {"learn"}, "learner.config");
   if (!s.ok()) return s;
   Learner l(p.config());
-  StatusOr<Policy> policy = Policy::FromProto(p.policy());
-  if (!policy.ok()) return Status::Error("learner." + policy.message());
+  StatusOr<policy::Policy> policy = policy::Policy::FromProto(p.policy());
+  if (!policy.ok()) return policy.status().WithPrefix("learner");
   if (!(policy.value().shape() == l.layout_.policy)) {
-    return Status::Error("learner.policy: network shape does not match learner.config.policy_net");
+    return Status::InvalidArgument("learner.policy: network shape does not match learner.config.policy_net");
   }
-  MlpShape value_shape;
-  StatusOr<std::vector<float>> value = MlpFromProto(p.value_net(), kObsDim, 1, "learner.value_net",
+  policy::MlpShape value_shape;
+  StatusOr<std::vector<float>> value = policy::MlpFromProto(p.value_net(), policy::kObsDim, 1, "learner.value_net",
                                                     &value_shape);
   if (!value.ok()) return value.status();
   if (!(value_shape == l.layout_.value)) {
-    return Status::Error("learner.value_net: network shape does not match learner.config.value_net");
+    return Status::InvalidArgument("learner.value_net: network shape does not match learner.config.value_net");
   }
   const int np = l.layout_.num_params;
   if (p.adam_m_size() != np || p.adam_v_size() != np) {
-    return Status::Error("learner.adam: " + std::to_string(p.adam_m_size()) + " and " +
-                         std::to_string(p.adam_v_size()) + " moments, expected " +
-                         std::to_string(np) + " (the parameter count)");
+    return Status::InvalidArgument("learner.adam: {} and {} moments, expected {} (the parameter count)", p.adam_m_size(), p.adam_v_size(), np);
   }
   Eigen::VectorXf m(np), v(np);
   for (int i = 0; i < np; ++i) {
     m[i] = p.adam_m(i);
     v[i] = p.adam_v(i);
     if (!std::isfinite(m[i]) || !std::isfinite(v[i]) || v[i] < 0) {
-      return Status::Error("learner.adam: moments must be finite, second moments >= 0");
+      return Status::InvalidArgument("learner.adam: moments must be finite, second moments >= 0");
     }
   }
   if (p.adam_steps() < 0 || p.iteration() < 0) {
-    return Status::Error("learner: adam_steps and iteration must be >= 0");
+    return Status::InvalidArgument("learner: adam_steps and iteration must be >= 0");
   }
   if (p.rng_state_size() != 4 || (p.rng_state(0) | p.rng_state(1) | p.rng_state(2) |
                                   p.rng_state(3)) == 0) {
-    return Status::Error("learner.rng_state: must be 4 words, not all zero");
+    return Status::InvalidArgument("learner.rng_state: must be 4 words, not all zero");
   }
   s = l.reward_scaler_.FromProto(p.reward_scaler());
   if (!s.ok()) return s;
-  const Policy& pol = policy.value();
+  const policy::Policy& pol = policy.value();
   std::copy(pol.params().begin(), pol.params().end(), l.params_.begin());
   std::copy(pol.log_std().begin(), pol.log_std().end(), l.params_.begin() + l.layout_.log_std_offset);
   std::copy(value.value().begin(), value.value().end(), l.params_.begin() + l.layout_.value_offset);

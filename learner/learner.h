@@ -11,11 +11,12 @@
 #include "common/status.h"
 #include "learner/actor_critic.h"
 #include "learner/adam.h"
+#include "learner/algorithm.h"
 #include "learner/loss.h"
-#include "learner/normalizer.h"
-#include "learner/policy.h"
+#include "common/policy/normalizer.h"
+#include "common/policy/policy.h"
 #include "learner/reward_scaler.h"
-#include "learner/rng.h"
+#include "common/random/rng.h"
 #include "learner/segment.h"
 #include "truav/checkpoint.pb.h"
 #include "truav/learn.pb.h"
@@ -52,14 +53,14 @@ class Learner {
   StatusOr<UpdateStats> Update(const SegmentBatch& batch);
 
   // The current policy (version = iteration), kept in sync by Update.
-  const Policy& policy() const { return policy_; }
+  const policy::Policy& policy() const { return policy_; }
   int64_t iteration() const { return iteration_; }
   const config::LearnConfig& config() const { return config_; }
   const ActorCriticLayout& layout() const { return layout_; }
   const ParamVector& params() const { return params_; }
   const Adam& adam() const { return adam_; }
-  const Rng& rng() const { return rng_; }
-  const ObsNormalizer& normalizer() const { return normalizer_; }
+  const random::Rng& rng() const { return rng_; }
+  const policy::ObsNormalizer& normalizer() const { return normalizer_; }
   // The learning rate the next Update uses (annealed linearly to 0 at total_iterations when
   // anneal_learning_rate).
   double CurrentLearningRate() const;
@@ -73,7 +74,6 @@ class Learner {
 
  private:
   void SyncPolicy();
-  LossOptions MakeLossOptions() const;
   // Normalised observations, values, rewards, GAE of the batch into the per-row buffers.
   void Prepare(const SegmentBatch& b, UpdateStats* stats);
   // The loss and its gradient (into grad_) on mb_, over learn.update_threads threads.
@@ -82,21 +82,22 @@ class Learner {
   bool Step(const SegmentBatch& b, const int* idx, int n, double lr, UpdateStats* stats);
 
   config::LearnConfig config_;
+  std::shared_ptr<const Algorithm> algorithm_;  // immutable, shared by copies
   ActorCriticLayout layout_;
   ParamVector params_, grad_;
   Adam adam_;
-  Rng rng_;
-  ObsNormalizer normalizer_;
+  random::Rng rng_;
+  policy::ObsNormalizer normalizer_;
   RewardScaler reward_scaler_;
   int64_t iteration_ = 0;
-  Policy policy_;
+  policy::Policy policy_;
 
   // Per-row buffers of the current batch.
-  Mat<float> x_;                      // kObsDim x rows, normalised
+  policy::Mat<float> x_;                      // policy::kObsDim x rows, normalised
   std::vector<double> values_, boot_values_, rewards_, adv_, ret_;
   std::vector<double> boot_obs_;      // bootstrap observations, gathered
-  Mat<float> x_boot_;
-  MlpWorkspace<float> eval_ws_;
+  policy::Mat<float> x_boot_;
+  policy::MlpWorkspace<float> eval_ws_;
   std::vector<int> index_;
   LossBatch<float> mb_;
   LossWorkspace<float> loss_ws_;

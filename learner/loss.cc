@@ -2,14 +2,14 @@
 
 #include <cmath>
 
-#include "learner/gaussian.h"
+#include "common/policy/gaussian.h"
 
 namespace truav::learner {
 
 template <class S>
 void LossBatch<S>::Resize(int n) {
-  obs.resize(kObsDim, n);
-  actions.resize(kActDim, n);
+  obs.resize(policy::kObsDim, n);
+  actions.resize(policy::kActDim, n);
   old_log_prob.resize(n);
   advantages.resize(n);
   returns.resize(n);
@@ -20,7 +20,7 @@ template <class S>
 void LossWorkspace<S>::Resize(const ActorCriticLayout& layout, int n) {
   policy.Resize(layout.policy, n);
   value.Resize(layout.value, n);
-  diff.resize(kActDim, n);
+  diff.resize(policy::kActDim, n);
   log_prob.resize(n);
   dlogp.resize(n);
 }
@@ -32,12 +32,12 @@ LossStats LossAndGradient(const ActorCriticLayout& layout, const LossOptions& o,
   const S inv_n = S(1) / S(n);
   ws->Resize(layout, n);
   const S* log_std_p = params + layout.log_std_offset;
-  Eigen::Map<const Eigen::Array<S, kActDim, 1>> log_std(log_std_p);
-  const Eigen::Array<S, kActDim, 1> inv_var = (S(-2) * log_std).exp();  // 1 / sigma^2
+  Eigen::Map<const Eigen::Array<S, policy::kActDim, 1>> log_std(log_std_p);
+  const Eigen::Array<S, policy::kActDim, 1> inv_var = (S(-2) * log_std).exp();  // 1 / sigma^2
 
-  MlpForward(layout.policy, params, b.obs, &ws->policy);
-  MlpForward(layout.value, params + layout.value_offset, b.obs, &ws->value);
-  const Mat<S>& mu = ws->policy.output();
+  policy::MlpForward(layout.policy, params, b.obs, &ws->policy);
+  policy::MlpForward(layout.value, params + layout.value_offset, b.obs, &ws->value);
+  const policy::Mat<S>& mu = ws->policy.output();
   const auto v = ws->value.output().row(0).transpose();  // n
 
   // z = a - mu; log pi = -0.5 sum_j z_j^2 / sigma_j^2 - sum_j log_std_j - k/2 log(2 pi).
@@ -45,7 +45,7 @@ LossStats LossAndGradient(const ActorCriticLayout& layout, const LossOptions& o,
   ws->log_prob = (S(-0.5) * (ws->diff.array().square().colwise() * inv_var).colwise().sum())
                      .transpose()
                      .matrix();
-  ws->log_prob.array() -= log_std.sum() + S(kActDim * kHalfLog2Pi);
+  ws->log_prob.array() -= log_std.sum() + S(policy::kActDim * policy::kHalfLog2Pi);
 
   LossStats st;
   double kl = 0, clipped = 0, policy_loss = 0;
@@ -70,22 +70,22 @@ LossStats LossAndGradient(const ActorCriticLayout& layout, const LossOptions& o,
   st.policy_loss = policy_loss / n;
   st.approx_kl = kl / n;
   st.clip_fraction = clipped / n;
-  st.entropy = GaussianEntropy(log_std_p, kActDim);
+  st.entropy = policy::GaussianEntropy(log_std_p, policy::kActDim);
 
   // dlog pi / dmu_j = z_j / sigma_j^2; dlog pi / dlog_std_j = z_j^2 / sigma_j^2 - 1.
   ws->diff.array().colwise() *= inv_var;  // now z / sigma^2
-  Mat<S>& dmu = ws->policy.output_grad();
+  policy::Mat<S>& dmu = ws->policy.output_grad();
   dmu = (ws->diff.array().rowwise() * ws->dlogp.transpose().array()).matrix();
-  Eigen::Array<S, kActDim, 1> dlog_std =
+  Eigen::Array<S, policy::kActDim, 1> dlog_std =
       ((ws->diff.array().square().colwise() / inv_var).rowwise() * ws->dlogp.transpose().array())
           .rowwise()
           .sum() -
       ws->dlogp.sum();
   dlog_std -= S(o.entropy_coef);  // d(-c H) / dlog_std_j = -c
-  Eigen::Map<Eigen::Array<S, kActDim, 1>>(grad + layout.log_std_offset) = dlog_std;
+  Eigen::Map<Eigen::Array<S, policy::kActDim, 1>>(grad + layout.log_std_offset) = dlog_std;
 
   // Value loss and dL/dV.
-  Mat<S>& dv = ws->value.output_grad();
+  policy::Mat<S>& dv = ws->value.output_grad();
   double value_loss = 0;
   const S vc = S(o.value_coef);
   const bool clip_value = o.kind == LossKind::kPpo && o.value_clip_range > 0;
@@ -111,8 +111,8 @@ LossStats LossAndGradient(const ActorCriticLayout& layout, const LossOptions& o,
   st.value_loss = value_loss / n;
   st.loss = st.policy_loss + o.value_coef * st.value_loss - o.entropy_coef * st.entropy;
 
-  MlpBackward(layout.policy, params, b.obs, &ws->policy, grad);
-  MlpBackward(layout.value, params + layout.value_offset, b.obs, &ws->value,
+  policy::MlpBackward(layout.policy, params, b.obs, &ws->policy, grad);
+  policy::MlpBackward(layout.value, params + layout.value_offset, b.obs, &ws->value,
               grad + layout.value_offset);
   return st;
 }

@@ -10,7 +10,7 @@
 #pragma once
 
 #include "learner/actor_critic.h"
-#include "learner/mlp.h"
+#include "common/policy/mlp.h"
 
 namespace truav::learner {
 
@@ -27,12 +27,12 @@ struct LossOptions {
 // One minibatch, samples as columns. All sized by the caller to n columns.
 template <class S>
 struct LossBatch {
-  Mat<S> obs;          // kObsDim x n, normalised
-  Mat<S> actions;      // kActDim x n, the unclipped samples
-  Vec<S> old_log_prob; // n, behaviour log-densities
-  Vec<S> advantages;   // n (already normalised if wanted)
-  Vec<S> returns;      // n, value targets R
-  Vec<S> old_values;   // n, V before the update (value clipping)
+  policy::Mat<S> obs;          // policy::kObsDim x n, normalised
+  policy::Mat<S> actions;      // policy::kActDim x n, the unclipped samples
+  policy::Vec<S> old_log_prob; // n, behaviour log-densities
+  policy::Vec<S> advantages;   // n (already normalised if wanted)
+  policy::Vec<S> returns;      // n, value targets R
+  policy::Vec<S> old_values;   // n, V before the update (value clipping)
   void Resize(int n);
   int size() const { return static_cast<int>(obs.cols()); }
 };
@@ -58,9 +58,9 @@ struct LossStats {
 // Scratch buffers of one minibatch size; reused across calls without allocation.
 template <class S>
 struct LossWorkspace {
-  MlpWorkspace<S> policy, value;
-  Mat<S> diff;             // (a - mu) / sigma^2
-  Vec<S> log_prob, dlogp;  // log pi, dL / dlog pi
+  policy::MlpWorkspace<S> policy, value;
+  policy::Mat<S> diff;             // (a - mu) / sigma^2
+  policy::Vec<S> log_prob, dlogp;  // log pi, dL / dlog pi
   void Resize(const ActorCriticLayout& layout, int n);
 };
 

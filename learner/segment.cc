@@ -20,22 +20,21 @@ void SegmentBatch::Resize(int s, int t) {
   num_segments = s;
   steps = t;
   const size_t n = static_cast<size_t>(s) * t;
-  obs.resize(n * kObsDim);
-  actions.resize(n * kActDim);
+  obs.resize(n * policy::kObsDim);
+  actions.resize(n * policy::kActDim);
   log_prob.resize(n);
   reward.resize(n);
   terminated.resize(n);
   truncated.resize(n);
-  final_obs.resize(n * kObsDim);
-  last_obs.resize(static_cast<size_t>(s) * kObsDim);
+  final_obs.resize(n * policy::kObsDim);
+  last_obs.resize(static_cast<size_t>(s) * policy::kObsDim);
   policy_version.resize(s);
   episodes.clear();
 }
 
 Status SegmentBatch::Validate() const {
   if (num_segments < 1 || steps < 1) {
-    return Status::Error("segment batch: needs >= 1 segment of >= 1 step (got " +
-                         std::to_string(num_segments) + " x " + std::to_string(steps) + ")");
+    return Status::InvalidArgument("segment batch: needs >= 1 segment of >= 1 step (got {} x {})", num_segments, steps);
   }
   const size_t n = static_cast<size_t>(rows());
   struct Check {
@@ -44,22 +43,21 @@ Status SegmentBatch::Validate() const {
     bool finite;
   };
   const Check checks[] = {
-      {"obs", obs.size(), n * kObsDim, Finite(obs)},
-      {"actions", actions.size(), n * kActDim, Finite(actions)},
+      {"obs", obs.size(), n * policy::kObsDim, Finite(obs)},
+      {"actions", actions.size(), n * policy::kActDim, Finite(actions)},
       {"log_prob", log_prob.size(), n, Finite(log_prob)},
       {"reward", reward.size(), n, Finite(reward)},
       {"terminated", terminated.size(), n, true},
       {"truncated", truncated.size(), n, true},
-      {"final_obs", final_obs.size(), n * kObsDim, Finite(final_obs)},
-      {"last_obs", last_obs.size(), static_cast<size_t>(num_segments) * kObsDim, Finite(last_obs)},
+      {"final_obs", final_obs.size(), n * policy::kObsDim, Finite(final_obs)},
+      {"last_obs", last_obs.size(), static_cast<size_t>(num_segments) * policy::kObsDim, Finite(last_obs)},
       {"policy_version", policy_version.size(), static_cast<size_t>(num_segments), true},
   };
   for (const Check& c : checks) {
     if (c.size != c.expected) {
-      return Status::Error(std::string("segment batch: ") + c.name + ": size " +
-                           std::to_string(c.size) + ", expected " + std::to_string(c.expected));
+      return Status::InvalidArgument("segment batch: {}: size {}, expected {}", c.name, c.size, c.expected);
     }
-    if (!c.finite) return Status::Error(std::string("segment batch: ") + c.name + ": not finite");
+    if (!c.finite) return Status::InvalidArgument("segment batch: {}: not finite", c.name);
   }
   return Status::Ok();
 }

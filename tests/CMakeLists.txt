@@ -1,11 +1,14 @@
-include(GoogleTest)
+if(TRUAV_BUILD_TESTS)
+  include(GoogleTest)
+endif()
 
 # One test binary per area; gtest_discover_tests registers every TEST with ctest.
 # Usage: truav_test(<name> LIBS <libs...> SOURCES <files...>)
 function(truav_test name)
   cmake_parse_arguments(T "" "" "LIBS;SOURCES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock ${T_LIBS})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock ${T_LIBS}
+                        truav_simd_warnings)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -15,16 +18,26 @@ endfunction()
 function(truav_bench name)
   cmake_parse_arguments(B "" "" "LIBS;SOURCES" ${ARGN})
   add_executable(${name} ${B_SOURCES})
-  target_link_libraries(${name} PRIVATE benchmark::benchmark ${B_LIBS})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark ${B_LIBS} truav_simd_warnings)
   add_test(NAME ${name}.smoke COMMAND ${name} --benchmark_min_time=0.01
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(${name}.smoke PROPERTIES LABELS bench TIMEOUT 300
                        ENVIRONMENT TRUAV_BENCH_MIN_TIME=0.01)
 endfunction()
 
+if(TRUAV_BUILD_TESTS)
+  # The tree follows .clang-format.
+  add_test(NAME FormatCheck COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh)
+  set_tests_properties(FormatCheck PROPERTIES LABELS format TIMEOUT 300)
+endif()
+
+# Without TRUAV_BUILD_TESTS only the benchmarks (and what they need) are built.
 add_subdirectory(common)
-add_subdirectory(control)
-add_subdirectory(learner)
 add_subdirectory(dds)
-add_subdirectory(dist)
-add_subdirectory(fuzz)
+if(TRUAV_BUILD_TESTS)
+  add_subdirectory(control)
+  add_subdirectory(dist)
+  add_subdirectory(fuzz)
+endif()
+add_subdirectory(learner)
+add_subdirectory(policy)

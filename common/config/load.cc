@@ -86,12 +86,12 @@ class Locator {
 StatusOr<std::string> ReadFile(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
-    return Status::Error(path + ": is a directory, not a config file");
+    return Status::InvalidArgument("{}: is a directory, not a config file", path);
   std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::Error(path + ": cannot open config file");
+  if (!in) return Status::NotFound("{}: cannot open config file", path);
   std::stringstream ss;
   ss << in.rdbuf();
-  if (in.bad()) return Status::Error(path + ": read error");
+  if (in.bad()) return Status::Unavailable("{}: read error", path);
   return ss.str();
 }
 
@@ -139,8 +139,7 @@ Status ParseOne(const std::string& text, ParsedFile& out) {
       for (int i = 0; i <= at && std::getline(lines, quoted); ++i) {
       }
       const size_t first = quoted.find_first_not_of(" \t");
-      return Status::Error(out.name + ":" + brace +
-                           (first != std::string::npos ? "  [in: " + quoted.substr(first) + "]"
+      return Status::InvalidArgument("{}:{}{}", out.name, brace, (first != std::string::npos ? "  [in: " + quoted.substr(first) + "]"
                                                        : ""));
     }
     std::string message = out.name + ":" + (errors.error.empty() ? "parse error" : errors.error);
@@ -154,7 +153,7 @@ Status ParseOne(const std::string& text, ParsedFile& out) {
       const size_t first = line.find_first_not_of(" \t");
       if (first != std::string::npos) message += "  [in: " + line.substr(first) + "]";
     }
-    return Status::Error(message);
+    return Status::InvalidArgument("{}", message);
   }
   return Status::Ok();
 }
@@ -172,8 +171,7 @@ Status CheckComplete(const pb::Message& m, FieldPath& path, const Locator& where
     if (!r->HasField(m, f) && f->options().GetExtension(may_be_absent)) continue;
     path.push_back(f);
     if (!r->HasField(m, f)) {
-      return Status::Error(where.Where(path) + ": " + PathName(path) + ": missing (every field " +
-                           "must be given; see common/proto/truav/config.proto)");
+      return Status::InvalidArgument("{}: {}: missing (every field must be given; see common/proto/truav/config.proto)", where.Where(path), PathName(path));
     }
     if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE) {
       Status s = CheckComplete(r->GetMessage(m, f), path, where);
@@ -181,13 +179,12 @@ Status CheckComplete(const pb::Message& m, FieldPath& path, const Locator& where
     } else if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_DOUBLE) {
       double v = r->GetDouble(m, f);
       if (!std::isfinite(v)) {
-        return Status::Error(where.Where(path) + ": " + PathName(path) + ": must be finite");
+        return Status::InvalidArgument("{}: {}: must be finite", where.Where(path), PathName(path));
       }
     } else if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_ENUM) {
       int v = r->GetEnumValue(m, f);
       if (v == 0 || f->enum_type()->FindValueByNumber(v) == nullptr) {
-        return Status::Error(where.Where(path) + ": " + PathName(path) + ": unknown or " +
-                             "unspecified value " + std::to_string(v));
+        return Status::InvalidArgument("{}: {}: unknown or unspecified value {}", where.Where(path), PathName(path), v);
       }
     }
     path.pop_back();
@@ -234,9 +231,7 @@ Status CheckInertia(const RunConfig& c, const Locator& where) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(J);
   if (eig.eigenvalues().minCoeff() <= 0) {
     FieldPath p = Resolve("sim.airframe.ixx_kg_m2");
-    return Status::Error(where.Where(p) + ": sim.airframe.i*_kg_m2: inertia tensor must be " +
-                         "positive definite (smallest eigenvalue " +
-                         Num(eig.eigenvalues().minCoeff()) + ")");
+    return Status::InvalidArgument("{}: sim.airframe.i*_kg_m2: inertia tensor must be positive definite (smallest eigenvalue {})", where.Where(p), Num(eig.eigenvalues().minCoeff()));
   }
   return Status::Ok();
 }
@@ -248,8 +243,7 @@ Status ValidateWith(const RunConfig& config, const std::vector<std::string>& req
   for (const std::string& name : required) {
     const pb::FieldDescriptor* f = d->FindFieldByName(name);
     if (f == nullptr || !r->HasField(config, f)) {
-      return Status::Error(where.Where({}) + ": missing section '" + name + "' (this program " +
-                           "needs it; see common/proto/truav/config.proto)");
+      return Status::InvalidArgument("{}: missing section '{}' (this program needs it; see common/proto/truav/config.proto)", where.Where({}), name);
     }
   }
   // Every field of a present section must be given.
@@ -266,8 +260,7 @@ Status ValidateWith(const RunConfig& config, const std::vector<std::string>& req
     for (const Rule& rule : rules.rules()) {
       if (!rule.ok(config)) {
         FieldPath p = Resolve(rule.field);
-        return Status::Error(where.Where(p) + ": " + PathName(p) + ": " + rule.requirement +
-                             " (got " + Num(rule.value(config)) + ")");
+        return Status::InvalidArgument("{}: {}: {} (got {})", where.Where(p), PathName(p), rule.requirement, Num(rule.value(config)));
       }
     }
   }
@@ -292,7 +285,7 @@ StatusOr<RunConfig> ParseRunConfig(const std::string& text, const std::string& n
   Status s = ParseOne(text, chain[0]);
   if (!s.ok()) return s;
   if (chain[0].message.has_base()) {
-    return Status::Error(name + ": base: not allowed in a config given as text");
+    return Status::InvalidArgument("{}: base: not allowed in a config given as text", name);
   }
   s = ValidateWith(chain[0].message, required, Locator(&chain));
   if (!s.ok()) return s;
@@ -309,11 +302,11 @@ StatusOr<RunConfig> LoadRunConfig(const std::string& path,
     std::error_code ec;
     std::string canonical = std::filesystem::weakly_canonical(current, ec).string();
     if (!seen.insert(canonical).second) {
-      return Status::Error(chain.back().name + ": base: cycle through " + current);
+      return Status::InvalidArgument("{}: base: cycle through {}", chain.back().name, current);
     }
     StatusOr<std::string> text = ReadFile(current);
     if (!text.ok()) {
-      if (!chain.empty()) return Status::Error(chain.back().name + ": base: " + text.message());
+      if (!chain.empty()) return Status::InvalidArgument("{}: base: {}", chain.back().name, text.message());
       return text.status();
     }
     ParsedFile file;

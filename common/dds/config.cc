@@ -7,13 +7,11 @@
 
 #include <spdlog/spdlog.h>
 
-#ifndef TRUAV_DEFAULT_DDS_CONFIG
-#error "TRUAV_DEFAULT_DDS_CONFIG must be defined by common/dds/CMakeLists.txt"
-#endif
+#include "common/data_files.h"
 
 namespace truav::dds {
 
-std::string DefaultLocalConfigPath() { return TRUAV_DEFAULT_DDS_CONFIG; }
+std::string DefaultLocalConfigPath() { return DataFilePath("cyclonedds-local.xml"); }
 
 StatusOr<std::string> UseDefaultConfigIfUnset(const std::string& path) {
   if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && uri[0] != '\0') {
@@ -24,11 +22,10 @@ StatusOr<std::string> UseDefaultConfigIfUnset(const std::string& path) {
   std::error_code ec;
   const auto abs = std::filesystem::absolute(file, ec);
   if (ec || !std::filesystem::is_regular_file(abs, ec))
-    return Status::Error("DDS configuration " + file +
-                         " not found; set CYCLONEDDS_URI=file:///path/to/cyclonedds.xml");
+    return Status::NotFound("DDS configuration {} not found; set CYCLONEDDS_URI=file:///path/to/cyclonedds.xml", file);
   const std::string uri = "file://" + abs.string();
   if (setenv("CYCLONEDDS_URI", uri.c_str(), 1) != 0)  // ENOMEM only: the name is valid
-    return Status::Error("setting CYCLONEDDS_URI failed");
+    return Status::Internal("setting CYCLONEDDS_URI failed");
   spdlog::info("dds: CYCLONEDDS_URI unset, using {}", uri);
   return uri;
 }
@@ -42,7 +39,7 @@ std::string BaseConfigUri() {
 
 StatusOr<std::string> ReadConfigFile(const std::string& path) {
   std::ifstream in(path);
-  if (!in) return Status::Error("cannot read DDS configuration " + path);
+  if (!in) return Status::NotFound("cannot read DDS configuration {}", path);
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();

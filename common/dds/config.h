@@ -9,7 +9,8 @@
 
 namespace truav::dds {
 
-// deploy/cyclonedds-local.xml of the source tree this binary was built from (absolute path).
+// cyclonedds-local.xml among the run-time files (common/data_files.h: <bin>/../share/truav),
+// a copy of deploy/cyclonedds-local.xml.
 std::string DefaultLocalConfigPath();
 
 // Unless CYCLONEDDS_URI is set and non-empty, sets it to file://<path> (default:

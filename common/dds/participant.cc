@@ -12,7 +12,7 @@
 namespace truav::dds {
 
 Status DdsError(const std::string& what, dds_return_t rc) {
-  return Status::Error(what + ": " + dds_strretcode(rc) + " (" + std::to_string(rc) + ")");
+  return Status::Unavailable("{}: {} ({})", what, dds_strretcode(rc), rc);
 }
 
 namespace {
@@ -35,8 +35,7 @@ Status AcquireDomain(uint32_t id, const std::string& config) {
   auto it = domains.find(id);
   if (it != domains.end()) {
     if (it->second.config != config)
-      return Status::Error("DDS domain " + std::to_string(id) +
-                           " already exists in this process with another configuration");
+      return Status::Unavailable("DDS domain {} already exists in this process with another configuration", id);
     ++it->second.refs;
     return Status::Ok();
   }
@@ -71,8 +70,7 @@ void ReleaseDomain(uint32_t id) {
 StatusOr<std::shared_ptr<Participant>> Participant::Create(const ParticipantOptions& options) {
   if (Status s = CheckRunTag(options.run_tag); !s.ok()) return s;
   if (options.domain_id > 230)
-    return Status::Error("DDS domain id " + std::to_string(options.domain_id) +
-                         " out of range [0, 230]");
+    return Status::InvalidArgument("DDS domain id {} out of range [0, 230]", options.domain_id);
   const bool explicit_domain = !options.config.empty();
   // A secured configuration: name a missing or malformed security file here, as Cyclone's own
   // report does not always name it.
@@ -127,7 +125,7 @@ std::string GuidHex(const dds_guid_t& g) {
 
 StatusOr<std::unique_ptr<ParticipantDiscovery>> ParticipantDiscovery::Create(
     std::shared_ptr<Participant> participant) {
-  if (!participant) return Status::Error("ParticipantDiscovery::Create: no participant");
+  if (!participant) return Status::Unavailable("ParticipantDiscovery::Create: no participant");
   std::unique_ptr<ParticipantDiscovery> d(new ParticipantDiscovery());
   d->participant_ = participant;
   dds_return_t rc = dds_get_guid(participant->handle(), &d->self_);

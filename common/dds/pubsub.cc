@@ -69,7 +69,7 @@ dds_qos_t* MakeQos(TopicKind kind, bool writer, const PublisherOptions& pub,
 template <class Msg>
 StatusOr<std::unique_ptr<Publisher<Msg>>> Publisher<Msg>::Create(
     std::shared_ptr<Participant> participant, const PublisherOptions& options) {
-  if (!participant) return Status::Error("Publisher::Create: no participant");
+  if (!participant) return Status::Unavailable("Publisher::Create: no participant");
   std::unique_ptr<Publisher> p(new Publisher());
   p->participant_ = participant;
   p->clock_ = options.clock ? options.clock : &SystemClock::Instance();
@@ -107,8 +107,7 @@ Status Publisher<Msg>::Publish(const Msg& msg) {
   if (auto rej = Wire<Msg>::Validate(c, tag)) {
     invalid_.fetch_add(1, std::memory_order_relaxed);
     busy_ns_.fetch_add(ElapsedNs(t0), std::memory_order_relaxed);
-    return Status::Error("not publishing invalid message on " + topic_name_ + ": " +
-                         RejectReasonName(rej->reason) + ": " + rej->detail);
+    return Status::InvalidArgument("not publishing invalid message on {}: {}: {}", topic_name_, RejectReasonName(rej->reason), rej->detail);
   }
   const dds_return_t rc = dds_write(writer_, &c);
   busy_ns_.fetch_add(ElapsedNs(t0), std::memory_order_relaxed);
@@ -139,9 +138,7 @@ Status Publisher<Msg>::WaitForSubscribers(uint32_t n, Duration timeout) {
     if (matched_subscribers() >= n) return Status::Ok();
     const auto left = deadline - SteadyClock::now();
     if (left <= Duration::zero())
-      return Status::Error("timed out waiting for " + std::to_string(n) + " subscriber(s) on " +
-                           topic_name_ + " (" + std::to_string(matched_subscribers()) +
-                           " matched)");
+      return Status::Unavailable("timed out waiting for {} subscriber(s) on {} ({} matched)", n, topic_name_, matched_subscribers());
     const dds_return_t rc = dds_waitset_wait(match_ws_, nullptr, 0, ToDds(left));
     if (rc < 0) return DdsError("waiting on " + topic_name_, rc);
   }
@@ -171,7 +168,7 @@ PublisherStats Publisher<Msg>::stats() const {
 template <class Msg>
 StatusOr<std::unique_ptr<Subscriber<Msg>>> Subscriber<Msg>::Create(
     std::shared_ptr<Participant> participant, const SubscriberOptions& options) {
-  if (!participant) return Status::Error("Subscriber::Create: no participant");
+  if (!participant) return Status::Unavailable("Subscriber::Create: no participant");
   std::unique_ptr<Subscriber> s(new Subscriber());
   s->participant_ = participant;
   s->topic_name_ = participant->topic_name(Wire<Msg>::kKind);
@@ -322,9 +319,7 @@ Status Subscriber<Msg>::WaitForPublishers(uint32_t n, Duration timeout) {
     if (matched_publishers() >= n) return Status::Ok();
     const auto left = deadline - SteadyClock::now();
     if (left <= Duration::zero())
-      return Status::Error("timed out waiting for " + std::to_string(n) + " publisher(s) on " +
-                           topic_name_ + " (" + std::to_string(matched_publishers()) +
-                           " matched)");
+      return Status::Unavailable("timed out waiting for {} publisher(s) on {} ({} matched)", n, topic_name_, matched_publishers());
     const dds_return_t rc = dds_waitset_wait(match_ws_, nullptr, 0, ToDds(left));
     if (rc < 0) return DdsError("waiting on " + topic_name_, rc);
   }

@@ -30,7 +30,7 @@ StatusOr<std::vector<std::string>> ConfigTexts(const std::string& config) {
     pos = end;
     if (source.rfind("file://", 0) == 0) source = source.substr(7);
     std::ifstream in(source);
-    if (!in) return Status::Error("cannot read DDS configuration " + source);
+    if (!in) return Status::NotFound("cannot read DDS configuration {}", source);
     std::ostringstream ss;
     ss << in.rdbuf();
     texts.push_back(ss.str());
@@ -89,15 +89,14 @@ Status CheckSecurityFiles(const std::string& config) {
   for (const SecurityFile& f : files.value()) {
     const std::string what = "DDS Security " + f.element + " file " + f.path;
     std::ifstream in(f.path, std::ios::binary);
-    if (!in) return Status::Error(what + ": cannot be read (missing or no permission)");
+    if (!in) return Status::NotFound("{}: cannot be read (missing or no permission)", what);
     std::string head(256, '\0');
     in.read(head.data(), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<size_t>(in.gcount()));
-    if (head.empty()) return Status::Error(what + ": is empty");
+    if (head.empty()) return Status::InvalidArgument("{}: is empty", what);
     if (!LooksRight(f.element, head))
-      return Status::Error(what + (f.element == "Governance" || f.element == "Permissions"
-                                       ? ": not an S/MIME signed document (openssl smime -sign "
-                                         "-text)"
+      return Status::InvalidArgument("{}{}", what, (f.element == "Governance" || f.element == "Permissions"
+                                       ? ": not an S/MIME signed document (openssl smime -sign -text)"
                                        : ": not a PEM file"));
   }
   return Status::Ok();

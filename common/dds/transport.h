@@ -89,7 +89,7 @@ class InMemoryChannel final : public Sink<Msg>, public Source<Msg> {
     {
       std::lock_guard<std::mutex> lock(mu_);
       if (keep_last_only_) q_.clear();
-      if (q_.size() >= capacity_) return Status::Error("in-memory channel full");
+      if (q_.size() >= capacity_) return Status::Unavailable("in-memory channel full");
       q_.push_back(msg);
     }
     cv_.notify_all();

@@ -357,14 +357,12 @@ uint64_t Checksum64(std::string_view bytes) {
 
 Status CheckRunTag(std::string_view run_tag) {
   if (run_tag.empty() || run_tag.size() > kMaxRunTagLength)
-    return Status::Error("run tag '" + std::string(run_tag) + "' must have 1 to " +
-                         std::to_string(kMaxRunTagLength) + " characters");
+    return Status::InvalidArgument("run tag '{}' must have 1 to {} characters", run_tag, kMaxRunTagLength);
   for (char ch : run_tag) {
     const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
                     (ch >= '0' && ch <= '9') || ch == '_';
     if (!ok)
-      return Status::Error("run tag '" + std::string(run_tag) +
-                           "' may only contain letters, digits and '_'");
+      return Status::InvalidArgument("run tag '{}' may only contain letters, digits and '_'", run_tag);
   }
   return Status::Ok();
 }

@@ -1,10 +1,8 @@
-# truav_eval: evaluation of controllers (episodes, statistics, CSV, CLI). The truav-eval
-# executable is built in learner/, where trained policies are known.
-add_library(truav_eval STATIC
-  episode_stats.cc
-  step_csv.cc
-  evaluate.cc
-  cli.cc
-)
-target_link_libraries(truav_eval PUBLIC truav_control CLI11::CLI11 spdlog::spdlog)
-target_compile_definitions(truav_eval PUBLIC TRUAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# truav_eval (namespace truav::eval): evaluation of controllers (episodes, statistics, CSV,
+# the command line), trained policies included.
+add_library(truav_eval STATIC episode_stats.cc step_csv.cc evaluate.cc cli.cc eval_factory.cc)
+target_link_libraries(truav_eval PUBLIC truav_policy CLI11::CLI11 spdlog::spdlog
+                      PRIVATE truav_simd_warnings)
+
+add_executable(truav-eval eval_main.cc)
+target_link_libraries(truav-eval PRIVATE truav_eval truav_warnings)

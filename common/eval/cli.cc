@@ -51,7 +51,7 @@ void AddEvalFlags(CLI::App& app, EvalArgs* a) {
 
 Status ValidateEvalArgs(const EvalArgs& a) {
   auto bad = [](const std::string& flag, const std::string& why) {
-    return Status::Error(flag + ": " + why);
+    return Status::InvalidArgument("{}: {}", flag, why);
   };
   if (a.controller == "policy") {
     if (a.policy_path.empty()) return bad("--policy", "must name a file");
@@ -125,9 +125,9 @@ StatusOr<std::unique_ptr<control::Controller>> MakeController(const EvalArgs& a,
         std::make_unique<control::PidController>(params, control::PidGains{}, num_envs));
   }
   if (a.controller == "policy") {
-    return Status::Error("--policy: this build of truav-eval cannot load policies");
+    return Status::InvalidArgument("--policy: this build of truav-eval cannot load policies");
   }
-  return Status::Error("--controller: unknown controller '" + a.controller + "'");
+  return Status::InvalidArgument("--controller: unknown controller '{}'", a.controller);
 }
 
 namespace {
@@ -137,13 +137,13 @@ Status WriteFile(const fs::path& path, const std::string& text) {
   const fs::path tmp = path.string() + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) return Status::Error(tmp.string() + ": cannot open for writing");
+    if (!f) return Status::Unavailable("{}: cannot open for writing", tmp.string());
     f << text;
-    if (!f.flush()) return Status::Error(tmp.string() + ": write failed");
+    if (!f.flush()) return Status::Unavailable("{}: write failed", tmp.string());
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
-  if (ec) return Status::Error(path.string() + ": " + ec.message());
+  if (ec) return Status::Unavailable("{}: {}", path.string(), ec.message());
   return Status::Ok();
 }
 
@@ -167,13 +167,13 @@ Status RunEval(const EvalArgs& a, const ControllerFactory& factory) {
   const fs::path out(a.out_dir);
   std::error_code ec;
   fs::create_directories(out, ec);
-  if (ec) return Status::Error("--out: cannot create '" + a.out_dir + "': " + ec.message());
+  if (ec) return Status::Unavailable("--out: cannot create '{}': {}", a.out_dir, ec.message());
 
   const fs::path csv_path = out / "steps.csv";
   std::ofstream csv;
   if (o.csv_episodes > 0) {
     csv.open(csv_path, std::ios::trunc);
-    if (!csv) return Status::Error(csv_path.string() + ": cannot open for writing");
+    if (!csv) return Status::Unavailable("{}: cannot open for writing", csv_path.string());
   }
 
   using Clock = std::chrono::steady_clock;
@@ -194,7 +194,7 @@ Status RunEval(const EvalArgs& a, const ControllerFactory& factory) {
   const double wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (csv.is_open()) {
     csv.close();
-    if (!csv) return Status::Error(csv_path.string() + ": write failed");
+    if (!csv) return Status::Unavailable("{}: write failed", csv_path.string());
   }
 
   Summary summary = Summarize(records);
@@ -214,7 +214,7 @@ Status RunEval(const EvalArgs& a, const ControllerFactory& factory) {
   json.preserve_proto_field_names = true;
   std::string text;
   if (auto st = google::protobuf::util::MessageToJsonString(summary, &text, json); !st.ok()) {
-    return Status::Error("summary.json: " + st.ToString());
+    return Status::Internal("summary.json: {}", st.ToString());
   }
   if (Status s = WriteFile(out / "summary.json", text); !s.ok()) return s;
   if (Status s = WriteFile(out / "config.pbtxt", config::ToText(cfg.value())); !s.ok()) return s;
@@ -228,7 +228,7 @@ Status RunEval(const EvalArgs& a, const ControllerFactory& factory) {
     const std::string cmd = "'" + a.python + "' '" + a.plot_script + "' '" + csv_path.string() +
                             "' '" + (out / "plot.png").string() + "'";
     spdlog::info("plotting: {}", cmd);
-    if (std::system(cmd.c_str()) != 0) return Status::Error("--plot: '" + cmd + "' failed");
+    if (std::system(cmd.c_str()) != 0) return Status::Unavailable("--plot: '{}' failed", cmd);
   }
   return Status::Ok();
 }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "common/control/controller.h"
+#include "common/data_files.h"
 #include "common/status.h"
 #include "common/sim/params.h"
 
@@ -29,7 +30,7 @@ struct EvalArgs {
   int batch = 64;
   bool plot = false;                       // run deploy/plot_eval.py on the CSV
   std::string python = "/usr/bin/python3";
-  std::string plot_script = TRUAV_SOURCE_DIR "/deploy/plot_eval.py";
+  std::string plot_script = DataFilePath("plot_eval.py");
   std::string log_level = "info";
 };
 

@@ -1,6 +1,7 @@
 #include "common/proc/supervisor.h"
 
 #include <fcntl.h>
+#include <spawn.h>
 #include <sys/prctl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -12,6 +13,23 @@
 #include <thread>
 
 namespace truav::proc {
+
+StatusOr<int> RunToCompletion(const std::vector<std::string>& argv) {
+  if (argv.empty()) return Status::InvalidArgument("RunToCompletion: empty command line");
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  if (const int err = ::posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ);
+      err != 0) {
+    return Status::Unavailable("{}: cannot start: {}", argv[0], std::strerror(err));
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return Status::Internal("{}: waitpid: {}", argv[0], std::strerror(errno));
+  }
+  return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : WEXITSTATUS(status);
+}
 
 Supervisor::Supervisor(int max_restarts, std::chrono::seconds window)
     : max_restarts_(max_restarts), window_(window) {}
@@ -43,11 +61,10 @@ const Supervisor::Child* Supervisor::Find(const std::string& name) const {
 
 StatusOr<pid_t> Supervisor::Spawn(Child& child) {
   const ChildSpec& spec = child.spec;
-  if (spec.argv.empty()) return Status::Error(spec.name + ": empty command line");
+  if (spec.argv.empty()) return Status::InvalidArgument("{}: empty command line", spec.name);
   const int fd = ::open(spec.log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) {
-    return Status::Error(spec.name + ": cannot open log file " + spec.log_path + ": " +
-                         std::strerror(errno));
+    return Status::Unavailable("{}: cannot open log file {}: {}", spec.name, spec.log_path, std::strerror(errno));
   }
   std::vector<char*> argv;
   for (const std::string& a : spec.argv) argv.push_back(const_cast<char*>(a.c_str()));
@@ -71,7 +88,7 @@ StatusOr<pid_t> Supervisor::Spawn(Child& child) {
   if (pid < 0) {
     const int err = errno;
     ::close(fd);
-    return Status::Error(spec.name + ": fork: " + std::strerror(err));
+    return Status::Unavailable("{}: fork: {}", spec.name, std::strerror(err));
   }
   if (pid == 0) {
     // Child: only async-signal-safe calls until exec. It dies with the supervisor: SIGTERM
@@ -96,7 +113,7 @@ StatusOr<pid_t> Supervisor::Spawn(Child& child) {
 }
 
 StatusOr<pid_t> Supervisor::Start(const ChildSpec& spec) {
-  if (Find(spec.name) != nullptr) return Status::Error(spec.name + ": already started");
+  if (Find(spec.name) != nullptr) return Status::InvalidArgument("{}: already started", spec.name);
   children_.push_back(Child{spec, -1, false, {}});
   StatusOr<pid_t> pid = Spawn(children_.back());
   if (!pid.ok()) children_.pop_back();

@@ -32,6 +32,10 @@ struct ChildEvent {
   pid_t new_pid = -1;   // when restarted
 };
 
+// Runs argv (argv[0] a program path) with this process's stdout and stderr and waits for it:
+// its exit code, or 128 + the signal that killed it. An error when it cannot be started.
+StatusOr<int> RunToCompletion(const std::vector<std::string>& argv);
+
 class Supervisor {
  public:
   // A child restarted more than max_restarts times within window is not restarted again.

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "common/sim/episode_rng.h"
+#include "common/random/episode_rng.h"
 #include "common/sim/tilt.h"
 
 namespace truav::sim {
@@ -78,7 +78,7 @@ void BatchEnv::Reset(int i, uint64_t episode_id) {
   dist_.Reset(i, opt_.seed, episode_id);
   tilt_offset_[i] = static_cast<size_t>(dist_.tilt_index(i)) * tilt_len_;
   if (opt_.initial == InitialMode::kRandom) {
-    EpisodeRng rng(opt_.seed, episode_id, kStreamInitialState);
+    random::EpisodeRng rng(opt_.seed, episode_id, kStreamInitialState);
     roll = init.euler_max_abs_rad() * rng.UniformSym();
     pitch = init.euler_max_abs_rad() * rng.UniformSym();
     yaw = init.euler_max_abs_rad() * rng.UniformSym();

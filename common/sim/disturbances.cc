@@ -10,50 +10,6 @@ namespace {
 constexpr double kFootM = 0.3048;
 constexpr double kKnotM_S = 0.514444;
 
-// Phi^-1(u) by Newton's method on erfc, from a rational first guess; only used to build the table.
-double InverseNormalCdf(double u) {
-  double x = std::sqrt(-2.0 * std::log(std::min(u, 1 - u)));
-  x = x - (2.515517 + 0.802853 * x + 0.010328 * x * x) /
-              (1 + 1.432788 * x + 0.189269 * x * x + 0.001308 * x * x * x);
-  if (u < 0.5) x = -x;
-  for (int k = 0; k < 60; ++k) {
-    const double f = 0.5 * std::erfc(-x / std::sqrt(2.0)) - u;
-    const double df = std::exp(-0.5 * x * x) / std::sqrt(2.0 * kPi);
-    const double step = f / df;
-    x -= step;
-    if (std::abs(step) < 1e-15) break;
-  }
-  return x;
-}
-
-constexpr int kTableBits = 12;
-constexpr int kTableSize = 1 << kTableBits;
-
-struct NormalTable {
-  double q[kTableSize + 1];
-  NormalTable() {
-    const double edge = 0.5 / kTableSize;
-    for (int k = 0; k <= kTableSize; ++k) {
-      const double u = std::clamp(static_cast<double>(k) / kTableSize, edge, 1 - edge);
-      q[k] = InverseNormalCdf(u);
-    }
-    // The distribution is uniform between neighbouring quantiles: its variance is the mean over
-    // the segments of (a^2 + a b + b^2) / 3 (its mean is 0 by symmetry).
-    double var = 0;
-    for (int k = 0; k < kTableSize; ++k) {
-      var += (q[k] * q[k] + q[k] * q[k + 1] + q[k + 1] * q[k + 1]) / 3.0;
-    }
-    var /= kTableSize;
-    const double s = 1.0 / std::sqrt(var);
-    for (double& v : q) v *= s;
-  }
-};
-
-const NormalTable& Table() {
-  static const NormalTable t;
-  return t;
-}
-
 // 2x2 helpers for the filter design.
 using M2 = Eigen::Matrix2d;
 
@@ -117,14 +73,6 @@ DrydenAxis MakeAxis(int order, double sigma, double length_m, double airspeed, d
 }
 
 }  // namespace
-
-double StdNormal(uint64_t bits) {
-  const NormalTable& t = Table();
-  const int k = static_cast<int>(bits >> (64 - kTableBits));
-  const double f = static_cast<double>((bits >> 11) & ((1ull << (53 - kTableBits)) - 1)) *
-                   (1.0 / static_cast<double>(1ull << (53 - kTableBits)));
-  return t.q[k] + f * (t.q[k + 1] - t.q[k]);
-}
 
 Dryden MakeDryden(double w20_m_s, double altitude_m, double airspeed_m_s, double dt_s) {
   Dryden d;
@@ -270,7 +218,7 @@ void Disturbances::Reset(int i, uint64_t seed, uint64_t episode_id) {
   // Randomisation: always every draw, in this order, so that ranges do not shift the streams.
   if (d_.has_randomisation()) {
     const auto& r = d_.randomisation();
-    EpisodeRng rng(seed, episode_id, kStreamRandomisation);
+    random::EpisodeRng rng(seed, episode_id, kStreamRandomisation);
     const double mass = p_.mass_kg * rng.Uniform(r.mass_scale_min(), r.mass_scale_max());
     Eigen::Matrix3d J = p_.inertia_kg_m2;
     for (int k = 0; k < 3; ++k) J(k, k) *= rng.Uniform(r.inertia_scale_min(), r.inertia_scale_max());
@@ -300,7 +248,7 @@ void Disturbances::Reset(int i, uint64_t seed, uint64_t episode_id) {
   }
   if (d_.has_actuators()) {
     const auto& a = d_.actuators();
-    EpisodeRng rng(seed, episode_id, kStreamActuators);
+    random::EpisodeRng rng(seed, episode_id, kStreamActuators);
     for (int m = 0; m < 4; ++m) {
       at(kGain + m, i) = 1 + a.thrust_scatter() * rng.UniformSym();
     }
@@ -320,7 +268,7 @@ void Disturbances::Reset(int i, uint64_t seed, uint64_t episode_id) {
   const size_t n = static_cast<size_t>(lanes_);
   if (gusts_) {
     const auto& g = d_.gusts();
-    EpisodeRng rng(seed, episode_id, kStreamGusts);
+    random::EpisodeRng rng(seed, episode_id, kStreamGusts);
     gust_[i] = rng.Uniform01() < g.probability();
     gust_start_[i] = rng.Uniform(0, episode_s);
     gust_duration_[i] = rng.Uniform(g.duration_min_s(), g.duration_max_s());
@@ -332,7 +280,7 @@ void Disturbances::Reset(int i, uint64_t seed, uint64_t episode_id) {
     gust_dir_[2 * n + i] = z;
   }
   if (turbulence_) {
-    EpisodeRng rng(seed, episode_id, kStreamTurbulence);
+    random::EpisodeRng rng(seed, episode_id, kStreamTurbulence);
     // The filters start in their stationary distribution: turbulence is fully developed at t = 0.
     double* x = &turb_[5 * static_cast<size_t>(i)];
     x[0] = dryden_.axis[0].p0[0][0] * rng.Normal();
@@ -346,10 +294,10 @@ void Disturbances::Reset(int i, uint64_t seed, uint64_t episode_id) {
   }
   if (observations_) {
     const auto& s = d_.sensor_noise();
-    EpisodeRng rng(seed, episode_id, kStreamSensorBias);
+    random::EpisodeRng rng(seed, episode_id, kStreamSensorBias);
     const std::array<double, kObsDim> bias_sd = PerComponent(s, /*bias=*/true);
     for (int k = 0; k < kObsDim; ++k) bias_[i * kObsDim + k] = bias_sd[k] * rng.Normal();
-    noise_rng_[i] = EpisodeRng(seed, episode_id, kStreamSensorNoise).state();
+    noise_rng_[i] = random::EpisodeRng(seed, episode_id, kStreamSensorNoise).state();
   }
 }
 
@@ -405,7 +353,7 @@ const Model<Packet>& Disturbances::PacketModel(int base, const int* step, const 
       w[0] += a[0].c[0] * x[0];
       w[1] += a[1].c[0] * x[1] + a[1].c[1] * x[2];
       w[2] += a[2].c[0] * x[3] + a[2].c[1] * x[4];
-      EpisodeRng rng(0, 0);
+      random::EpisodeRng rng(0, 0);
       rng.set_state(turb_rng_[i]);
       DrydenStep(a[0], x, rng.Normal(), 0.0);
       const double n1 = rng.Normal(), n2 = rng.Normal(), n3 = rng.Normal(), n4 = rng.Normal();
@@ -466,7 +414,7 @@ void Disturbances::Observe(int i, double* obs, bool first) {
   head = (head + 1) % (delay_ + 1);
   std::copy(line + head * kObsDim, line + (head + 1) * kObsDim, obs);  // the oldest
   const std::array<double, kObsDim> sd = PerComponent(d_.sensor_noise(), /*bias=*/false);
-  EpisodeRng rng(0, 0);
+  random::EpisodeRng rng(0, 0);
   rng.set_state(noise_rng_[i]);
   for (int k = 0; k < kObsDim - 1; ++k) {
     obs[k] += bias_[i * kObsDim + k] + (sd[k] > 0 ? sd[k] * rng.Normal() : 0.0);

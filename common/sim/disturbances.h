@@ -11,9 +11,22 @@
 #include <vector>
 
 #include "common/sim/dynamics.h"
-#include "common/sim/episode_rng.h"
+#include "common/random/episode_rng.h"
 
 namespace truav::sim {
+
+// The random streams of an episode (random::EpisodeRng): stream 0 is the initial state; every
+// disturbance part draws from a stream of its own.
+enum Stream : uint64_t {
+  kStreamInitialState = 0,
+  kStreamRandomisation = 1,
+  kStreamActuators = 2,
+  kStreamGusts = 3,
+  kStreamSensorBias = 4,
+  kStreamTurbulence = 5,    // per step
+  kStreamSensorNoise = 6,   // per step
+};
+
 
 inline constexpr int kObsDim = 12;  // (y, z, u, v, w, roll, pitch, yaw, p, q, r, i_t), Eq. 10
 inline constexpr int kActDim = 4;   // throttle of r1..r4

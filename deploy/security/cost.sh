@@ -13,7 +13,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 out=${1:-/tmp/truav_security_cost}
 rounds=${2:-2}
-launch=${TRUAV_LAUNCH:-$root/build/actor/truav-launch}
+launch=${TRUAV_LAUNCH:-$root/build/bin/truav-launch}
 [ -x "$launch" ] || { echo "cost.sh: $launch not built" >&2; exit 1; }
 mkdir -p "$out"
 cat > "$out/cost.pbtxt" <<CFG

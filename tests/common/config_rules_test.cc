@@ -256,8 +256,8 @@ const std::vector<Row>& Rows() {
       // one of the three stopping limits must be set
       {"dist.max_iterations", "0", "1", "dist { max_env_steps: 0 max_wall_time_s: 0 }"},
       {"dist.domain_id", "233", "232"},  // unsigned: below 0 is a syntax error
-      {"dist.run_tag", "\"bad tag\"", "\"" + std::string(64, 'a') + "\""},
-      {"dist.run_tag", "\"" + std::string(65, 'a') + "\"", "\"a\""},
+      {"dist.run_tag", "\"bad tag\"", fmt::format("\"{}\"", std::string(64, 'a'))},
+      {"dist.run_tag", fmt::format("\"{}\"", std::string(65, 'a')), "\"a\""},
       {"dist.run_tag", "\"\"", "\"_\""},
       {"dist.stop_at_criterion.every_iterations", "-1", "0"},
       {"dist.stop_at_criterion.every_iterations", "1000000001", "1000000000"},
@@ -299,7 +299,7 @@ Status With(const Row& row, const std::string& value) {
   RunConfig c = Base();
   for (const std::string& text : {row.extra, Setting(row.field, value)}) {
     if (!google::protobuf::TextFormat::MergeFromString(text, &c))
-      return Status::Error("the test's own text does not parse: " + text);
+      return Status::InvalidArgument("the test's own text does not parse: {}", text);
   }
   return ValidateRunConfig(c, {"sim", "learn", "dist"}, "row");
 }

@@ -50,7 +50,7 @@ Dryden Moderate() { return MakeDryden(30 * 0.514444, 5.0, 10.0, 0.02); }
 
 // n samples of axis `ax`, from its stationary distribution on.
 std::vector<double> Series(const Dryden& d, int ax, size_t n, uint64_t seed) {
-  EpisodeRng rng(seed, 0, kStreamTurbulence);
+  random::EpisodeRng rng(seed, 0, kStreamTurbulence);
   const DrydenAxis& a = d.axis[ax];
   double x[2];
   const double n0 = rng.Normal(), n1 = rng.Normal();
@@ -183,7 +183,7 @@ TEST(Dryden, SpectraMatchTheModel) {
 }
 
 TEST(StdNormal, HasUnitVarianceAndGaussianQuantiles) {
-  EpisodeRng rng(3, 0);
+  random::EpisodeRng rng(3, 0);
   const int n = 1 << 20;
   double s1 = 0, s2 = 0, s4 = 0;
   int beyond1 = 0, beyond2 = 0;

@@ -9,7 +9,7 @@
 //   BM_WeightsInProcess: publish + take of a 100 KB policy.
 //   BM_EmptyTake/ms: a Take with nothing to take and a timeout of ms milliseconds; the time per
 //     iteration less the timeout is how late a timed-out Take returns (0 ms: the cost of a poll).
-// Run: build-dds/tests/dds/truav_dds_bench
+// Run: build/bin/truav_dds_bench
 #include <benchmark/benchmark.h>
 
 #include <cstdio>

@@ -10,15 +10,15 @@ set(TRUAV_DIST_TEST_DEFS
   TRUAV_MONITOR_BIN="$<TARGET_FILE:truav-monitor>"
   TRUAV_DDS_TEST_PEER="$<TARGET_FILE:truav_dds_test_peer>")
 
-truav_test(truav_dist_loop_tests LIBS truav_actor truav_proc SOURCES loop_test.cc)
+truav_test(truav_dist_loop_tests LIBS truav_actor truav_learner truav_proc SOURCES loop_test.cc)
 target_compile_definitions(truav_dist_loop_tests PRIVATE ${TRUAV_DIST_TEST_DEFS})
 
-truav_test(truav_dist_process_tests LIBS truav_actor truav_proc SOURCES process_test.cc)
+truav_test(truav_dist_process_tests LIBS truav_actor truav_learner truav_proc SOURCES process_test.cc)
 target_compile_definitions(truav_dist_process_tests PRIVATE ${TRUAV_DIST_TEST_DEFS})
 add_dependencies(truav_dist_process_tests truav-learner truav-actor truav-launch truav-monitor
                  truav_dds_test_peer)
 
-truav_test(truav_dist_security_tests LIBS truav_actor truav_proc SOURCES security_test.cc)
+truav_test(truav_dist_security_tests LIBS truav_actor truav_learner truav_proc SOURCES security_test.cc)
 target_compile_definitions(truav_dist_security_tests PRIVATE ${TRUAV_DIST_TEST_DEFS}
   TRUAV_IDENTITY_SCRIPT="${PROJECT_SOURCE_DIR}/deploy/security/make_identities.sh")
 add_dependencies(truav_dist_security_tests truav-learner truav-actor truav-launch truav-monitor)

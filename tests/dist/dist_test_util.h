@@ -18,7 +18,7 @@
 #include "common/proc/supervisor.h"
 #include "tests/common/temp_dir.h"
 
-namespace truav::dist::testing {
+namespace truav::learner::testing {
 
 namespace fs = std::filesystem;
 
@@ -129,4 +129,4 @@ inline int Terminate(proc::Supervisor& sup, const std::string& name,
   return -2;  // was not running
 }
 
-}  // namespace truav::dist::testing
+}  // namespace truav::learner::testing

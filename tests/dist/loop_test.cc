@@ -11,12 +11,13 @@
 #include "common/config/load.h"
 #include "common/sim/params.h"
 #include "dist_test_util.h"
+#include "common/policy/policy_file.h"
 #include "learner/checkpoint.h"
-#include "learner/dist/dds_experience_source.h"
-#include "learner/dist/learner_process.h"
-#include "learner/dist/process.h"
+#include "learner/dds_experience_source.h"
+#include "learner/learner_process.h"
+#include "common/proc/process.h"
 
-namespace truav::dist {
+namespace truav::learner {
 namespace {
 
 using namespace std::chrono_literals;
@@ -30,25 +31,25 @@ config::RunConfig SmallConfig() {
   return c.value();
 }
 
-dds::PolicyWeights WeightsOf(const learner::Policy& policy, uint64_t version,
+dds::PolicyWeights WeightsOf(const policy::Policy& policy, uint64_t version,
                              uint64_t session = 1) {
   learn::PolicyState p = policy.ToProto();
   p.set_version(version);
-  StatusOr<learner::Policy> v = learner::Policy::FromProto(p);
+  StatusOr<policy::Policy> v = policy::Policy::FromProto(p);
   EXPECT_TRUE(v.ok());
   dds::PolicyWeights w;
   w.version = version;
   w.iteration = version;
-  w.policy = learner::EncodePolicy(v.value());
+  w.policy = policy::EncodePolicy(v.value());
   w.checksum = dds::Checksum64(w.policy);
   w.learner_session = session;
   return w;
 }
 
-learner::Policy PolicyWithVersion(const learner::Policy& policy, uint64_t version) {
+policy::Policy PolicyWithVersion(const policy::Policy& policy, uint64_t version) {
   learn::PolicyState p = policy.ToProto();
   p.set_version(version);
-  return learner::Policy::FromProto(p).value();
+  return policy::Policy::FromProto(p).value();
 }
 
 struct ActorRig {
@@ -211,7 +212,7 @@ dds::Segment HandSegment(uint64_t version, uint64_t seq, uint32_t actor = 1, uin
 }
 
 // The segment's log_probs as `policy` gives them for its observations and actions.
-dds::Segment Signed(dds::Segment s, learner::Policy policy) {
+dds::Segment Signed(dds::Segment s, policy::Policy policy) {
   policy.LogProb(s.obs.data(), static_cast<int>(s.num_steps), s.actions.data(), s.log_probs.data());
   return s;
 }
@@ -309,7 +310,7 @@ TEST(GatherTest, SegmentOfAnotherPolicyIsDroppedAsLogProbMismatch) {
   o.num_segments = 1;
   o.steps = 6;
   DdsExperienceSource src(&ch, o, &dds::SystemClock::Instance(), &stop);
-  const learner::Policy v3 = PolicyWithVersion(l.policy(), 3);
+  const policy::Policy v3 = PolicyWithVersion(l.policy(), 3);
   ASSERT_TRUE(ch.Publish(Signed(HandSegment(3, 0), PolicyWithVersion(other.policy(), 3))).ok());
   ASSERT_TRUE(ch.Publish(Signed(HandSegment(3, 1), v3)).ok());
   learner::SegmentBatch b;
@@ -337,7 +338,7 @@ struct LoopRig {
     // not see synchronise; the programs log before they start threads, and so does this rig.
     (void)spdlog::default_logger_raw();
     std::thread actor([&] { (void)rig.a->Run(actor_stop); });
-    Status s = dist::RunLearner(l, o, io, learner_stop);
+    Status s = learner::RunLearner(l, o, io, learner_stop);
     actor_stop = true;
     actor.join();
     return s;
@@ -450,8 +451,8 @@ TEST(LearnerProcessTest, KeepsThePolicyOfEveryKthIteration) {
     EXPECT_EQ(std::filesystem::exists(PolicySnapshotPath(dir.path(), it)), it % 2 == 0) << it;
   }
   EXPECT_EQ(PolicySnapshotPath(dir.path(), 4), (std::filesystem::path(dir.path()) / "policies" / "policy-0000004.bin").string());
-  StatusOr<learner::Policy> p2 = learner::LoadPolicy(PolicySnapshotPath(dir.path(), 2));
-  StatusOr<learner::Policy> p4 = learner::LoadPolicy(PolicySnapshotPath(dir.path(), 4));
+  StatusOr<policy::Policy> p2 = policy::LoadPolicy(PolicySnapshotPath(dir.path(), 2));
+  StatusOr<policy::Policy> p4 = policy::LoadPolicy(PolicySnapshotPath(dir.path(), 4));
   ASSERT_TRUE(p2.ok()) << p2.message();
   ASSERT_TRUE(p4.ok()) << p4.message();
   EXPECT_NE(p2.value().ToProto().SerializeAsString(), p4.value().ToProto().SerializeAsString());
@@ -498,21 +499,21 @@ TEST(LearnerProcessTest, RunDirectoryIsLockedByOneLearner) {
 // What a process's flags can get wrong, named: the log level, the domain, the run dir.
 TEST(DistProcessHelpers, BadLogLevelDomainAndRunDirAreRefusedNamingThem) {
   const spdlog::level::level_enum saved = spdlog::get_level();
-  Status s = SetLogLevel("loud");
+  Status s = proc::SetLogLevel("loud");
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("--log-level: unknown level 'loud'"), std::string::npos)
       << s.message();
-  EXPECT_TRUE(SetLogLevel("off").ok());
+  EXPECT_TRUE(proc::SetLogLevel("off").ok());
   spdlog::set_level(saved);
   const config::DistConfig d = SmallConfig().dist();
   for (int bad : {-1, 233}) {
-    StatusOr<RunIdentity> r = ResolveRun(d, bad, std::nullopt);
+    StatusOr<proc::RunIdentity> r = proc::ResolveRun(d, bad, std::nullopt);
     ASSERT_FALSE(r.ok());
     EXPECT_NE(r.message().find("--domain: must be in [0, 232] (got " + std::to_string(bad)),
               std::string::npos)
         << r.message();
   }
-  EXPECT_TRUE(ResolveRun(d, 232, std::nullopt).ok());
+  EXPECT_TRUE(proc::ResolveRun(d, 232, std::nullopt).ok());
   StatusOr<RunDirLock> lock = RunDirLock::Acquire("/nonexistent/run");
   ASSERT_FALSE(lock.ok());
   EXPECT_NE(lock.message().find("/nonexistent/run/learner.lock: cannot open"), std::string::npos)
@@ -520,15 +521,15 @@ TEST(DistProcessHelpers, BadLogLevelDomainAndRunDirAreRefusedNamingThem) {
 }
 
 TEST(DistConfigTest, DerivedRunTagsAreValidAndDifferEveryTime) {
-  const std::string a = DeriveRunTag("runs/default-20261216-170000/");
-  const std::string b = DeriveRunTag("runs/default-20261216-170000");
+  const std::string a = proc::DeriveRunTag("runs/default-20261216-170000/");
+  const std::string b = proc::DeriveRunTag("runs/default-20261216-170000");
   EXPECT_EQ(a.rfind("default_20261216_170000_", 0), 0u) << a;
   EXPECT_EQ(a.size(), std::string("default_20261216_170000_").size() + 12) << a;
   EXPECT_NE(a, b);
   EXPECT_TRUE(dds::CheckRunTag(a).ok()) << a;
-  const std::string long_name = DeriveRunTag("/tmp/" + std::string(200, 'x') + ".run");
+  const std::string long_name = proc::DeriveRunTag("/tmp/" + std::string(200, 'x') + ".run");
   EXPECT_TRUE(dds::CheckRunTag(long_name).ok()) << long_name;
-  EXPECT_TRUE(dds::CheckRunTag(DeriveRunTag("")).ok());
+  EXPECT_TRUE(dds::CheckRunTag(proc::DeriveRunTag("")).ok());
 }
 
 TEST(DistConfigTest, RulesRefuseBadValues) {
@@ -592,7 +593,7 @@ TEST(LearnerProcessTest, StopsWhenThePolicyMeetsTheCriterion) {
   EXPECT_NE(json.find("\"met\": true,"), std::string::npos) << json;
   EXPECT_NE(json.find("\"iteration\": 2,"), std::string::npos) << json;
   EXPECT_NE(json.find("\"episodes\": 8,"), std::string::npos) << json;
-  StatusOr<learner::Policy> kept = learner::LoadPolicy(dir / "policy.bin");
+  StatusOr<policy::Policy> kept = policy::LoadPolicy(dir / "policy.bin");
   ASSERT_TRUE(kept.ok()) << kept.message();
   EXPECT_EQ(kept.value().ToProto().SerializeAsString(), l.policy().ToProto().SerializeAsString());
   const auto rows = testing::ReadCsv(dir / "validation.csv");
@@ -629,4 +630,4 @@ TEST(LearnerProcessTest, ChecksEveryKIterationsAndGoesOnWhileTheCriterionIsNotMe
 }
 
 }  // namespace
-}  // namespace truav::dist
+}  // namespace truav::learner

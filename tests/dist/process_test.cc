@@ -17,9 +17,10 @@
 #include "common/dds/dds.h"
 #include "dist_test_util.h"
 #include "tests/common/process_util.h"
+#include "common/policy/policy_file.h"
 #include "learner/checkpoint.h"
 
-namespace truav::dist {
+namespace truav::learner {
 namespace {
 
 using namespace std::chrono_literals;
@@ -627,4 +628,4 @@ TEST(DistProcessTest, RunsWithDifferentDomainsOrTagsDoNotSeeEachOther) {
 }
 
 }  // namespace
-}  // namespace truav::dist
+}  // namespace truav::learner

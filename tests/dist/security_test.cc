@@ -12,9 +12,10 @@
 
 #include "common/dds/dds.h"
 #include "dist_test_util.h"
+#include "common/policy/policy_file.h"
 #include "learner/checkpoint.h"
 
-namespace truav::dist {
+namespace truav::learner {
 namespace {
 
 namespace fs = std::filesystem;
@@ -333,4 +334,4 @@ TEST(SecureRunTest, AMissingOrMalformedSecurityFileIsNamed) {
 }
 
 }  // namespace
-}  // namespace truav::dist
+}  // namespace truav::learner

@@ -19,6 +19,6 @@ function(truav_fuzz name)
                        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endfunction()
 
-truav_fuzz(fuzz_config LIBS truav_common SOURCES fuzz_config.cc)
+truav_fuzz(fuzz_config LIBS truav_sim SOURCES fuzz_config.cc)
 truav_fuzz(fuzz_checkpoint LIBS truav_learner SOURCES fuzz_checkpoint.cc)
 truav_fuzz(fuzz_dds_messages LIBS truav_dds SOURCES fuzz_dds_messages.cc)

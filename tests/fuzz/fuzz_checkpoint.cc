@@ -1,4 +1,4 @@
-// Fuzz target: loading policy files and learner checkpoints (learner/checkpoint.h). The first
+// Fuzz target: loading policy files and learner checkpoints (common/policy/policy_file.h, learner/checkpoint.h). The first
 // byte chooses how the rest is read:
 //   even: as a whole file, envelope and all (what a corrupt or hostile file gives the loader);
 //   odd:  as the payload of a well-formed envelope with the right kind, version and checksum,
@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/config/load.h"
+#include "common/policy/policy_file.h"
 #include "learner/checkpoint.h"
 #include "truav/checkpoint.pb.h"
 
@@ -28,14 +29,14 @@ void Require(bool ok, const char* what) {
   }
 }
 
-void CheckPolicy(Policy& p) {
+void CheckPolicy(policy::Policy& p) {
   // Acting on an ordinary and an extreme observation gives finite actions (the normaliser clips).
   for (double x : {0.0, 1e6}) {
-    std::vector<double> obs(kObsDim, x), act(kActDim);
+    std::vector<double> obs(policy::kObsDim, x), act(policy::kActDim);
     p.Mean(obs.data(), 1, act.data());
     for (double a : act) Require(std::isfinite(a), "a loaded policy acts non-finitely");
   }
-  StatusOr<Policy> again = DecodePolicy(EncodePolicy(p), "again");
+  StatusOr<policy::Policy> again = policy::DecodePolicy(policy::EncodePolicy(p), "again");
   Require(again.ok(), "a loaded policy, saved, does not load");
   Require(again.value().params() == p.params() && again.value().log_std() == p.log_std(),
           "a loaded policy changes when saved and loaded");
@@ -61,7 +62,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   l.mutable_value_net()->set_hidden_width(2);
   l.mutable_value_net()->set_hidden_layers(1);
   const learner::Learner learner(l);
-  const std::string policy = learner::EncodePolicy(learner.policy());
+  const std::string policy = policy::EncodePolicy(learner.policy());
   const std::string state = learner::EncodeLearner(learner);
   const std::pair<const char*, std::string> seeds[] = {
       {"policy_file", std::string(1, '\0') + policy},
@@ -76,17 +77,18 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace truav::learner;
+  namespace policy = truav::policy;
   if (size == 0) return 0;
   const std::string rest(reinterpret_cast<const char*>(data + 1), size - 1);
   const bool payload_only = (data[0] & 1) != 0;
-  const std::string policy_bytes = payload_only ? WrapPayload(kPolicyKind, rest) : rest;
-  const std::string learner_bytes = payload_only ? WrapPayload(kLearnerKind, rest) : rest;
-  if (truav::StatusOr<Policy> p = DecodePolicy(policy_bytes, "fuzz"); p.ok()) {
+  const std::string policy_bytes = payload_only ? policy::WrapPayload(policy::kPolicyKind, rest) : rest;
+  const std::string learner_bytes = payload_only ? policy::WrapPayload(policy::kLearnerKind, rest) : rest;
+  if (truav::StatusOr<policy::Policy> p = policy::DecodePolicy(policy_bytes, "fuzz"); p.ok()) {
     CheckPolicy(p.value());
   }
   if (truav::StatusOr<Learner> l = DecodeLearner(learner_bytes, "fuzz"); l.ok()) {
-    Policy policy = l.value().policy();
-    CheckPolicy(policy);
+    policy::Policy acting = l.value().policy();
+    CheckPolicy(acting);
     truav::StatusOr<Learner> again = DecodeLearner(EncodeLearner(l.value()), "again");
     Require(again.ok(), "a loaded learner, saved, does not load");
     Require(again.value().params() == l.value().params(),

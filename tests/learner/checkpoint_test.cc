@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/config/load.h"
+#include "common/policy/policy_file.h"
 #include "learner/checkpoint.h"
 #include "truav/checkpoint.pb.h"
 #include "tests/common/temp_dir.h"
@@ -29,7 +30,7 @@ config::LearnConfig SmallLearn() {
 SegmentBatch Batch(uint64_t seed) {
   SegmentBatch b;
   b.Resize(3, 40);
-  Rng rng(seed);
+  random::Rng rng(seed);
   rng.FillNormal(b.obs.data(), static_cast<int>(b.obs.size()));
   rng.FillNormal(b.actions.data(), static_cast<int>(b.actions.size()));
   rng.FillNormal(b.reward.data(), b.rows());
@@ -37,7 +38,7 @@ SegmentBatch Batch(uint64_t seed) {
   rng.FillNormal(b.last_obs.data(), static_cast<int>(b.last_obs.size()));
   b.terminated[5] = 1;
   b.truncated[70] = 1;
-  rng.FillNormal(b.final_obs.data() + 70 * kObsDim, kObsDim);
+  rng.FillNormal(b.final_obs.data() + 70 * policy::kObsDim, policy::kObsDim);
   return b;
 }
 
@@ -95,16 +96,16 @@ TEST(Checkpoint, PolicyFileRoundTripIsExact) {
   const Learner a = Trained();
   const ::truav::testing::TempDir tmp("checkpoint");
   const std::string path = tmp / "policy.pb";
-  ASSERT_TRUE(SavePolicy(a.policy(), path).ok());
-  StatusOr<Policy> p = LoadPolicy(path);
+  ASSERT_TRUE(policy::SavePolicy(a.policy(), path).ok());
+  StatusOr<policy::Policy> p = policy::LoadPolicy(path);
   ASSERT_TRUE(p.ok()) << p.message();
   EXPECT_EQ(p.value().params(), a.policy().params());
   EXPECT_EQ(p.value().log_std(), a.policy().log_std());
   EXPECT_EQ(p.value().normalizer().var(), a.policy().normalizer().var());
   EXPECT_EQ(p.value().version(), 2u);
   // The saved normaliser is the one acting: same deterministic actions.
-  std::vector<double> obs(kObsDim, 0.7), x(kActDim), y(kActDim);
-  Policy original = a.policy();
+  std::vector<double> obs(policy::kObsDim, 0.7), x(policy::kActDim), y(policy::kActDim);
+  policy::Policy original = a.policy();
   original.Mean(obs.data(), 1, x.data());
   p.value().Mean(obs.data(), 1, y.data());
   EXPECT_EQ(x, y);
@@ -119,15 +120,15 @@ TEST(Checkpoint, FlippedByteIsRefused) {
 }
 
 TEST(Checkpoint, TruncatedFileIsRefused) {
-  const std::string bytes = EncodePolicy(Trained().policy());
+  const std::string bytes = policy::EncodePolicy(Trained().policy());
   for (size_t n : {size_t{0}, size_t{3}, bytes.size() / 2, bytes.size() - 1}) {
-    StatusOr<Policy> p = DecodePolicy(bytes.substr(0, n), "p");
+    StatusOr<policy::Policy> p = policy::DecodePolicy(bytes.substr(0, n), "p");
     EXPECT_FALSE(p.ok()) << n;
   }
 }
 
 TEST(Checkpoint, WrongKindIsRefused) {
-  StatusOr<Learner> l = DecodeLearner(EncodePolicy(Trained().policy()), "p");
+  StatusOr<Learner> l = DecodeLearner(policy::EncodePolicy(Trained().policy()), "p");
   ASSERT_FALSE(l.ok());
   EXPECT_NE(l.message().find("expected 'truav.learner'"), std::string::npos) << l.message();
 }
@@ -135,12 +136,12 @@ TEST(Checkpoint, WrongKindIsRefused) {
 TEST(Checkpoint, PolicyForOtherDimensionsIsRefused) {
   learn::PolicyState s = Trained().policy().ToProto();
   s.set_obs_dim(13);
-  StatusOr<Policy> p = Policy::FromProto(s);
+  StatusOr<policy::Policy> p = policy::Policy::FromProto(s);
   ASSERT_FALSE(p.ok());
   EXPECT_NE(p.message().find("13 observations"), std::string::npos) << p.message();
   s = Trained().policy().ToProto();
   s.mutable_net()->mutable_params()->RemoveLast();
-  p = Policy::FromProto(s);
+  p = policy::Policy::FromProto(s);
   ASSERT_FALSE(p.ok());
   EXPECT_NE(p.message().find("parameters"), std::string::npos) << p.message();
 }
@@ -260,17 +261,17 @@ TEST(Checkpoint, EveryKindOfDamagedStateIsRefusedNamingTheField) {
 
 TEST(Checkpoint, AnotherFormatVersionIsRefusedNamingBoth) {
   learn::Envelope e;
-  ASSERT_TRUE(e.ParseFromString(EncodePolicy(Trained().policy())));
-  e.set_format_version(kCheckpointFormatVersion + 1);
-  StatusOr<Policy> p = DecodePolicy(e.SerializeAsString(), "future.pb");
+  ASSERT_TRUE(e.ParseFromString(policy::EncodePolicy(Trained().policy())));
+  e.set_format_version(policy::kCheckpointFormatVersion + 1);
+  StatusOr<policy::Policy> p = policy::DecodePolicy(e.SerializeAsString(), "future.pb");
   ASSERT_FALSE(p.ok());
   EXPECT_NE(p.message().find("future.pb: format version " +
-                             std::to_string(kCheckpointFormatVersion + 1) + ", this build reads " +
-                             std::to_string(kCheckpointFormatVersion)),
+                             std::to_string(policy::kCheckpointFormatVersion + 1) + ", this build reads " +
+                             std::to_string(policy::kCheckpointFormatVersion)),
             std::string::npos)
       << p.message();
   // A payload that is not a policy, in a sound envelope.
-  p = DecodePolicy(WrapPayload(kPolicyKind, "\xff\xff\xff"), "garbled.pb");
+  p = policy::DecodePolicy(policy::WrapPayload(policy::kPolicyKind, "\xff\xff\xff"), "garbled.pb");
   ASSERT_FALSE(p.ok());
   EXPECT_NE(p.message().find("garbled.pb: bad policy payload"), std::string::npos) << p.message();
 }
@@ -285,43 +286,43 @@ namespace {
 // value is finite but whose actions are not. They are refused at load, naming why.
 TEST(Checkpoint, APolicyThatCouldActNonFinitelyIsRefused) {
   auto policy = [](int width, int layers, float weight) {
-    const MlpShape shape = MlpShape::Make(kObsDim, width, layers, kActDim);
-    ObsNormalizer norm(kObsDim, true, 10.0);
-    return Policy(shape, std::vector<float>(static_cast<size_t>(shape.num_params()), weight),
-                  std::vector<float>(kActDim, 0.0f), norm, 1);
+    const policy::MlpShape shape = policy::MlpShape::Make(policy::kObsDim, width, layers, policy::kActDim);
+    policy::ObsNormalizer norm(policy::kObsDim, true, 10.0);
+    return policy::Policy(shape, std::vector<float>(static_cast<size_t>(shape.num_params()), weight),
+                  std::vector<float>(policy::kActDim, 0.0f), norm, 1);
   };
-  ASSERT_TRUE(Policy::FromProto(policy(64, 4, 0.1f).ToProto()).ok());
+  ASSERT_TRUE(policy::Policy::FromProto(policy(64, 4, 0.1f).ToProto()).ok());
   // Weights of 1e5 through four layers of 64 can overflow float from clipped inputs.
-  StatusOr<Policy> p = Policy::FromProto(policy(64, 4, 1e5f).ToProto());
+  StatusOr<policy::Policy> p = policy::Policy::FromProto(policy(64, 4, 1e5f).ToProto());
   ASSERT_FALSE(p.ok());
   EXPECT_NE(p.message().find("outputs can overflow"), std::string::npos) << p.message();
   // A weight beyond any trained network's.
   learn::PolicyState s = policy(8, 1, 0.1f).ToProto();
   s.mutable_net()->set_params(5, 3e7f);
-  p = Policy::FromProto(s);
+  p = policy::Policy::FromProto(s);
   ASSERT_FALSE(p.ok());
   EXPECT_NE(p.message().find("beyond +-1e6"), std::string::npos) << p.message();
   // Statistics finite in double that float cannot hold.
   s = policy(8, 1, 0.1f).ToProto();
   s.mutable_normalizer()->set_mean(3, 1e300);
-  p = Policy::FromProto(s);
+  p = policy::Policy::FromProto(s);
   ASSERT_FALSE(p.ok());
   EXPECT_NE(p.message().find("component 3: mean or variance beyond float range"), std::string::npos)
       << p.message();
   s = policy(8, 1, 0.1f).ToProto();
   s.mutable_normalizer()->set_var(4, 1e300);
-  p = Policy::FromProto(s);
+  p = policy::Policy::FromProto(s);
   ASSERT_FALSE(p.ok());
   EXPECT_NE(p.message().find("component 4"), std::string::npos) << p.message();
   s = policy(8, 1, 0.1f).ToProto();
   s.mutable_normalizer()->set_clip(1e7);
-  p = Policy::FromProto(s);
+  p = policy::Policy::FromProto(s);
   ASSERT_FALSE(p.ok());
   EXPECT_NE(p.message().find("clip"), std::string::npos) << p.message();
   // Layers beyond the config's limit (which also keeps the parameter count from overflowing).
   s = policy(8, 1, 0.1f).ToProto();
   s.mutable_net()->set_sizes(1, 5000);
-  p = Policy::FromProto(s);
+  p = policy::Policy::FromProto(s);
   ASSERT_FALSE(p.ok());
   EXPECT_NE(p.message().find("layer size out of range [1, 4096]"), std::string::npos)
       << p.message();

@@ -8,8 +8,9 @@
 #include <fstream>
 
 #include "common/config/load.h"
+#include "common/policy/policy_file.h"
 #include "learner/checkpoint.h"
-#include "learner/eval_factory.h"
+#include "common/eval/eval_factory.h"
 #include "truav/eval.pb.h"
 #include "tests/common/temp_dir.h"
 
@@ -51,12 +52,12 @@ class EvalPolicy : public ::testing::Test {
 TEST_F(EvalPolicy, PolicyFileAndLearnerCheckpointGiveTheSameEvaluation) {
   const std::string policy = (dir_ / "policy.bin").string();
   const std::string ckpt = (dir_ / "checkpoint.bin").string();
-  ASSERT_TRUE(SavePolicy(learner_->policy(), policy).ok());
+  ASSERT_TRUE(policy::SavePolicy(learner_->policy(), policy).ok());
   ASSERT_TRUE(SaveLearner(*learner_, ckpt).ok());
   ASSERT_TRUE(eval::ValidateEvalArgs(Args(policy, "a")).ok());
-  const Status a = eval::RunEval(Args(policy, "a"), MakeEvalController);
+  const Status a = eval::RunEval(Args(policy, "a"), eval::MakeEvalController);
   ASSERT_TRUE(a.ok()) << a.message();
-  const Status b = eval::RunEval(Args(ckpt, "b"), MakeEvalController);
+  const Status b = eval::RunEval(Args(ckpt, "b"), eval::MakeEvalController);
   ASSERT_TRUE(b.ok()) << b.message();
   const eval::Summary sa = ReadSummary("a"), sb = ReadSummary("b");
   EXPECT_EQ(sa.episodes(), 6);
@@ -71,11 +72,23 @@ TEST_F(EvalPolicy, PolicyFileAndLearnerCheckpointGiveTheSameEvaluation) {
 TEST_F(EvalPolicy, CorruptOrForeignFileIsRefusedNamingIt) {
   const std::string bad = (dir_ / "bad.bin").string();
   std::ofstream(bad) << "not a policy";
-  const Status s = eval::RunEval(Args(bad, "c"), MakeEvalController);
+  const Status s = eval::RunEval(Args(bad, "c"), eval::MakeEvalController);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("refused as a policy file"), std::string::npos) << s.message();
-  EXPECT_NE(s.message().find(bad), std::string::npos) << s.message();
+  EXPECT_EQ(s.code(), StatusCode::kCorruption) << s.ToString();
+  EXPECT_EQ(s.message().rfind("--policy: " + bad + ": not a truav checkpoint", 0), 0u)
+      << s.message();
   EXPECT_FALSE(fs::exists(dir_ / "c" / "summary.json"));
+}
+
+// The file's kind is read once: a sound envelope of another kind is refused as such, by code.
+TEST_F(EvalPolicy, ForeignKindIsRefusedNamingTheKind) {
+  const std::string other = (dir_ / "other.bin").string();
+  std::ofstream(other, std::ios::binary) << policy::WrapPayload("truav.something", "payload");
+  const Status s = eval::RunEval(Args(other, "e"), eval::MakeEvalController);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument) << s.ToString();
+  EXPECT_NE(s.message().find("holds 'truav.something'"), std::string::npos) << s.message();
+  EXPECT_FALSE(fs::exists(dir_ / "e" / "summary.json"));
 }
 
 TEST_F(EvalPolicy, MissingPolicyFileIsAFlagError) {

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "learner/loss.h"
-#include "learner/rng.h"
+#include "common/random/rng.h"
 
 namespace truav::learner {
 namespace {
@@ -23,12 +23,12 @@ struct Problem {
 // that some samples are clipped and some not; none lie within `margin` of a clip boundary.
 Problem MakeProblem(const LossOptions& o, uint64_t seed) {
   Problem p;
-  p.layout = ActorCriticLayout(MlpShape({kObsDim, 32, 24, kActDim}), MlpShape({kObsDim, 20, 28, 1}));
-  Rng rng(seed);
+  p.layout = ActorCriticLayout(policy::MlpShape({policy::kObsDim, 32, 24, policy::kActDim}), policy::MlpShape({policy::kObsDim, 20, 28, 1}));
+  random::Rng rng(seed);
   p.params.resize(p.layout.num_params);
   rng.FillNormal(p.params.data(), p.layout.num_params);
   for (double& v : p.params) v *= 0.3;
-  for (int j = 0; j < kActDim; ++j) p.params[p.layout.log_std_offset + j] = -0.5 + 0.2 * j;
+  for (int j = 0; j < policy::kActDim; ++j) p.params[p.layout.log_std_offset + j] = -0.5 + 0.2 * j;
   LossBatch<double>& b = p.batch;
   b.Resize(kBatch);
   rng.FillNormal(b.obs.data(), static_cast<int>(b.obs.size()));

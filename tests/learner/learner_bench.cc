@@ -20,7 +20,7 @@ config::LearnConfig PaperLearnConfig() {
   return c.value().learn();
 }
 
-SegmentBatch RandomBatch(int segments, int steps, Rng& rng) {
+SegmentBatch RandomBatch(int segments, int steps, random::Rng& rng) {
   SegmentBatch b;
   b.Resize(segments, steps);
   rng.FillNormal(b.obs.data(), static_cast<int>(b.obs.size()));
@@ -42,7 +42,7 @@ void BM_PpoUpdate(benchmark::State& state) {
   c.set_num_minibatches(4);
   c.set_update_threads(static_cast<int>(state.range(0)));
   Learner learner(c);
-  Rng rng(7);
+  random::Rng rng(7);
   const SegmentBatch b = RandomBatch(64, 256, rng);  // 16384 rows, minibatches of 4096
   for (auto _ : state) {
     auto stats = learner.Update(b);
@@ -62,10 +62,10 @@ BENCHMARK(BM_PpoUpdate)
 
 void BM_PolicyAct(benchmark::State& state) {
   Learner learner(PaperLearnConfig());
-  Policy policy = learner.policy();
+  policy::Policy policy = learner.policy();
   const int n = 256;
-  Rng rng(3);
-  std::vector<double> obs(n * kObsDim), actions(n * kActDim), log_prob(n);
+  random::Rng rng(3);
+  std::vector<double> obs(n * policy::kObsDim), actions(n * policy::kActDim), log_prob(n);
   rng.FillNormal(obs.data(), static_cast<int>(obs.size()));
   for (auto _ : state) {
     policy.Act(obs.data(), n, rng, actions.data(), log_prob.data());
@@ -78,10 +78,10 @@ BENCHMARK(BM_PolicyAct)->MinTime(BenchMinTime(2.0));
 
 void BM_PolicyMean(benchmark::State& state) {
   Learner learner(PaperLearnConfig());
-  Policy policy = learner.policy();
+  policy::Policy policy = learner.policy();
   const int n = 256;
-  Rng rng(3);
-  std::vector<double> obs(n * kObsDim), actions(n * kActDim);
+  random::Rng rng(3);
+  std::vector<double> obs(n * policy::kObsDim), actions(n * policy::kActDim);
   rng.FillNormal(obs.data(), static_cast<int>(obs.size()));
   for (auto _ : state) {
     policy.Mean(obs.data(), n, actions.data());

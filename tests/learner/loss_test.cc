@@ -11,7 +11,7 @@ namespace {
 // One sample; log-std 0 so log pi = -0.5 |a - mu|^2 - 2 log(2 pi). Networks 12-2-4 / 12-2-1 with
 // zero weights: mu = 0 and V = the output bias.
 struct OneSample {
-  ActorCriticLayout layout{MlpShape({kObsDim, 2, kActDim}), MlpShape({kObsDim, 2, 1})};
+  ActorCriticLayout layout{policy::MlpShape({policy::kObsDim, 2, policy::kActDim}), policy::MlpShape({policy::kObsDim, 2, 1})};
   std::vector<double> params = std::vector<double>(layout.num_params, 0.0);
   LossBatch<double> b;
   LossWorkspace<double> ws;
@@ -81,16 +81,16 @@ TEST(PpoClip, ApproxKlIsZeroAtRatioOne) {
 // A 2-2-1 network with hand-set weights: the output is worked out by hand, ReLU included (one
 // sample with both hidden units on, one with one of them at 0).
 TEST(Mlp, HandSetWeightsGiveTheHandComputedOutput) {
-  const MlpShape shape({2, 2, 1});
+  const policy::MlpShape shape({2, 2, 1});
   ASSERT_EQ(shape.num_params(), 9);
   // W0 = [[1, -1], [2, 0.5]] column-major, b0 = (0.5, -3), W1 = [0.25, -1], b1 = 0.1.
   const std::vector<double> p = {1, 2, -1, 0.5, 0.5, -3, 0.25, -1, 0.1};
-  Mat<double> x(2, 2);
+  policy::Mat<double> x(2, 2);
   x << 3, 2,
        1, -2;  // samples (3, 1) and (2, -2) as columns
-  MlpWorkspace<double> ws;
+  policy::MlpWorkspace<double> ws;
   ws.Resize(shape, 2);
-  MlpForward(shape, p.data(), x, &ws);
+  policy::MlpForward(shape, p.data(), x, &ws);
   // (3, 1): hidden (3 - 1 + 0.5, 6 + 0.5 - 3) = (2.5, 3.5); out 0.625 - 3.5 + 0.1 = -2.775.
   // (2, -2): hidden (2 + 2 + 0.5, relu(4 - 1 - 3)) = (4.5, 0); out 1.125 + 0.1 = 1.225.
   EXPECT_NEAR(ws.output()(0, 0), -2.775, 1e-12);

@@ -47,9 +47,9 @@ TEST(LearnConfig, OutOfRangeAndMissingFieldsAreRefused) {
 }
 
 TEST(OrthogonalInit, RowsOrColumnsAreOrthonormalTimesGain) {
-  MlpShape shape({kObsDim, 128, 128, kActDim});
+  policy::MlpShape shape({policy::kObsDim, 128, 128, policy::kActDim});
   std::vector<float> p(shape.num_params());
-  Rng rng(5);
+  random::Rng rng(5);
   OrthogonalInit(shape, std::sqrt(2.0), 0.01, rng, p.data());
   const Eigen::MatrixXd w0 = shape.W(p.data(), 0).cast<double>();  // 128 x 12: columns
   EXPECT_TRUE((w0.transpose() * w0).isApprox(2.0 * Eigen::MatrixXd::Identity(12, 12), 1e-5));
@@ -59,33 +59,33 @@ TEST(OrthogonalInit, RowsOrColumnsAreOrthonormalTimesGain) {
 }
 
 TEST(ObsNormalizer, RunningStatisticsEqualThoseOfAllData) {
-  Rng rng(9);
-  std::vector<double> x(300 * kObsDim);
+  random::Rng rng(9);
+  std::vector<double> x(300 * policy::kObsDim);
   rng.FillNormal(x.data(), static_cast<int>(x.size()));
-  for (size_t i = 0; i < x.size(); ++i) x[i] = 3.0 * x[i] + static_cast<double>(i % kObsDim);
-  ObsNormalizer n(kObsDim, true, 10.0);
+  for (size_t i = 0; i < x.size(); ++i) x[i] = 3.0 * x[i] + static_cast<double>(i % policy::kObsDim);
+  policy::ObsNormalizer n(policy::kObsDim, true, 10.0);
   n.Update(x.data(), 100);
-  n.Update(x.data() + 100 * kObsDim, 200);
-  Eigen::Map<const Eigen::MatrixXd> all(x.data(), kObsDim, 300);
+  n.Update(x.data() + 100 * policy::kObsDim, 200);
+  Eigen::Map<const Eigen::MatrixXd> all(x.data(), policy::kObsDim, 300);
   const Eigen::VectorXd mean = all.rowwise().mean();
   const Eigen::VectorXd var = (all.colwise() - mean).array().square().rowwise().mean();
   EXPECT_EQ(n.count(), 300);
   EXPECT_TRUE(n.mean().isApprox(mean, 1e-12));
   EXPECT_TRUE(n.var().isApprox(var, 1e-12));
-  Mat<float> out(kObsDim, 1);
+  policy::Mat<float> out(policy::kObsDim, 1);
   n.Apply(x.data(), 1, &out);
   EXPECT_NEAR(out(3, 0), (x[3] - mean[3]) / std::sqrt(var[3] + 1e-8), 1e-5);
 }
 
 TEST(ObsNormalizer, ClipsAndDisabledIsIdentity) {
-  ObsNormalizer n(kObsDim, true, 2.0);  // mean 0, var 1 before any update
-  std::vector<double> x(kObsDim, 5.0);
+  policy::ObsNormalizer n(policy::kObsDim, true, 2.0);  // mean 0, var 1 before any update
+  std::vector<double> x(policy::kObsDim, 5.0);
   x[1] = -0.5;
-  Mat<float> out(kObsDim, 1);
+  policy::Mat<float> out(policy::kObsDim, 1);
   n.Apply(x.data(), 1, &out);
   EXPECT_FLOAT_EQ(out(0, 0), 2.0f);
   EXPECT_NEAR(out(1, 0), -0.5f, 1e-6);
-  ObsNormalizer off(kObsDim, false, 2.0);
+  policy::ObsNormalizer off(policy::kObsDim, false, 2.0);
   off.Update(x.data(), 1);
   EXPECT_EQ(off.count(), 0);
   off.Apply(x.data(), 1, &out);
@@ -96,18 +96,18 @@ TEST(Policy, LogProbIsTheGaussianDensityOfTheUnclippedSample) {
   config::LearnConfig c = PaperLearn();
   c.set_initial_log_std(0.3);  // std 1.35: many samples fall outside [-1, 1]
   Learner learner(c);
-  Policy policy = learner.policy();
+  policy::Policy policy = learner.policy();
   const int n = 64;
-  Rng rng(2);
-  std::vector<double> obs(n * kObsDim), a(n * kActDim), lp(n), mean(n * kActDim);
+  random::Rng rng(2);
+  std::vector<double> obs(n * policy::kObsDim), a(n * policy::kActDim), lp(n), mean(n * policy::kActDim);
   rng.FillNormal(obs.data(), static_cast<int>(obs.size()));
   policy.Act(obs.data(), n, rng, a.data(), lp.data());
   policy.Mean(obs.data(), n, mean.data());
   int outside = 0;
   for (int i = 0; i < n; ++i) {
     double expected = 0;
-    for (int j = 0; j < kActDim; ++j) {
-      const double mu = mean[i * kActDim + j], x = a[i * kActDim + j], s = std::exp(0.3);
+    for (int j = 0; j < policy::kActDim; ++j) {
+      const double mu = mean[i * policy::kActDim + j], x = a[i * policy::kActDim + j], s = std::exp(0.3);
       outside += std::abs(x) > 1;
       expected += -0.5 * ((x - mu) / s) * ((x - mu) / s) - 0.3 - 0.91893853320467274178;
     }
@@ -120,7 +120,7 @@ TEST(Policy, LogProbIsTheGaussianDensityOfTheUnclippedSample) {
   for (int i = 0; i < n; ++i) EXPECT_NEAR(again[i], lp[i], 1e-4) << i;
   config::LearnConfig c2 = c;
   c2.set_seed(c.seed() + 1);
-  Policy other = Learner(c2).policy();
+  policy::Policy other = Learner(c2).policy();
   other.LogProb(obs.data(), n, a.data(), again.data());
   double max_diff = 0;
   for (int i = 0; i < n; ++i) max_diff = std::max(max_diff, std::abs(again[i] - lp[i]));
@@ -129,8 +129,8 @@ TEST(Policy, LogProbIsTheGaussianDensityOfTheUnclippedSample) {
 
 TEST(Policy, MeanIsDeterministicAndClipped) {
   Learner learner(PaperLearn());
-  Policy policy = learner.policy();
-  std::vector<double> obs(3 * kObsDim, 100.0), a1(3 * kActDim), a2(3 * kActDim);
+  policy::Policy policy = learner.policy();
+  std::vector<double> obs(3 * policy::kObsDim, 100.0), a1(3 * policy::kActDim), a2(3 * policy::kActDim);
   policy.Mean(obs.data(), 3, a1.data());
   policy.Mean(obs.data(), 3, a2.data());
   EXPECT_EQ(a1, a2);
@@ -145,10 +145,10 @@ TEST(Learner, FirstEpochRatioIsOneAgainstTheActingPolicy) {
   c.set_num_minibatches(1);
   c.set_learning_rate(1e-12);
   Learner learner(c);
-  Policy policy = learner.policy();
+  policy::Policy policy = learner.policy();
   SegmentBatch b;
   b.Resize(4, 50);
-  Rng rng(3);
+  random::Rng rng(3);
   rng.FillNormal(b.obs.data(), static_cast<int>(b.obs.size()));
   rng.FillNormal(b.reward.data(), b.rows());
   rng.FillNormal(b.last_obs.data(), static_cast<int>(b.last_obs.size()));
@@ -165,7 +165,7 @@ TEST(Learner, A2cTakesOneStepPerBatchAndPpoEpochsTimesMinibatches) {
   config::LearnConfig c = PaperLearn();
   SegmentBatch b;
   b.Resize(2, 30);
-  Rng rng(4);
+  random::Rng rng(4);
   rng.FillNormal(b.obs.data(), static_cast<int>(b.obs.size()));
   rng.FillNormal(b.actions.data(), static_cast<int>(b.actions.size()));
   rng.FillNormal(b.reward.data(), b.rows());
@@ -193,12 +193,12 @@ TEST(Learner, ThreadedUpdateMatchesOneThreadUpToRounding) {
   c.set_clip_range(0.2);
   SegmentBatch b;
   b.Resize(2, 61);
-  Rng rng(11);
+  random::Rng rng(11);
   rng.FillNormal(b.obs.data(), static_cast<int>(b.obs.size()));
   rng.FillNormal(b.reward.data(), b.rows());
   rng.FillNormal(b.last_obs.data(), static_cast<int>(b.last_obs.size()));
   Learner one(c);
-  Policy acting = one.policy();
+  policy::Policy acting = one.policy();
   acting.Act(b.obs.data(), b.rows(), rng, b.actions.data(), b.log_prob.data());
   StatusOr<UpdateStats> u1 = one.Update(b);
   ASSERT_TRUE(u1.ok()) << u1.message();
@@ -232,10 +232,10 @@ TEST(Learner, KlTargetStopsTheEpochsEarly) {
   Learner learner(c);
   SegmentBatch b;
   b.Resize(2, 100);
-  Rng rng(5);
+  random::Rng rng(5);
   rng.FillNormal(b.obs.data(), static_cast<int>(b.obs.size()));
   rng.FillNormal(b.reward.data(), b.rows());
-  Policy p = learner.policy();
+  policy::Policy p = learner.policy();
   p.Act(b.obs.data(), b.rows(), rng, b.actions.data(), b.log_prob.data());
   auto u = learner.Update(b);
   ASSERT_TRUE(u.ok());

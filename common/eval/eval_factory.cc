@@ -1,0 +1,19 @@
+#include "common/eval/eval_factory.h"
+
+#include "common/policy/policy_file.h"
+#include "common/policy/policy_controller.h"
+
+namespace truav::eval {
+
+StatusOr<std::unique_ptr<control::Controller>> MakeEvalController(const EvalArgs& args,
+                                                                  const sim::SimParams& params,
+                                                                  int num_envs) {
+  if (args.controller != "policy") return MakeController(args, params, num_envs);
+  const std::string name = "policy " + args.policy_path;
+  StatusOr<policy::Policy> policy = policy::LoadAnyPolicy(args.policy_path);
+  if (!policy.ok()) return policy.status().WithPrefix("--policy");
+  return std::unique_ptr<control::Controller>(
+      std::make_unique<policy::PolicyController>(std::move(policy).value(), name));
+}
+
+}  // namespace truav::eval

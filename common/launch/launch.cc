@@ -1,0 +1,266 @@
+#include "common/launch/launch.h"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+
+#include "common/launch/launch_security.h"
+#include "common/atomic_file.h"
+#include "common/config/load.h"
+#include "common/dds/config.h"
+#include "common/proc/supervisor.h"
+#include "common/proc/process.h"
+
+namespace truav::launch {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+// Echoes the complete lines appended to a file since the last call.
+class LogTail {
+ public:
+  explicit LogTail(std::string path) : path_(std::move(path)) {}
+  void Echo() {
+    std::ifstream in(path_, std::ios::binary);
+    if (!in) return;
+    in.seekg(offset_);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (in.eof()) break;  // partial last line: read it again next time
+      offset_ += static_cast<std::streamoff>(line.size()) + 1;
+      std::fprintf(stdout, "learner: %s\n", line.c_str());
+    }
+    std::fflush(stdout);
+  }
+
+ private:
+  std::string path_;
+  std::streamoff offset_ = 0;
+};
+
+int ExitCode(const proc::ChildEvent& e) { return e.signaled ? 128 + e.signal : e.exit_code; }
+
+std::string Describe(const proc::ChildEvent& e) {
+  return e.signaled ? "killed by signal " + std::to_string(e.signal)
+                    : "exited with code " + std::to_string(e.exit_code);
+}
+
+}  // namespace
+
+int DefaultActorCount() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n > 1 ? static_cast<int>(n) - 1 : 1;
+}
+
+std::string DefaultExecutable(const std::string& name) {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path sibling = self.parent_path() / name;
+    if (fs::exists(sibling, ec)) return sibling.string();
+  }
+  // Not found: the bare name, so that the error names the program (exec searches no PATH).
+  return name;
+}
+
+int RunLaunch(const LaunchOptions& o) {
+  StatusOr<config::RunConfig> config = config::LoadRunConfig(o.config_path, {"sim", "learn", "dist"});
+  if (!config.ok()) {
+    spdlog::error("{}", config.message());
+    return 1;
+  }
+  if (!o.tag && config.value().dist().run_tag() == proc::kAutoRunTag) {
+    // A tag of this run's own, kept in its config.pbtxt below. A resume keeps the tag the run
+    // already has, so that actors started for it elsewhere find the learner again.
+    std::string tag = proc::DeriveRunTag(o.run_dir);
+    const fs::path kept = fs::path(o.run_dir) / "config.pbtxt";
+    std::error_code ec;
+    if (o.resume && fs::exists(kept, ec)) {
+      StatusOr<config::RunConfig> before = config::LoadRunConfig(kept.string(), {"dist"});
+      if (before.ok() && before.value().dist().run_tag() != proc::kAutoRunTag) {
+        tag = before.value().dist().run_tag();
+      }
+    }
+    config.value().mutable_dist()->set_run_tag(tag);
+  }
+  StatusOr<proc::RunIdentity> run = proc::ResolveRun(config.value().dist(), o.domain, o.tag);
+  if (!run.ok()) {
+    spdlog::error("{}", run.message());
+    return 1;
+  }
+  // The run's config.pbtxt records the domain and tag the run really uses (flags included), so
+  // that truav-monitor --run-dir and a resume from that config find it.
+  config.value().mutable_dist()->set_domain_id(run.value().domain_id);
+  config.value().mutable_dist()->set_run_tag(run.value().run_tag);
+  if (o.run_dir.empty()) {
+    spdlog::error("--run-dir: must not be empty (it would write into the current directory)");
+    return 1;
+  }
+  if (o.actors < 0) {
+    spdlog::error("--actors: must be >= 1 (got {})", o.actors);
+    return 1;
+  }
+  const int actors = o.actors > 0 ? o.actors : DefaultActorCount();
+  {
+    // Each actor makes envs_per_actor segments per policy version; an iteration uses num_envs.
+    const int64_t made = int64_t{actors} * config.value().dist().envs_per_actor();
+    const int64_t used = config.value().learn().num_envs();
+    if (made > used) {
+      const int64_t fit = std::max<int64_t>(1, used / config.value().dist().envs_per_actor());
+      spdlog::warn("{} actors x {} environments (dist.envs_per_actor) make {} segments per policy "
+                   "version, but an iteration uses learn.num_envs = {}: about {:.0f}% of them "
+                   "will be dropped as stale. Use --actors {} or raise learn.num_envs to {}.",
+                   actors, config.value().dist().envs_per_actor(), made, used,
+                   100.0 * static_cast<double>(made - used) / static_cast<double>(made), fit,
+                   made);
+    }
+  }
+  const fs::path dir(o.run_dir), logs = dir / "logs";
+  std::error_code ec;
+  fs::create_directories(logs, ec);
+  if (ec) {
+    spdlog::error("{}: cannot create: {}", logs.string(), ec.message());
+    return 1;
+  }
+  const bool has_checkpoint = fs::exists((fs::path(o.run_dir) / "checkpoint.bin").string(), ec);
+  if (o.resume != has_checkpoint) {
+    spdlog::error("{}: {}", (fs::path(o.run_dir) / "checkpoint.bin").string(),
+                  o.resume ? "--resume given but there is no checkpoint"
+                           : "the run directory already has a checkpoint; pass --resume to "
+                             "continue it or use a new run directory");
+    return 1;
+  }
+  if (o.resume) {
+    // Refuse a checkpoint the learner would refuse before anything in the run dir changes: the
+    // learner program checks it (--check touches nothing).
+    const std::string learner_bin =
+        o.learner_bin.empty() ? DefaultExecutable("truav-learner") : o.learner_bin;
+    StatusOr<int> checked = proc::RunToCompletion({learner_bin, "--check", "--resume", "--config",
+                                                   o.config_path, "--run-dir", o.run_dir,
+                                                   "--log-level", "error"});
+    if (!checked.ok() || checked.value() != 0) {
+      spdlog::error("{}: the learner refuses to resume this run{}", o.run_dir,
+                    checked.ok() ? " (see its message above)" : ": " + checked.message());
+      return 1;
+    }
+  }
+  // The config used, merged over its base chain, next to the results; written atomically, so a
+  // full disk or a crash leaves the previous copy whole.
+  const std::string config_copy = (dir / "config.pbtxt").string();
+  Status written = WriteFileAtomically(
+      config_copy, "# The merged config of this run (written by truav-launch from " +
+                       o.config_path + ").\n" + config::ToText(config.value()));
+  if (!written.ok()) {
+    spdlog::error("{}", written.message());
+    return 1;
+  }
+
+  const std::string domain = std::to_string(run.value().domain_id);
+  const std::string& tag = run.value().run_tag;
+  // With --secure: CYCLONEDDS_URI=<base>,<its Security block> for each child.
+  std::optional<RunSecurity> security;
+  if (o.secure) {
+    std::vector<std::string> names{"learner", "monitor"};
+    for (int i = 0; i < actors; ++i) names.push_back("actor-" + std::to_string(i));
+    StatusOr<RunSecurity> made =
+        RunSecurity::Prepare(o.run_dir, run.value().domain_id, tag, names, dds::BaseConfigUri(),
+                             (logs / "security.log").string());
+    if (!made.ok()) {
+      spdlog::error("{}", made.message());
+      return 1;
+    }
+    security = made.value();
+    spdlog::info("truav-launch: DDS Security on, identities in {}; a monitor joins with "
+                 "CYCLONEDDS_URI='{}'",
+                 security->dir(), security->UriFor("monitor"));
+  }
+  auto secure_env = [&](const std::string& name) {
+    return security ? std::vector<std::string>{"CYCLONEDDS_URI=" + security->UriFor(name)}
+                    : std::vector<std::string>{};
+  };
+
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  proc::Supervisor supervisor;
+  proc::ChildSpec learner{"learner",
+                          {o.learner_bin.empty() ? DefaultExecutable("truav-learner") : o.learner_bin,
+                           "--config", config_copy, "--run-dir", o.run_dir, "--domain", domain,
+                           "--tag", tag, "--log-level", o.log_level},
+                          (logs / "learner.log").string(),
+                          false,
+                          secure_env("learner")};
+  if (o.resume) learner.argv.push_back("--resume");
+  if (o.record_segments) learner.argv.push_back("--record-segments");
+  StatusOr<pid_t> pid = supervisor.Start(learner);
+  if (!pid.ok()) {
+    spdlog::error("starting the learner: {}", pid.message());
+    return 1;
+  }
+  spdlog::info("truav-launch: run dir {}, domain {}, tag {}; learner pid {}", o.run_dir, domain,
+               tag, pid.value());
+  std::vector<std::string> actor_names;
+  for (int i = 0; i < actors; ++i) {
+    proc::ChildSpec a{"actor-" + std::to_string(i),
+                      {o.actor_bin.empty() ? DefaultExecutable("truav-actor") : o.actor_bin,
+                       "--config", config_copy, "--actor-id", std::to_string(i), "--domain",
+                       domain, "--tag", tag, "--log-level", o.log_level},
+                      (logs / ("actor-" + std::to_string(i) + ".log")).string(),
+                      true,
+                      secure_env("actor-" + std::to_string(i))};
+    pid = supervisor.Start(a);
+    if (!pid.ok()) {
+      spdlog::error("starting {}: {}", a.name, pid.message());
+      supervisor.Stop({}, SIGTERM, 10s);
+      return 1;
+    }
+    spdlog::info("{} pid {}", a.name, pid.value());
+    actor_names.push_back(a.name);
+  }
+
+  LogTail tail((logs / "learner.log").string());
+  int exit_code = -1;
+  while (exit_code < 0) {
+    timespec wait{0, 200'000'000};  // the supervisor is polled between signals
+    const int sig = sigtimedwait(&stop_signals, nullptr, &wait);
+    tail.Echo();
+    if (sig == SIGINT || sig == SIGTERM) {
+      spdlog::info("signal {}: stopping the learner (final checkpoint), then the actors", sig);
+      for (const proc::ChildEvent& e : supervisor.Stop({"learner"}, SIGTERM, 60s)) {
+        exit_code = ExitCode(e);
+      }
+      if (exit_code < 0) exit_code = 0;
+      break;
+    }
+    for (const proc::ChildEvent& e : supervisor.Poll()) {
+      if (e.name == "learner") {
+        spdlog::info("learner {}", Describe(e));
+        exit_code = ExitCode(e);
+      } else if (e.restarted) {
+        spdlog::warn("{} {}; restarted (pid {})", e.name, Describe(e), e.new_pid);
+      } else {
+        spdlog::error("{} {}; not restarted (restart limit)", e.name, Describe(e));
+      }
+    }
+  }
+  tail.Echo();
+  supervisor.Stop(actor_names, SIGTERM, 10s);
+  spdlog::info("truav-launch: done (exit code {}); logs in {}", exit_code, logs.string());
+  return exit_code;
+}
+
+}  // namespace truav::launch

@@ -1,0 +1,54 @@
+#include "learner/algorithm.h"
+
+namespace truav::learner {
+namespace {
+
+LossOptions CommonLoss(const config::LearnConfig& c) {
+  LossOptions o;
+  o.entropy_coef = c.entropy_coef();
+  o.value_coef = c.value_coef();
+  return o;
+}
+
+class Ppo final : public Algorithm {
+ public:
+  explicit Ppo(const config::LearnConfig& c) : config_(c) {}
+  std::string_view name() const override { return "PPO"; }
+  UpdatePlan Plan() const override { return {config_.epochs(), config_.num_minibatches(), true}; }
+  LossOptions Loss() const override {
+    LossOptions o = CommonLoss(config_);
+    o.kind = LossKind::kPpo;
+    o.clip_range = config_.clip_range();
+    o.value_clip_range = config_.value_clip_range();
+    return o;
+  }
+
+ private:
+  config::LearnConfig config_;
+};
+
+class A2c final : public Algorithm {
+ public:
+  explicit A2c(const config::LearnConfig& c) : config_(c) {}
+  std::string_view name() const override { return "A2C"; }
+  UpdatePlan Plan() const override { return {1, 1, false}; }
+  LossOptions Loss() const override {
+    LossOptions o = CommonLoss(config_);
+    o.kind = LossKind::kA2c;
+    o.clip_range = config_.clip_range();
+    o.value_clip_range = config_.value_clip_range();
+    return o;
+  }
+
+ private:
+  config::LearnConfig config_;
+};
+
+}  // namespace
+
+std::shared_ptr<const Algorithm> MakeAlgorithm(const config::LearnConfig& config) {
+  if (config.algorithm() == config::ALGORITHM_A2C) return std::make_shared<A2c>(config);
+  return std::make_shared<Ppo>(config);
+}
+
+}  // namespace truav::learner

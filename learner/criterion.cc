@@ -1,0 +1,53 @@
+#include "learner/criterion.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "common/eval/episode_stats.h"
+#include "common/eval/evaluate.h"
+#include "common/policy/policy_controller.h"
+
+namespace truav::learner {
+
+CriterionCheck::CriterionCheck(const sim::SimParams& params,
+                               const config::StopAtCriterion& criterion)
+    : params_(params), criterion_(criterion) {}
+
+CriterionResult CriterionCheck::Check(const policy::Policy& policy) const {
+  const auto start = std::chrono::steady_clock::now();
+  policy::PolicyController controller(policy, "validation");
+  eval::EvalOptions o;
+  o.episodes = criterion_.episodes();
+  o.seed = criterion_.seed();
+  o.initial = sim::InitialMode::kRandom;
+  o.batch = 256;
+  // More failures than this and the success bound cannot hold any more.
+  const int allowed_failures = static_cast<int>(
+      std::floor((1.0 - criterion_.min_success_rate()) * criterion_.episodes() + 1e-9));
+  o.stop_early = [allowed_failures](int done, int successes) {
+    return done - successes > allowed_failures;
+  };
+  const std::vector<eval::EpisodeRecord> records = eval::RunEpisodes(params_, controller, o, nullptr);
+
+  // The same statistics truav-eval reports (angles in degrees).
+  const eval::Summary sum = eval::Summarize(records);
+  CriterionResult r;
+  r.episodes = sum.episodes();
+  r.gave_up_early = r.episodes < criterion_.episodes();
+  r.success_rate = sum.success_rate();
+  r.mean_abs_final_angle_deg = {sum.final_roll_deg().mean_abs(), sum.final_pitch_deg().mean_abs(),
+                                sum.final_yaw_deg().mean_abs()};
+  r.mean_final_speed_m_s = sum.final_speed_m_s().mean();
+  bool angles_ok = true;
+  for (double a : r.mean_abs_final_angle_deg) {
+    angles_ok = angles_ok && a < criterion_.max_mean_abs_angle_deg();
+  }
+  r.met = !r.gave_up_early && r.episodes > 0 &&
+          r.success_rate >= criterion_.min_success_rate() - 1e-12 && angles_ok &&
+          r.mean_final_speed_m_s >= criterion_.min_mean_speed_m_s() &&
+          r.mean_final_speed_m_s <= criterion_.max_mean_speed_m_s();
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace truav::learner

@@ -1,0 +1,40 @@
+// The learner's check of its current policy against a success criterion on a validation set
+// (dist.stop_at_criterion): the deterministic policy on episodes from Table 2's random starts of
+// a seed of its own, in this process.
+#pragma once
+
+#include <array>
+
+#include "common/sim/params.h"
+#include "common/policy/policy.h"
+#include "truav/dist.pb.h"
+
+namespace truav::learner {
+
+struct CriterionResult {
+  bool met = false;
+  // Episodes evaluated: fewer than asked when the check gave up early (too many failures).
+  int episodes = 0;
+  bool gave_up_early = false;
+  double success_rate = 0;
+  std::array<double, 3> mean_abs_final_angle_deg{};  // roll, pitch, yaw
+  double mean_final_speed_m_s = 0;
+  double seconds = 0;                                // wall time of the check
+};
+
+class CriterionCheck {
+ public:
+  // `params`: the evaluation task (sim.max_steps episodes, Table 2's starts); `criterion` passed
+  // the dist rules.
+  CriterionCheck(const sim::SimParams& params, const config::StopAtCriterion& criterion);
+
+  CriterionResult Check(const policy::Policy& policy) const;
+
+  const config::StopAtCriterion& criterion() const { return criterion_; }
+
+ private:
+  sim::SimParams params_;
+  config::StopAtCriterion criterion_;
+};
+
+}  // namespace truav::learner

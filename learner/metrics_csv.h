@@ -1,0 +1,43 @@
+// <run-dir>/metrics.csv: one row of LearnerMetrics per iteration. The header is written when the
+// file is new or empty; an existing file (a resumed run) is appended to, after the rows of the
+// iterations the resumed learner will redo have been dropped.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+#include "common/dds/messages.h"
+#include "common/status.h"
+
+namespace truav::learner {
+
+// Drops the rows of a CSV with a header whose first column, an iteration, is above `iteration`,
+// and a torn last line (a learner killed mid-write), rewriting it atomically. A missing file is
+// left missing.
+Status TruncateCsvAfterIteration(const std::string& path, int64_t iteration);
+
+class MetricsCsv {
+ public:
+  // Opens (creates) path for appending, first dropping every row whose iteration (the first
+  // column) is above `keep_through_iteration` and any torn last line. Error when it cannot be
+  // opened or rewritten.
+  static StatusOr<MetricsCsv> Open(const std::string& path, int64_t keep_through_iteration);
+  MetricsCsv(MetricsCsv&& other) noexcept : path_(std::move(other.path_)), f_(other.f_) {
+    other.f_ = nullptr;
+  }
+  MetricsCsv& operator=(MetricsCsv&&) = delete;
+  ~MetricsCsv();
+
+  // Appends one row and flushes it to the OS (a killed learner leaves whole rows).
+  Status Append(const dds::LearnerMetrics& m);
+  // The header line (without '\n').
+  static std::string Header();
+
+ private:
+  MetricsCsv(std::string path, FILE* f) : path_(std::move(path)), f_(f) {}
+  std::string path_;
+  FILE* f_ = nullptr;
+};
+
+}  // namespace truav::learner
