@@ -117,15 +117,14 @@ Status Actor::TakeWeights(dds::Duration timeout) {
 
 StatusOr<bool> Actor::AwaitPolicy(const std::atomic<bool>& stop) {
   // Newer weights may have arrived during the last rollout.
-  Status s = TakeWeights(dds::Duration::zero());
-  if (!s.ok()) return s;
+  RETURN_IF_ERROR(TakeWeights(dds::Duration::zero()));
   const auto start = clock_->Now();
   auto next_log = start + options_.weights_log_period;
   while (!has_policy_ || rollouts_left_ <= 0) {
     if (stop.load()) return false;
     MaybePublishStatus();
-    s = TakeWeights(std::min<dds::Duration>(kStopCheckPeriod, options_.status_period));
-    if (!s.ok()) return s;
+    RETURN_IF_ERROR(
+        TakeWeights(std::min<dds::Duration>(kStopCheckPeriod, options_.status_period)));
     const auto now = clock_->Now();
     if (now >= next_log && (!has_policy_ || rollouts_left_ <= 0)) {
       const double waited = std::chrono::duration<double>(now - start).count();
@@ -280,9 +279,8 @@ void Actor::PublishStatus() {
 
 Status Actor::Run(const std::atomic<bool>& stop) {
   while (!stop.load()) {
-    StatusOr<bool> ready = AwaitPolicy(stop);
-    if (!ready.ok()) return ready.status();
-    if (!ready.value()) break;
+    ASSIGN_OR_RETURN(const bool ready, AwaitPolicy(stop));
+    if (!ready) break;
     Rollout();
   }
   PublishStatus();

@@ -194,8 +194,7 @@ bool Learner::Step(const SegmentBatch& b, const int* idx, int n, double lr, Upda
 }
 
 StatusOr<UpdateStats> Learner::Update(const SegmentBatch& b) {
-  Status valid = b.Validate();
-  if (!valid.ok()) return valid;
+  RETURN_IF_ERROR(b.Validate());
   UpdateStats stats;
   stats.learning_rate = CurrentLearningRate();
   const int N = b.rows();

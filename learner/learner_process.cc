@@ -195,8 +195,8 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
   const dds::Clock& clock = io.clock ? *io.clock : dds::SystemClock::Instance();
   const std::filesystem::path dir(options.run_dir);
   // A resumed learner redoes the iterations after its checkpoint: their old rows go.
-  StatusOr<MetricsCsv> csv = MetricsCsv::Open((dir / "metrics.csv").string(), learner.iteration());
-  if (!csv.ok()) return csv.status();
+  ASSIGN_OR_RETURN(MetricsCsv csv,
+                   MetricsCsv::Open((dir / "metrics.csv").string(), learner.iteration()));
   if (options.keep_policy_every > 0) {
     std::error_code ec;
     std::filesystem::create_directories(dir / "policies", ec);
@@ -260,8 +260,7 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
   FILE* validation = nullptr;
   if (options.criterion != nullptr) {
     const std::filesystem::path vpath = dir / "validation.csv";
-    Status t = TruncateCsvAfterIteration(vpath.string(), learner.iteration());
-    if (!t.ok()) return t;
+    RETURN_IF_ERROR(TruncateCsvAfterIteration(vpath.string(), learner.iteration()));
     const bool fresh = !std::filesystem::exists(vpath);
     validation = std::fopen(vpath.string().c_str(), "a");
     if (validation == nullptr) return Status::Unavailable("{}: cannot open", vpath.string());
@@ -353,7 +352,7 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
     m.env_steps_per_s = wall > 0 ? static_cast<double>(batch_steps) / wall : 0;
     Status ms = io.metrics->Publish(m);
     if (!ms.ok()) spdlog::warn("publishing metrics: {}", ms.message());
-    result = csv.value().Append(m);
+    result = csv.Append(m);
     if (!result.ok()) break;
     // The row goes to metrics.csv before the checkpoint: a learner killed in between leaves a
     // row past its checkpoint, which the resume truncates, never a checkpoint without its row.

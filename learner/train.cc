@@ -6,13 +6,11 @@ Status Train(ExperienceSource& source, Learner& learner, int iterations,
              const std::function<void(const IterationReport&)>& on_iteration) {
   SegmentBatch batch;
   for (int i = 0; i < iterations; ++i) {
-    Status s = source.Collect(learner.policy(), &batch);
-    if (!s.ok()) return s;
-    StatusOr<UpdateStats> u = learner.Update(batch);
-    if (!u.ok()) return u.status();
+    RETURN_IF_ERROR(source.Collect(learner.policy(), &batch));
+    ASSIGN_OR_RETURN(const UpdateStats u, learner.Update(batch));
     IterationReport r;
     r.iteration = learner.iteration();
-    r.update = u.value();
+    r.update = u;
     r.episodes = static_cast<int>(batch.episodes.size());
     for (const EpisodeSummary& e : batch.episodes) {
       r.mean_episode_return += e.total_reward;

@@ -68,7 +68,7 @@ void ReleaseDomain(uint32_t id) {
 }  // namespace
 
 StatusOr<std::shared_ptr<Participant>> Participant::Create(const ParticipantOptions& options) {
-  if (Status s = CheckRunTag(options.run_tag); !s.ok()) return s;
+  RETURN_IF_ERROR(CheckRunTag(options.run_tag));
   if (options.domain_id > 230)
     return Status::InvalidArgument("DDS domain id {} out of range [0, 230]", options.domain_id);
   const bool explicit_domain = !options.config.empty();
@@ -78,10 +78,10 @@ StatusOr<std::shared_ptr<Participant>> Participant::Create(const ParticipantOpti
   const std::string effective = explicit_domain ? options.config : (env_uri ? env_uri : "");
   const bool secured = HasSecurity(effective);
   if (secured) {
-    if (Status s = CheckSecurityFiles(effective); !s.ok()) return s;
+    RETURN_IF_ERROR(CheckSecurityFiles(effective));
   }
   if (explicit_domain) {
-    if (Status s = AcquireDomain(options.domain_id, options.config); !s.ok()) return s;
+    RETURN_IF_ERROR(AcquireDomain(options.domain_id, options.config));
   }
   dds_qos_t* qos = dds_create_qos();
   if (!options.user_data.empty())

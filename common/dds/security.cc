@@ -49,14 +49,13 @@ bool LooksRight(const std::string& element, const std::string& head) {
 }  // namespace
 
 StatusOr<std::vector<SecurityFile>> SecurityFilesInConfig(const std::string& config) {
-  StatusOr<std::vector<std::string>> texts = ConfigTexts(config);
-  if (!texts.ok()) return texts.status();
+  ASSIGN_OR_RETURN(const std::vector<std::string> texts, ConfigTexts(config));
   static const std::regex kSecurity(R"(<Security\b[^>]*>([\s\S]*?)</Security\s*>)");
   static const std::regex kFile(
       R"(<(IdentityCA|IdentityCertificate|PrivateKey|PermissionsCA|Governance|Permissions)\s*>)"
       R"(\s*([^<]*?)\s*</\1\s*>)");
   std::vector<SecurityFile> files;
-  for (const std::string& text : texts.value()) {
+  for (const std::string& text : texts) {
     for (auto s = std::sregex_iterator(text.begin(), text.end(), kSecurity);
          s != std::sregex_iterator(); ++s) {
       const std::string block = (*s)[1].str();
@@ -84,9 +83,8 @@ bool HasSecurity(const std::string& config) {
 }
 
 Status CheckSecurityFiles(const std::string& config) {
-  StatusOr<std::vector<SecurityFile>> files = SecurityFilesInConfig(config);
-  if (!files.ok()) return files.status();
-  for (const SecurityFile& f : files.value()) {
+  ASSIGN_OR_RETURN(const std::vector<SecurityFile> files, SecurityFilesInConfig(config));
+  for (const SecurityFile& f : files) {
     const std::string what = "DDS Security " + f.element + " file " + f.path;
     std::ifstream in(f.path, std::ios::binary);
     if (!in) return Status::NotFound("{}: cannot be read (missing or no permission)", what);

@@ -48,8 +48,7 @@ StatusOr<RunSecurity> RunSecurity::Prepare(const std::string& run_dir, uint32_t 
       "make_identities", {script, dir, std::to_string(domain_id), run_tag}, log_path, false, {}};
   spec.argv.insert(spec.argv.end(), names.begin(), names.end());
   proc::Supervisor sup;
-  StatusOr<pid_t> pid = sup.Start(spec);
-  if (!pid.ok()) return pid.status();
+  RETURN_IF_ERROR(sup.Start(spec));
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   int code = -1;
   while (code < 0) {

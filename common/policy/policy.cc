@@ -185,8 +185,8 @@ StatusOr<Policy> Policy::FromProto(const learn::PolicyState& p) {
     return Status::InvalidArgument("policy: made for {} observations and {} actions, this build uses {} and {}", p.obs_dim(), p.act_dim(), kObsDim, kActDim);
   }
   MlpShape shape;
-  StatusOr<std::vector<float>> params = MlpFromProto(p.net(), kObsDim, kActDim, "policy.net", &shape);
-  if (!params.ok()) return params.status();
+  ASSIGN_OR_RETURN(std::vector<float> params,
+                   MlpFromProto(p.net(), kObsDim, kActDim, "policy.net", &shape));
   if (p.log_std_size() != kActDim) {
     return Status::InvalidArgument("policy.log_std: {} values, expected {}", p.log_std_size(), kActDim);
   }
@@ -194,18 +194,17 @@ StatusOr<Policy> Policy::FromProto(const learn::PolicyState& p) {
   for (float v : log_std) {
     if (!std::isfinite(v)) return Status::InvalidArgument("policy.log_std: non-finite value");
   }
-  StatusOr<ObsNormalizer> norm = NormalizerFromProto(p.normalizer(), kObsDim, "policy");
-  if (!norm.ok()) return norm.status();
+  ASSIGN_OR_RETURN(ObsNormalizer norm, NormalizerFromProto(p.normalizer(), kObsDim, "policy"));
   // Finite actions for every observation: the normaliser clips (else observations of a physical
   // vehicle stay below 1e6 in SI units), and the network cannot overflow float from there.
-  const double bound = OutputBound(shape, params.value().data(),
-                                   norm.value().enabled() ? norm.value().clip() : kMaxObservation);
+  const double bound =
+      OutputBound(shape, params.data(), norm.enabled() ? norm.clip() : kMaxObservation);
   if (!(bound < kMaxOutputBound)) {
-    return Status::InvalidArgument("policy.net: outputs can overflow (bound {} for inputs within +-{}): weights far beyond a trained network's", bound, norm.value().enabled() ? norm.value().clip()
-                                                               : kMaxObservation);
+    return Status::InvalidArgument("policy.net: outputs can overflow (bound {} for inputs within +-{}): weights far beyond a trained network's", bound,
+        norm.enabled() ? norm.clip() : kMaxObservation);
   }
-  return Policy(std::move(shape), std::move(params).value(), std::move(log_std),
-                std::move(norm).value(), p.version());
+  return Policy(std::move(shape), std::move(params), std::move(log_std), std::move(norm),
+                p.version());
 }
 
 }  // namespace truav::policy

@@ -117,14 +117,13 @@ std::string UserDataField(const std::string& user_data, const std::string& key) 
 
 Status RefuseSecondLearner(const std::shared_ptr<dds::Participant>& self, const RunIdentity& run,
                            std::chrono::milliseconds window) {
-  StatusOr<std::unique_ptr<dds::ParticipantDiscovery>> d = dds::ParticipantDiscovery::Create(self);
-  if (!d.ok()) return d.status();
+  ASSIGN_OR_RETURN(const std::unique_ptr<dds::ParticipantDiscovery> d,
+                   dds::ParticipantDiscovery::Create(self));
   const std::string host = HostName();
   const auto deadline = std::chrono::steady_clock::now() + window;
   for (;;) {
-    StatusOr<std::vector<dds::DiscoveredParticipant>> alive = d.value()->Alive();
-    if (!alive.ok()) return alive.status();
-    for (const dds::DiscoveredParticipant& p : alive.value()) {
+    ASSIGN_OR_RETURN(const std::vector<dds::DiscoveredParticipant> alive, d->Alive());
+    for (const dds::DiscoveredParticipant& p : alive) {
       if (p.self || UserDataField(p.user_data, "role") != "learner" ||
           UserDataField(p.user_data, "tag") != run.run_tag)
         continue;
@@ -142,9 +141,8 @@ Status RefuseSecondLearner(const std::shared_ptr<dds::Participant>& self, const 
 
 StatusOr<std::shared_ptr<dds::Participant>> JoinRun(const RunIdentity& run,
                                                     const std::string& user_data) {
-  StatusOr<std::string> uri = dds::UseDefaultConfigIfUnset();
-  if (!uri.ok()) return uri.status();
-  spdlog::debug("DDS configuration: {}", uri.value());
+  ASSIGN_OR_RETURN(const std::string uri, dds::UseDefaultConfigIfUnset());
+  spdlog::debug("DDS configuration: {}", uri);
   dds::ParticipantOptions o;
   o.domain_id = run.domain_id;
   o.run_tag = run.run_tag;
