@@ -1,6 +1,8 @@
 if(TRUAV_BUILD_TESTS)
   truav_test(truav_common_tests LIBS truav_sim truav_config SOURCES
     atomic_file_test.cc
+    data_files_test.cc
+    status_test.cc
     config_test.cc
     config_rules_test.cc
     dynamics_test.cc
@@ -24,7 +26,8 @@ if(TRUAV_BUILD_TESTS)
     string(APPEND truav_fingerprint "-generic")
   endif()
   target_compile_definitions(truav_common_tests PRIVATE
-                             TRUAV_BUILD_FINGERPRINT="${truav_fingerprint}")
+                             TRUAV_BUILD_FINGERPRINT="${truav_fingerprint}"
+                             TRUAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 if(TRUAV_BUILD_BENCHMARKS)
   truav_bench(truav_env_bench LIBS truav_sim SOURCES env_bench.cc)
