@@ -114,6 +114,12 @@ foreach(entry IN LISTS TRUAV_RUNTIME_FILES)
     install(FILES ${src} DESTINATION ${CMAKE_INSTALL_DATADIR}/truav/${dst_dir})
   endif()
 endforeach()
+# The example configs too (truav-eval's default config is configs/paper.pbtxt among them).
+file(GLOB_RECURSE TRUAV_CONFIG_FILES RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/configs/*.pbtxt)
+foreach(cfg IN LISTS TRUAV_CONFIG_FILES)
+  configure_file(${cfg} ${TRUAV_DATA_DIR}/${cfg} COPYONLY)
+endforeach()
 install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/truav/configs
         FILES_MATCHING PATTERN "*.pbtxt")
 install(TARGETS truav-learner truav-actor truav-launch truav-monitor truav-eval truav-export

@@ -17,7 +17,7 @@ namespace truav::eval {
 struct EvalArgs {
   std::string controller = "pid";          // "pid", or "policy" (set by --policy)
   std::string policy_path;                 // --policy: a policy file or a learner checkpoint
-  std::string config_path = "configs/paper.pbtxt";
+  std::string config_path = DataFilePath("configs/paper.pbtxt");  // a copy of configs/paper.pbtxt
   int episodes = 1000;
   uint64_t seed = 0;
   std::string initial = "random";          // "random" (Table 2) or "level"
