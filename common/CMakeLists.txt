@@ -16,6 +16,10 @@ add_library(truav_common STATIC
 target_include_directories(truav_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(truav_common PUBLIC truav_proto Eigen3::Eigen spdlog::spdlog)
 
+# truav-config: prints fields of a resolved, validated config (scripts read values through it).
+add_executable(truav-config config/config_main.cc)
+target_link_libraries(truav-config PRIVATE truav_common CLI11::CLI11)
+
 add_subdirectory(control)  # classical baseline controller
 add_subdirectory(eval)     # evaluation of controllers, truav-eval
 add_subdirectory(dds)      # DDS transport shared by actor and learner

@@ -1,6 +1,6 @@
 // truav-eval: evaluates a controller (the PID baseline or a trained policy) on many episodes of
-// the tilt-rotor transition and writes summary.json, config.pbtxt and steps.csv to --out
-// (see common/eval/cli.h).
+// the tilt-rotor transition and writes summary.json, config.pbtxt, finals.csv, steps_agg.csv and
+// steps.csv to --out (see common/eval/cli.h).
 #include <spdlog/spdlog.h>
 
 #include "learner/eval_factory.h"

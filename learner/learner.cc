@@ -279,6 +279,7 @@ learn::LearnerState Learner::ToProto() const {
   p.mutable_adam_v()->Add(adam_.v().data(), adam_.v().data() + adam_.v().size());
   p.set_adam_steps(adam_.steps());
   p.set_iteration(iteration_);
+  p.set_training_time_s(training_time_s_);
   for (uint64_t w : rng_.state()) p.add_rng_state(w);
   *p.mutable_reward_scaler() = reward_scaler_.ToProto();
   return p;
@@ -319,6 +320,9 @@ StatusOr<Learner> Learner::FromProto(const learn::LearnerState& p) {
   if (p.adam_steps() < 0 || p.iteration() < 0) {
     return Status::Error("learner: adam_steps and iteration must be >= 0");
   }
+  if (!std::isfinite(p.training_time_s()) || p.training_time_s() < 0) {
+    return Status::Error("learner.training_time_s: must be finite and >= 0");
+  }
   if (p.rng_state_size() != 4 || (p.rng_state(0) | p.rng_state(1) | p.rng_state(2) |
                                   p.rng_state(3)) == 0) {
     return Status::Error("learner.rng_state: must be 4 words, not all zero");
@@ -332,6 +336,7 @@ StatusOr<Learner> Learner::FromProto(const learn::LearnerState& p) {
   l.normalizer_ = pol.normalizer();
   l.adam_.Set(p.adam_steps(), m, v);
   l.iteration_ = p.iteration();
+  l.training_time_s_ = p.training_time_s();
   l.rng_.set_state({p.rng_state(0), p.rng_state(1), p.rng_state(2), p.rng_state(3)});
   l.SyncPolicy();
   return l;

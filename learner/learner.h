@@ -54,6 +54,10 @@ class Learner {
   // The current policy (version = iteration), kept in sync by Update.
   const Policy& policy() const { return policy_; }
   int64_t iteration() const { return iteration_; }
+  // Learner wall time spent on this training so far, over every process of the run (s); kept in
+  // the checkpoint. Set by the learner process; Update does not change it.
+  double training_time_s() const { return training_time_s_; }
+  void set_training_time_s(double seconds) { training_time_s_ = seconds; }
   const config::LearnConfig& config() const { return config_; }
   const ActorCriticLayout& layout() const { return layout_; }
   const ParamVector& params() const { return params_; }
@@ -89,6 +93,7 @@ class Learner {
   ObsNormalizer normalizer_;
   RewardScaler reward_scaler_;
   int64_t iteration_ = 0;
+  double training_time_s_ = 0;
   Policy policy_;
 
   // Per-row buffers of the current batch.

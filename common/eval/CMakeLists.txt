@@ -3,6 +3,7 @@
 add_library(truav_eval STATIC
   episode_stats.cc
   step_csv.cc
+  tables.cc
   evaluate.cc
   cli.cc
 )

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "common/config/load.h"
 #include "common/control/pid_controller.h"
@@ -37,7 +38,9 @@ void AddEvalFlags(CLI::App& app, EvalArgs* a) {
                  "linear, power, sine or quadratic (default: the config's)");
   app.add_option("--out", a->out_dir, "Output directory (must be absent or empty)")->required();
   app.add_flag("--force", a->force, "Write into a non-empty --out, replacing its files");
-  app.add_option("--csv-episodes", a->csv_episodes, "Episodes written to steps.csv (0: none)")
+  app.add_option("--csv-episodes", a->csv_episodes,
+                 "Episodes written to steps.csv, every step in full (0: none; finals.csv and "
+                 "steps_agg.csv always cover every episode)")
       ->capture_default_str();
   app.add_option("--batch", a->batch, "Environment instances stepped at once")
       ->capture_default_str();
@@ -189,8 +192,9 @@ Status RunEval(const EvalArgs& a, const ControllerFactory& factory) {
   };
   spdlog::info("evaluating '{}' on {} episodes ({} initial states, seed {}, config {})",
                a.controller, a.episodes, a.initial, a.seed, a.config_path);
+  StepAggregates steps;
   const std::vector<EpisodeRecord> records =
-      RunEpisodes(params, *controller.value(), o, o.csv_episodes > 0 ? &csv : nullptr);
+      RunEpisodes(params, *controller.value(), o, o.csv_episodes > 0 ? &csv : nullptr, &steps);
   const double wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (csv.is_open()) {
     csv.close();
@@ -218,6 +222,11 @@ Status RunEval(const EvalArgs& a, const ControllerFactory& factory) {
   }
   if (Status s = WriteFile(out / "summary.json", text); !s.ok()) return s;
   if (Status s = WriteFile(out / "config.pbtxt", config::ToText(cfg.value())); !s.ok()) return s;
+  std::ostringstream finals, aggregates;
+  WriteFinalsCsv(finals, records);
+  steps.Write(aggregates);
+  if (Status s = WriteFile(out / "finals.csv", finals.str()); !s.ok()) return s;
+  if (Status s = WriteFile(out / "steps_agg.csv", aggregates.str()); !s.ok()) return s;
   spdlog::info("success rate {:.1f} % ({}/{}), final pitch {:.2f} +- {:.2f} deg, speed {:.2f} m/s",
                100.0 * summary.success_rate(), summary.successes(), summary.episodes(),
                summary.final_pitch_deg().mean(), summary.final_pitch_deg().std(),

@@ -55,7 +55,9 @@ StatusOr<std::unique_ptr<control::Controller>> MakeController(const EvalArgs& ar
                                                               int num_envs);
 
 // Validates, loads the config, runs the evaluation and writes summary.json, config.pbtxt,
-// steps.csv (and plot.png with --plot) into args.out_dir. Logs progress through spdlog.
+// finals.csv and steps_agg.csv (every episode, common/eval/tables.h), steps.csv (the first
+// --csv-episodes episodes) and plot.png (with --plot) into args.out_dir. Logs progress through
+// spdlog.
 Status RunEval(const EvalArgs& args, const ControllerFactory& factory = MakeController);
 
 }  // namespace truav::eval

@@ -29,12 +29,14 @@ void EpisodeAccumulator::Clear() { *this = EpisodeAccumulator(); }
 
 void EpisodeAccumulator::Add(const sim::Snapshot& s) {
   sum_euler2_ += s.euler_rad.squaredNorm();
-  double abs_a = 0, jitter = 0;
+  double abs_a = 0, jitter = 0, throttle = 0;
   for (int m = 0; m < sim::kActDim; ++m) {
     abs_a += std::abs(s.action[m]);
+    throttle += 0.5 * (s.action[m] + 1.0);
     jitter += std::abs(s.action[m] - prev_a_[m]);
   }
   sum_abs_a_ += abs_a / sim::kActDim;
+  sum_throttle_ += throttle / sim::kActDim;
   if (steps_ > 0) sum_jitter_ += jitter / sim::kActDim;
   prev_a_ = s.action;
   last_ = s;
@@ -48,7 +50,10 @@ EpisodeRecord EpisodeAccumulator::Finish(uint64_t episode_id, bool terminated,
   r.terminated = terminated;
   r.length_steps = steps_;
   r.success = IsSuccess(p.success, p.episode.target(), p.max_steps, terminated, last_);
-  for (int k = 0; k < 3; ++k) r.final_euler_rad[k] = last_.euler_rad[k];
+  for (int k = 0; k < 3; ++k) {
+    r.final_euler_rad[k] = last_.euler_rad[k];
+    r.final_position_m[k] = last_.position_W[k];
+  }
   if (!terminated && last_.step >= p.max_steps) {
     const sim::SuccessMisses<double> m = Misses(p.success, p.episode.target(), last_);
     r.failed_attitude = m.attitude != 0;
@@ -64,6 +69,7 @@ EpisodeRecord EpisodeAccumulator::Finish(uint64_t episode_id, bool terminated,
   r.non_finite = !(last_.position_W.allFinite() && last_.velocity_W.allFinite() &&
                    last_.euler_rad.allFinite() && last_.rates_B.allFinite());
   r.mean_abs_action = sum_abs_a_ / n;
+  r.mean_throttle = sum_throttle_ / n;
   r.mean_action_jitter = steps_ > 1 ? sum_jitter_ / (steps_ - 1) : 0.0;
   return r;
 }

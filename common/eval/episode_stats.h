@@ -21,12 +21,14 @@ struct EpisodeRecord {
   bool non_finite = false;        // the simulation went non-finite (ended as a crash)
   int length_steps = 0;
   std::array<double, 3> final_euler_rad{};
+  std::array<double, 3> final_position_m{};  // world x, y, z at the last step
   double final_speed_m_s = 0;     // world forward speed vx at the last step
   double final_altitude_error_m = 0;  // z - target_z
   double final_lateral_error_m = 0;   // y - target_y
   double rms_attitude_error_rad = 0;  // sqrt(mean over steps of |euler|^2)
   double mean_abs_action = 0;     // mean over steps and motors of |a|
   double mean_action_jitter = 0;  // mean over steps t >= 2 and motors of |a_t - a_{t-1}|
+  double mean_throttle = 0;       // mean over steps and motors of the throttle (a + 1) / 2
 };
 
 // Success of an episode that ended in state `last`: it was not terminated, reached
@@ -44,7 +46,7 @@ class EpisodeAccumulator {
 
  private:
   int steps_ = 0;
-  double sum_euler2_ = 0, sum_abs_a_ = 0, sum_jitter_ = 0;
+  double sum_euler2_ = 0, sum_abs_a_ = 0, sum_jitter_ = 0, sum_throttle_ = 0;
   std::array<double, sim::kActDim> prev_a_{};
   sim::Snapshot last_;
 };

@@ -10,7 +10,7 @@ int BatchSize(const EvalOptions& o) { return std::max(1, std::min(o.batch, o.epi
 
 std::vector<EpisodeRecord> RunEpisodes(const sim::SimParams& params,
                                        control::Controller& controller, const EvalOptions& o,
-                                       std::ostream* csv) {
+                                       std::ostream* csv, StepAggregates* steps) {
   sim::BatchEnv::Options env_options;
   env_options.num_envs = BatchSize(o);
   env_options.seed = o.seed;
@@ -39,6 +39,7 @@ std::vector<EpisodeRecord> RunEpisodes(const sim::SimParams& params,
       const uint64_t id = env.episode_id(i);
       const sim::Snapshot s = env.snapshot(i);
       acc[i].Add(s);
+      if (steps) steps->Add(i, s);
       if (csv && id < static_cast<uint64_t>(o.csv_episodes)) {
         WriteStepCsvRow(*csv, id, s, result.reward[i]);
       }
@@ -51,6 +52,7 @@ std::vector<EpisodeRecord> RunEpisodes(const sim::SimParams& params,
         break;
       }
       acc[i].Clear();
+      if (steps) steps->EndEpisode(i);
       if (next_episode < static_cast<uint64_t>(o.episodes)) {
         env.Reset(i, next_episode++);
         controller.Reset(i);

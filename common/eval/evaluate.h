@@ -7,6 +7,7 @@
 
 #include "common/control/controller.h"
 #include "common/eval/episode_stats.h"
+#include "common/eval/tables.h"
 
 namespace truav::eval {
 
@@ -25,11 +26,12 @@ struct EvalOptions {
 
 // Runs episodes 0 .. episodes-1, each from its initial state until termination or max_steps,
 // with `controller` (built for min(batch, episodes) instances). Writes the CSV header and rows to
-// `csv` when it is not null. Returns one record per episode, ordered by episode id (fewer than
-// `episodes` only when options.stop_early stopped the run).
+// `csv` when it is not null, and adds every step of every episode to `steps` when it is not null.
+// Returns one record per episode, ordered by episode id (fewer than `episodes` only when
+// options.stop_early stopped the run).
 std::vector<EpisodeRecord> RunEpisodes(const sim::SimParams& params,
                                        control::Controller& controller, const EvalOptions& options,
-                                       std::ostream* csv);
+                                       std::ostream* csv, StepAggregates* steps = nullptr);
 
 // The number of instances RunEpisodes uses for these options.
 int BatchSize(const EvalOptions& options);

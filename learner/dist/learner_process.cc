@@ -83,7 +83,8 @@ class ActorRoster {
 struct CheckRecord {
   CriterionResult r;
   int64_t iteration = 0, env_steps = 0;
-  double wall_s = 0;
+  double wall_s = 0;      // this process's time at the check
+  double training_s = 0;  // the run's training time at the check, over every process
 };
 
 // <run-dir>/criterion.json: whether the criterion was met, when, and with what (the check that
@@ -94,13 +95,15 @@ Status WriteCriterionJson(const std::filesystem::path& dir, const config::StopAt
   const auto& a = r.mean_abs_final_angle_deg;
   const std::string json = fmt::format(
       "{{\n  \"met\": {},\n  \"iteration\": {},\n  \"env_steps\": {},\n"
-      "  \"wall_time_s\": {:.3f},\n  \"resumed\": {},\n  \"check_time_s\": {:.3f},\n"
+      "  \"wall_time_s\": {:.3f},\n  \"training_time_s\": {:.3f},\n  \"resumed\": {},\n"
+      "  \"check_time_s\": {:.3f},\n"
       "  \"validation\": {{\"seed\": {}, \"episodes\": {}, \"success_rate\": {:.6f}, "
       "\"mean_abs_final_roll_deg\": {:.4f}, \"mean_abs_final_pitch_deg\": {:.4f}, "
       "\"mean_abs_final_yaw_deg\": {:.4f}, \"mean_final_speed_m_s\": {:.4f}}},\n"
       "  \"criterion\": {{\"min_success_rate\": {}, \"max_mean_abs_angle_deg\": {}, "
       "\"min_mean_speed_m_s\": {}, \"max_mean_speed_m_s\": {}}}\n}}\n",
-      r.met, check.iteration, check.env_steps, check.wall_s, resumed, check_s, c.seed(), r.episodes,
+      r.met, check.iteration, check.env_steps, check.wall_s, check.training_s, resumed, check_s,
+      c.seed(), r.episodes,
       r.success_rate, a[0], a[1], a[2], r.mean_final_speed_m_s, c.min_success_rate(),
       c.max_mean_abs_angle_deg(), c.min_mean_speed_m_s(), c.max_mean_speed_m_s());
   return WriteFileAtomically((dir / "criterion.json").string(), json);
@@ -252,6 +255,10 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
 
   const auto start = clock.Now();
   const int64_t first_iteration = learner.iteration();
+  // The training time of the earlier processes of this run, from the checkpoint (0 for a new
+  // learner): this process's time is added to it in metrics.csv and in every checkpoint.
+  const double earlier_training_s = learner.training_time_s();
+  auto training_time = [&] { return earlier_training_s + Seconds(clock.Now() - start); };
   Status result = publish_weights();
   spdlog::info("learner at iteration {} ({} env steps); batch {} segments x {} steps, max policy "
                "lag {}", learner.iteration(), learner.iteration() * batch_steps,
@@ -354,7 +361,8 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
     m.env_steps_per_s = wall > 0 ? static_cast<double>(batch_steps) / wall : 0;
     Status ms = io.metrics->Publish(m);
     if (!ms.ok()) spdlog::warn("publishing metrics: {}", ms.message());
-    result = csv.value().Append(m);
+    learner.set_training_time_s(earlier_training_s + m.wall_time_s);
+    result = csv.value().Append(m, learner.training_time_s());
     if (!result.ok()) break;
     // The row goes to metrics.csv before the checkpoint: a learner killed in between leaves a
     // row past its checkpoint, which the resume truncates, never a checkpoint without its row.
@@ -397,10 +405,11 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
         learner.iteration() % options.criterion_every == 0) {
       // The actors already run the new weights, so the check overlaps their next rollout.
       last_check = CheckRecord{options.criterion->Check(learner.policy()), learner.iteration(),
-                               static_cast<int64_t>(m.env_steps), 0};
+                               static_cast<int64_t>(m.env_steps), 0, 0};
       const CriterionResult& r = last_check->r;
       check_seconds += r.seconds;
       const double wall_s = last_check->wall_s = Seconds(clock.Now() - start);
+      last_check->training_s = earlier_training_s + wall_s;
       const auto& a = r.mean_abs_final_angle_deg;
       std::fprintf(validation, "%lld,%lld,%.3f,%d,%d,%.6f,%.4f,%.4f,%.4f,%.4f,%d,%.4f\n",
                    static_cast<long long>(learner.iteration()),
@@ -447,6 +456,7 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
                "duplicate, {} seq jumps, {} wrong length, {} log-prob mismatches",
                c.received, c.used, io.segments_invalid ? io.segments_invalid() : 0, c.stale,
                c.ahead, c.duplicate, c.seq_jump, c.wrong_shape, c.logprob_mismatch);
+  learner.set_training_time_s(training_time());
   Status saved = learner::SaveLearner(learner, CheckpointPath(options.run_dir));
   if (saved.ok()) {
     spdlog::info("checkpoint at iteration {}: {}", learner.iteration(),

@@ -14,8 +14,8 @@ std::string MetricsCsv::Header() {
   return "iteration,env_steps,policy_version,episodes,return_mean,return_std,return_min,"
          "return_max,episode_length_mean,success_rate,policy_loss,value_loss,entropy,approx_kl,"
          "clip_fraction,explained_variance,learning_rate,env_steps_per_s,time_wait_s,"
-         "time_update_s,time_dds_s,wall_time_s,actors_alive,segments_used,segments_dropped,"
-         "timestamp_ns";
+         "time_update_s,time_dds_s,wall_time_s,training_time_s,actors_alive,segments_used,"
+         "segments_dropped,timestamp_ns";
 }
 
 Status TruncateCsvAfterIteration(const std::string& path, int64_t iteration) {
@@ -53,6 +53,15 @@ Status TruncateCsvAfterIteration(const std::string& path, int64_t iteration) {
 }
 
 StatusOr<MetricsCsv> MetricsCsv::Open(const std::string& path, int64_t keep_through_iteration) {
+  {
+    // Checked before anything is dropped: a refused file is left as it was.
+    std::ifstream in(path);
+    std::string header;
+    if (in && std::getline(in, header) && !header.empty() && header != Header()) {
+      return Status::Error(path + ": its header is not this learner's (" + Header() +
+                           "); it was written by another version: move it aside to resume");
+    }
+  }
   Status t = TruncateCsvAfterIteration(path, keep_through_iteration);
   if (!t.ok()) return t;
   FILE* f = std::fopen(path.c_str(), "a");
@@ -69,17 +78,18 @@ MetricsCsv::~MetricsCsv() {
   if (f_ != nullptr) std::fclose(f_);
 }
 
-Status MetricsCsv::Append(const dds::LearnerMetrics& m) {
+Status MetricsCsv::Append(const dds::LearnerMetrics& m, double training_time_s) {
   const int n = std::fprintf(
       f_,
       "%" PRIu64 ",%" PRIu64 ",%" PRIu64 ",%" PRIu64
       ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
-      "%.9g,%u,%" PRIu64 ",%" PRIu64 ",%" PRId64 "\n",
+      "%.9g,%.9g,%u,%" PRIu64 ",%" PRIu64 ",%" PRId64 "\n",
       m.iteration, m.env_steps, m.policy_version, m.episodes, m.return_mean, m.return_std,
       m.return_min, m.return_max, m.episode_length_mean, m.success_rate, m.policy_loss,
       m.value_loss, m.entropy, m.approx_kl, m.clip_fraction, m.explained_variance,
       m.learning_rate, m.env_steps_per_s, m.time_wait_s, m.time_update_s, m.time_dds_s,
-      m.wall_time_s, m.actors_alive, m.segments_used, m.segments_dropped, m.timestamp_ns);
+      m.wall_time_s, training_time_s, m.actors_alive, m.segments_used, m.segments_dropped,
+      m.timestamp_ns);
   if (n < 0 || std::fflush(f_) != 0) return Status::Error(path_ + ": write failed");
   return Status::Ok();
 }

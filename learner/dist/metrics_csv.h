@@ -1,6 +1,9 @@
-// <run-dir>/metrics.csv: one row of LearnerMetrics per iteration. The header is written when the
-// file is new or empty; an existing file (a resumed run) is appended to, after the rows of the
-// iterations the resumed learner will redo have been dropped.
+// <run-dir>/metrics.csv: one row of LearnerMetrics per iteration, plus training_time_s (the
+// learner wall time summed over every process of the run, which wall_time_s, this process's own
+// time, is not). The header is written when the file is new or empty; an existing file (a resumed
+// run) is appended to, after the rows of the iterations the resumed learner will redo have been
+// dropped, and must have this header (a file written by an older learner, without
+// training_time_s, is refused rather than given rows of another width).
 #pragma once
 
 #include <cstdint>
@@ -21,7 +24,7 @@ class MetricsCsv {
  public:
   // Opens (creates) path for appending, first dropping every row whose iteration (the first
   // column) is above `keep_through_iteration` and any torn last line. Error when it cannot be
-  // opened or rewritten.
+  // opened or rewritten, or when its header is not Header().
   static StatusOr<MetricsCsv> Open(const std::string& path, int64_t keep_through_iteration);
   MetricsCsv(MetricsCsv&& other) noexcept : path_(std::move(other.path_)), f_(other.f_) {
     other.f_ = nullptr;
@@ -30,7 +33,8 @@ class MetricsCsv {
   ~MetricsCsv();
 
   // Appends one row and flushes it to the OS (a killed learner leaves whole rows).
-  Status Append(const dds::LearnerMetrics& m);
+  // `training_time_s`: the learner wall time of the whole run at this iteration.
+  Status Append(const dds::LearnerMetrics& m, double training_time_s);
   // The header line (without '\n').
   static std::string Header();
 

@@ -28,3 +28,10 @@ target_compile_definitions(truav_common_tests PRIVATE
 truav_bench(truav_env_bench LIBS truav_common SOURCES env_bench.cc)
 
 truav_test(truav_proc_tests LIBS truav_proc Threads::Threads SOURCES supervisor_test.cc)
+
+# truav-config run as a program.
+truav_test(truav_config_tool_tests LIBS truav_common SOURCES config_tool_test.cc)
+target_compile_definitions(truav_config_tool_tests PRIVATE
+                           TRUAV_CONFIG_BIN="$<TARGET_FILE:truav-config>"
+                           TRUAV_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(truav_config_tool_tests truav-config)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "common/config/load.h"
@@ -13,6 +14,7 @@
 #include "common/eval/episode_stats.h"
 #include "common/eval/evaluate.h"
 #include "common/eval/step_csv.h"
+#include "common/eval/tables.h"
 #include "tests/common/temp_dir.h"
 
 namespace truav::eval {
@@ -328,6 +330,263 @@ TEST(RunEvalTest, WritesResultsAndRefusesToOverwrite) {
   const Status again = RunEval(a);
   EXPECT_FALSE(again.ok());
   EXPECT_EQ(again.message().rfind("--out:", 0), 0u);
+}
+
+// A CSV file with a header as rows of column -> text.
+std::vector<std::map<std::string, std::string>> ReadCsvFile(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<std::map<std::string, std::string>> rows;
+  std::string line;
+  std::vector<std::string> header;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> cells;
+    std::stringstream ss(l);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    return cells;
+  };
+  if (!std::getline(in, line)) return rows;
+  header = split(line);
+  while (std::getline(in, line)) {
+    const std::vector<std::string> cells = split(line);
+    EXPECT_EQ(cells.size(), header.size()) << path << ": " << line;
+    std::map<std::string, std::string> row;
+    for (size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+double Num(const std::map<std::string, std::string>& row, const std::string& col) {
+  const auto it = row.find(col);
+  EXPECT_NE(it, row.end()) << "column " << col << " missing";
+  return it == row.end() ? std::nan("") : std::stod(it->second);
+}
+
+// steps.csv holds 6 significant digits; the tables are computed from the unrounded values.
+void ExpectNear(double expected, double actual, const std::string& what) {
+  EXPECT_NEAR(actual, expected, 2e-5 * std::max(1.0, std::abs(expected))) << what;
+}
+
+TEST(StepAggregatesTest, MomentsJitterAndNonFiniteByHand) {
+  StepAggregates agg;
+  auto snap = [](int step, double vx, std::array<double, 4> a) {
+    sim::Snapshot s;
+    s.step = step;
+    s.position_W = Eigen::Vector3d(0.0, 1.0, 5.0);
+    s.velocity_W = Eigen::Vector3d(vx, 0.0, 0.0);
+    s.velocity_B = Eigen::Vector3d::Zero();
+    s.euler_rad = Eigen::Vector3d(0.1, 0.0, 0.0);
+    s.rates_B = Eigen::Vector3d::Zero();
+    s.action = a;
+    return s;
+  };
+  // Instance 0: a 2-step episode, then a 1-step one; instance 1: a 2-step episode.
+  agg.Add(0, snap(1, 1.0, {-1, -1, -1, -1}));
+  agg.Add(1, snap(1, 3.0, {1, 1, 1, 1}));
+  agg.Add(0, snap(2, 2.0, {0, -1, -1, -1}));
+  agg.Add(1, snap(2, std::nan(""), {1, 0, 1, 1}));
+  agg.EndEpisode(0);
+  agg.Add(0, snap(1, 8.0, {0, 0, 0, 0}));
+  ASSERT_EQ(agg.steps(), 2);
+  EXPECT_EQ(agg.episodes_at(1), 3);
+  EXPECT_EQ(agg.episodes_at(2), 2);
+  const int vx = 0, roll = 3, thr1 = 6, thr2 = 7, thr_mean = 10, dthr1 = 11, dthr2 = 12;
+  EXPECT_DOUBLE_EQ(agg.mean(2, thr2), (0.0 + 0.5) / 2.0);
+  EXPECT_DOUBLE_EQ(agg.mean(1, vx), 4.0);
+  EXPECT_DOUBLE_EQ(agg.stddev(1, vx), std::sqrt((9.0 + 1.0 + 16.0) / 3.0));  // population
+  EXPECT_EQ(agg.min(1, vx), 1.0);
+  EXPECT_EQ(agg.max(1, vx), 8.0);
+  // The NaN of instance 1 at step 2 is left out of that step's statistics.
+  EXPECT_DOUBLE_EQ(agg.mean(2, vx), 2.0);
+  EXPECT_DOUBLE_EQ(agg.stddev(2, vx), 0.0);
+  EXPECT_NEAR(agg.mean(1, roll), 0.1 / kDeg, 1e-12);
+  EXPECT_DOUBLE_EQ(agg.mean(1, thr1), (0.0 + 1.0 + 0.5) / 3.0);
+  EXPECT_DOUBLE_EQ(agg.mean(2, thr_mean), (0.125 + 0.875) / 2.0);
+  // Throttle change: 0 at every episode's first step, even after EndEpisode on instance 0.
+  EXPECT_EQ(agg.max(1, dthr1), 0.0);
+  EXPECT_DOUBLE_EQ(agg.mean(2, dthr1), (0.5 + 0.0) / 2.0);
+  EXPECT_DOUBLE_EQ(agg.mean(2, dthr2), (0.0 + 0.5) / 2.0);
+  std::stringstream out;
+  agg.Write(out);
+  std::string header, row1;
+  ASSERT_TRUE(std::getline(out, header) && std::getline(out, row1));
+  EXPECT_EQ(header, StepAggregates::Header());
+  EXPECT_EQ(header.substr(0, 34), "step,n,vx_mean,vx_std,vx_min,vx_ma");
+  EXPECT_EQ(row1.substr(0, 10), "1,3,4,2.94");
+}
+
+TEST(FinalsCsvTest, FailureReasonOfEachOutcome) {
+  EpisodeRecord r;
+  r.success = true;
+  EXPECT_EQ(FailureReason(r), "none");
+  r.success = false;
+  r.terminated = true;
+  EXPECT_EQ(FailureReason(r), "crash");
+  r.non_finite = true;
+  EXPECT_EQ(FailureReason(r), "non_finite");
+  r = EpisodeRecord();
+  r.failed_attitude = r.failed_speed = true;
+  EXPECT_EQ(FailureReason(r), "attitude+speed");
+  r = EpisodeRecord();
+  r.failed_altitude = true;
+  EXPECT_EQ(FailureReason(r), "altitude");
+}
+
+// finals.csv and steps_agg.csv against the same quantities computed here from the full
+// steps.csv of the same run (every episode written), with a batch that interleaves episodes.
+TEST(RunEvalTest, FinalsAndStepAggregatesAgreeWithTheFullStepsCsv) {
+  const TempDir tmp("eval_tables");
+  EvalArgs a;
+  a.out_dir = tmp / "out";
+  a.episodes = 30;
+  a.csv_episodes = 30;
+  a.batch = 7;
+  a.seed = 3;
+  // Of these PID episodes some succeed, some crash and some miss the altitude bound.
+  a.log_level = "warn";
+  ASSERT_TRUE(RunEval(a).ok());
+  const fs::path out(a.out_dir);
+  const auto steps = ReadCsvFile(out / "steps.csv");
+  const auto finals = ReadCsvFile(out / "finals.csv");
+  const auto agg = ReadCsvFile(out / "steps_agg.csv");
+  std::ifstream f(out / "summary.json");
+  std::stringstream json;
+  json << f.rdbuf();
+  Summary summary;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json.str(), &summary).ok());
+
+  // Episodes from steps.csv, each as its rows in step order.
+  std::map<int, std::map<int, std::map<std::string, std::string>>> episodes;
+  for (const auto& r : steps) episodes[std::stoi(r.at("episode"))][std::stoi(r.at("step"))] = r;
+  ASSERT_EQ(episodes.size(), 30u);
+  ASSERT_EQ(finals.size(), 30u);
+  const int max_steps = PaperParams().max_steps;
+  int successes = 0, crashes = 0, survivors = 0, missed_attitude = 0, missed_speed = 0,
+      missed_altitude = 0;
+  for (size_t e = 0; e < finals.size(); ++e) {
+    const auto& fin = finals[e];
+    const auto& rows = episodes.at(static_cast<int>(e));
+    const std::string what = "episode " + std::to_string(static_cast<int>(e));
+    EXPECT_EQ(Num(fin, "episode"), static_cast<double>(e));
+    ASSERT_EQ(Num(fin, "steps"), static_cast<double>(rows.size())) << what;
+    ASSERT_EQ(rows.rbegin()->first, static_cast<int>(rows.size())) << "steps 1..n: " << what;
+    const auto& last = rows.rbegin()->second;
+    const bool survived = static_cast<int>(rows.size()) == max_steps;
+    EXPECT_EQ(Num(fin, "survived"), survived ? 1.0 : 0.0) << what;
+    ExpectNear(Num(last, "roll_rad") / kDeg, Num(fin, "roll_deg"), what + " roll");
+    ExpectNear(Num(last, "pitch_rad") / kDeg, Num(fin, "pitch_deg"), what + " pitch");
+    ExpectNear(Num(last, "yaw_rad") / kDeg, Num(fin, "yaw_deg"), what + " yaw");
+    ExpectNear(Num(last, "vx_w_m_s"), Num(fin, "vx_m_s"), what + " vx");
+    ExpectNear(Num(last, "y_m"), Num(fin, "y_m"), what + " y");
+    ExpectNear(Num(last, "z_m"), Num(fin, "z_m"), what + " z");
+    double thr = 0, jitter = 0;
+    for (const auto& [step, r] : rows) {
+      for (const char* c : {"a1", "a2", "a3", "a4"}) {
+        thr += (Num(r, c) + 1) / 2;
+        if (step > 1) jitter += std::abs(Num(r, c) - Num(rows.at(step - 1), c)) / 2;
+      }
+    }
+    ExpectNear(thr / (4.0 * rows.size()), Num(fin, "throttle_mean"), what + " throttle");
+    ExpectNear(rows.size() > 1 ? jitter / (4.0 * (rows.size() - 1)) : 0.0,
+               Num(fin, "throttle_jitter"), what + " jitter");
+    const std::string failure = fin.at("failure");
+    successes += Num(fin, "success") == 1.0;
+    EXPECT_EQ(failure == "none", Num(fin, "success") == 1.0) << what;
+    crashes += failure == "crash";
+    survivors += survived;
+    EXPECT_EQ(failure == "crash", !survived) << what;
+    missed_attitude += failure.find("attitude") != std::string::npos;
+    missed_speed += failure.find("speed") != std::string::npos;
+    missed_altitude += failure.find("altitude") != std::string::npos;
+  }
+  EXPECT_EQ(successes, summary.successes());
+  EXPECT_EQ(crashes, summary.terminated());
+  EXPECT_EQ(missed_attitude, summary.failed_attitude());
+  EXPECT_EQ(missed_speed, summary.failed_speed());
+  EXPECT_EQ(missed_altitude, summary.failed_altitude());
+  // The run has every kind of outcome, so that each column above is checked.
+  EXPECT_GT(successes, 0);
+  EXPECT_GT(crashes, 0);
+  EXPECT_GT(missed_altitude, 0);
+  EXPECT_GT(survivors, crashes);
+
+  // Per step index: the episodes flying and each signal's mean, population std, min and max.
+  const std::vector<std::pair<std::string, std::function<double(int, int)>>> signals = {
+      {"vx", [&](int e, int s) { return Num(episodes.at(e).at(s), "vx_w_m_s"); }},
+      {"z", [&](int e, int s) { return Num(episodes.at(e).at(s), "z_m"); }},
+      {"pitch", [&](int e, int s) { return Num(episodes.at(e).at(s), "pitch_rad") / kDeg; }},
+      {"thr3", [&](int e, int s) { return (Num(episodes.at(e).at(s), "a3") + 1) / 2; }},
+      {"thr_mean",
+       [&](int e, int s) {
+         double t = 0;
+         for (const char* c : {"a1", "a2", "a3", "a4"}) t += (Num(episodes.at(e).at(s), c) + 1) / 8;
+         return t;
+       }},
+      {"dthr2",
+       [&](int e, int s) {
+         if (s == 1) return 0.0;
+         return std::abs(Num(episodes.at(e).at(s), "a2") - Num(episodes.at(e).at(s - 1), "a2")) / 2;
+       }},
+  };
+  size_t longest = 0;
+  for (const auto& [e, rows] : episodes) longest = std::max(longest, rows.size());
+  ASSERT_EQ(agg.size(), longest);
+  for (size_t i = 0; i < agg.size(); ++i) {
+    const int step = static_cast<int>(i) + 1;
+    std::vector<int> flying;
+    for (const auto& [e, rows] : episodes) {
+      if (rows.count(step)) flying.push_back(e);
+    }
+    EXPECT_EQ(Num(agg[i], "step"), step);
+    ASSERT_EQ(Num(agg[i], "n"), static_cast<double>(flying.size())) << "step " << step;
+    for (const auto& [name, value] : signals) {
+      double sum = 0, lo = 1e300, hi = -1e300;
+      for (int e : flying) {
+        const double v = value(e, step);
+        sum += v;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+      const double mean = sum / flying.size();
+      double var = 0;
+      for (int e : flying) var += (value(e, step) - mean) * (value(e, step) - mean);
+      const std::string what = name + " at step " + std::to_string(step);
+      ExpectNear(mean, Num(agg[i], name + "_mean"), what + " mean");
+      ExpectNear(std::sqrt(var / flying.size()), Num(agg[i], name + "_std"), what + " std");
+      ExpectNear(lo, Num(agg[i], name + "_min"), what + " min");
+      ExpectNear(hi, Num(agg[i], name + "_max"), what + " max");
+    }
+  }
+}
+
+TEST(RunEvalTest, TablesCoverEveryEpisodeWithoutStepsCsv) {
+  const TempDir tmp("eval_tables_nocsv");
+  EvalArgs a;
+  a.out_dir = tmp / "out";
+  a.episodes = 9;
+  a.csv_episodes = 0;
+  a.initial = "level";
+  a.log_level = "warn";
+  ASSERT_TRUE(RunEval(a).ok());
+  const fs::path out(a.out_dir);
+  EXPECT_FALSE(fs::exists(out / "steps.csv"));
+  const auto finals = ReadCsvFile(out / "finals.csv");
+  const auto agg = ReadCsvFile(out / "steps_agg.csv");
+  ASSERT_EQ(finals.size(), 9u);
+  const int max_steps = PaperParams().max_steps;
+  ASSERT_EQ(agg.size(), static_cast<size_t>(max_steps));
+  // The level start is the same episode nine times: every step has all nine, no spread.
+  for (const auto& r : agg) {
+    EXPECT_EQ(Num(r, "n"), 9.0);
+    EXPECT_EQ(Num(r, "pitch_std"), 0.0);
+    EXPECT_EQ(Num(r, "pitch_min"), Num(r, "pitch_max"));
+  }
+  for (const auto& f : finals) {
+    EXPECT_EQ(f.at("failure"), "none");
+    EXPECT_EQ(Num(f, "steps"), max_steps);
+    EXPECT_EQ(f.at("pitch_deg"), finals[0].at("pitch_deg"));
+  }
 }
 
 TEST(RunEvalTest, BadConfigIsAnErrorNotACrash) {

@@ -14,6 +14,7 @@
 #include "learner/checkpoint.h"
 #include "learner/dist/dds_experience_source.h"
 #include "learner/dist/learner_process.h"
+#include "learner/dist/metrics_csv.h"
 #include "learner/dist/process.h"
 
 namespace truav::dist {
@@ -409,6 +410,67 @@ TEST(LearnerProcessTest, TrainsCheckpointsAndResumesWithoutUsingASegmentTwice) {
     EXPECT_TRUE(keys.insert({u.actor_id, u.env_instance, u.incarnation, u.seq}).second) << "used twice";
     EXPECT_EQ(u.policy_version, static_cast<unsigned long long>(u.iteration - 1));  // lag 0
   }
+}
+
+// metrics.csv's training_time_s is the run's learner time over every process: a new learner's
+// is its own wall time; a resumed one continues from the total its checkpoint holds.
+TEST(LearnerProcessTest, ResumedLearnerContinuesTheTrainingTime) {
+  const config::RunConfig c = SmallConfig();
+  TempDir dir("training_time");
+  {
+    LoopRig rig(c);
+    learner::Learner l(c.learn());
+    ASSERT_TRUE(rig.RunLearner(l, dir.path(), 2).ok());
+  }
+  const auto first = testing::ReadCsv(dir / "metrics.csv");
+  ASSERT_EQ(first.size(), 2u);
+  for (const auto& r : first) EXPECT_EQ(r.at("training_time_s"), r.at("wall_time_s"));
+  StatusOr<learner::Learner> saved = learner::LoadLearner(CheckpointPath(dir.path()));
+  ASSERT_TRUE(saved.ok()) << saved.message();
+  // The final checkpoint is saved after the last row: its total is at least that row's.
+  EXPECT_GE(saved.value().training_time_s(), std::stod(first[1].at("wall_time_s")));
+  EXPECT_LT(saved.value().training_time_s(), std::stod(first[1].at("wall_time_s")) + 60);
+
+  // Earlier processes of this run took 1000.25 s in all (as if it had been resumed before).
+  constexpr double kEarlier = 1000.25;
+  learner::Learner edited = saved.value();
+  edited.set_training_time_s(kEarlier);
+  ASSERT_TRUE(learner::SaveLearner(edited, CheckpointPath(dir.path())).ok());
+  StatusOr<learner::Learner> resumed = OpenLearner(c, dir.path(), true);
+  ASSERT_TRUE(resumed.ok()) << resumed.message();
+  EXPECT_EQ(resumed.value().training_time_s(), kEarlier);
+  {
+    LoopRig rig(c);
+    ASSERT_TRUE(rig.RunLearner(resumed.value(), dir.path(), 4).ok());
+  }
+  const auto rows = testing::ReadCsv(dir / "metrics.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  double previous = 0;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const double wall = std::stod(rows[i].at("wall_time_s"));
+    const double total = std::stod(rows[i].at("training_time_s"));
+    EXPECT_NEAR(total, (i < 2 ? 0 : kEarlier) + wall, 1e-5) << "row " << i;
+    EXPECT_GT(total, previous) << "row " << i;  // never restarts
+    previous = total;
+  }
+  StatusOr<learner::Learner> final_state = learner::LoadLearner(CheckpointPath(dir.path()));
+  ASSERT_TRUE(final_state.ok());
+  EXPECT_GE(final_state.value().training_time_s(), previous);
+  EXPECT_EQ(final_state.value().training_time_s(), resumed.value().training_time_s());
+}
+
+// A metrics.csv written by a learner with other columns is refused, not appended to with rows of
+// another width, and left as it was.
+TEST(LearnerProcessTest, MetricsCsvWithAnotherHeaderIsRefusedAndLeftUntouched) {
+  TempDir dir("old_metrics");
+  const std::string path = dir / "metrics.csv";
+  const std::string old = "iteration,env_steps,wall_time_s\n1,200,0.5\n2,400,1.0\n";
+  std::ofstream(path) << old;
+  StatusOr<MetricsCsv> csv = MetricsCsv::Open(path, 1);
+  ASSERT_FALSE(csv.ok());
+  EXPECT_NE(csv.message().find(path + ": its header is not this learner's"), std::string::npos)
+      << csv.message();
+  EXPECT_EQ(testing::ReadText(path), old);
 }
 
 TEST(ActorTest, TrainingEpisodesLastDistTrainEpisodeSteps) {

@@ -91,6 +91,29 @@ TEST(Checkpoint, ResumedLearnerContinuesExactly) {
   EXPECT_EQ(EncodeLearner(a), EncodeLearner(b.value()));
 }
 
+// The run's training time travels with the learner; a state written before the field existed
+// reads as 0, and a negative or non-finite time is refused.
+TEST(Checkpoint, TrainingTimeIsKeptOldStatesReadZeroBadOnesAreRefused) {
+  Learner a = Trained();
+  a.set_training_time_s(1234.5);
+  StatusOr<Learner> b = DecodeLearner(EncodeLearner(a), "mem");
+  ASSERT_TRUE(b.ok()) << b.message();
+  EXPECT_EQ(b.value().training_time_s(), 1234.5);
+  learn::LearnerState old = a.ToProto();
+  old.clear_training_time_s();  // what a learner without the field wrote
+  StatusOr<Learner> c = DecodeLearner(WrapPayload(kLearnerKind, old.SerializeAsString()), "old");
+  ASSERT_TRUE(c.ok()) << c.message();
+  EXPECT_EQ(c.value().training_time_s(), 0.0);
+  EXPECT_EQ(c.value().iteration(), a.iteration());
+  for (double bad : {-1.0, std::numeric_limits<double>::infinity()}) {
+    learn::LearnerState s = a.ToProto();
+    s.set_training_time_s(bad);
+    StatusOr<Learner> d = DecodeLearner(WrapPayload(kLearnerKind, s.SerializeAsString()), "bad");
+    ASSERT_FALSE(d.ok()) << bad;
+    EXPECT_NE(d.message().find("learner.training_time_s"), std::string::npos) << d.message();
+  }
+}
+
 TEST(Checkpoint, PolicyFileRoundTripIsExact) {
   const Learner a = Trained();
   const ::truav::testing::TempDir tmp("checkpoint");
