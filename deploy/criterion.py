@@ -5,8 +5,9 @@ Evaluates every policy a run kept (dist.keep_policy_every_iterations: <run>/poli
 policy-NNNNNNN.bin) and its final checkpoint with truav-eval over the same episodes, and finds the
 first one that meets the success bar: at least --min-success of the episodes succeed under the
 config's success criterion, and the mean absolute final roll, pitch and yaw are each below
---max-deg degrees. The training time of a policy is the learner's wall_time_s in metrics.csv at its
-iteration (seconds since the learner started).
+--max-deg degrees (deploy/truavlib/stats.py). The training time of a policy is training_time_s in
+metrics.csv at its iteration: the learner's wall time summed over every learner process of the
+run (the learner carries it through its checkpoint when resumed).
 
 The final checkpoint is taken to be at the last iteration of metrics.csv (true when the run ended
 normally: the learner saves it at every stop).
@@ -15,7 +16,7 @@ Writes <run>/criterion/criterion.csv (one row per policy), criterion.png and cri
 answer), and prints progress. Evaluations already in <run>/criterion/ are reused, so a second call
 only evaluates new policies.
 
-Usage: deploy/criterion.py RUN_DIR [--episodes 1000] [--seed 0] [--eval build/learner/truav-eval]
+Usage: deploy/criterion.py RUN_DIR [--episodes 1000] [--seed 0] [--build-dir build] [--eval FILE]
 """
 import argparse
 import csv
@@ -24,6 +25,10 @@ import os
 import re
 import subprocess
 import sys
+
+sys.dont_write_bytecode = True  # no __pycache__ in the checkout
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from truavlib import stats, tools  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -34,29 +39,27 @@ def fail(msg):
 
 
 def read_metrics(path):
-    """iteration -> (training seconds, env_steps) from a learner metrics.csv.
-
-    wall_time_s restarts with each learner process; a resumed run appends to the same file (and
-    may repeat the iterations after its last checkpoint). The training time of a row is its
-    wall_time_s plus the time of every earlier process; for a repeated iteration the later row
-    (the one the final policy descends from) wins."""
+    """iteration -> (training seconds, env_steps) from a learner metrics.csv: its training_time_s
+    (over every learner process of the run). A resumed run appends to the same file and may
+    repeat the iterations after its last checkpoint: the later row (the one the final policy
+    descends from) wins."""
     try:
         with open(path, newline="") as f:
             rows = list(csv.DictReader(f))
     except OSError as e:
         fail(f"{path}: cannot read ({e.strerror})")
+    if rows and "training_time_s" not in rows[0]:
+        fail(f"{path}: no training_time_s column (written by a learner that did not record the "
+             "run's training time; retrain, or resume into a new run directory)")
     out = {}
-    offset, prev_it, prev_wall = 0.0, None, 0.0
     for n, r in enumerate(rows, start=2):
         try:
-            it, wall = int(r["iteration"]), float(r["wall_time_s"])
+            it, total = int(r["iteration"]), float(r["training_time_s"])
             steps = int(float(r["env_steps"]))
         except (KeyError, TypeError, ValueError):
-            fail(f"{path}:{n}: not a learner metrics row (needs iteration, wall_time_s, env_steps)")
-        if prev_it is not None and (it <= prev_it or wall < prev_wall):  # a new learner process
-            offset += prev_wall
-        out[it] = (offset + wall, steps)
-        prev_it, prev_wall = it, wall
+            fail(f"{path}:{n}: not a learner metrics row (needs iteration, training_time_s, "
+                 "env_steps)")
+        out[it] = (total, steps)
     if not out:
         fail(f"{path}: no iterations recorded")
     return out
@@ -98,7 +101,7 @@ def plot(rows, args, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    t = [r["wall_time_s"] for r in rows]
+    t = [r["training_time_s"] for r in rows]
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
     a1.plot(t, [100 * r["success_rate"] for r in rows], "o-", ms=3)
     a1.axhline(100 * args.min_success, color="k", ls="--", lw=0.8, label="bar")
@@ -110,15 +113,15 @@ def plot(rows, args, path):
     a2.axhline(args.max_deg, color="k", ls="--", lw=0.8, label="bar")
     a2.set_ylabel("mean abs final angle (deg)")
     a2.set_ylim(0, max(3 * args.max_deg, 0.1))
-    a2.set_xlabel("training wall time (s, learner)")
+    a2.set_xlabel("training time (s, learner, every process of the run)")
     a2.legend(loc="upper right", ncol=4)
     first = next((r for r in rows if r["meets"]), None)
     for a in (a1, a2):
         if first:
-            a.axvline(first["wall_time_s"], color="g", lw=1)
+            a.axvline(first["training_time_s"], color="g", lw=1)
     fig.suptitle(f"{os.path.basename(os.path.abspath(args.run))}: {args.episodes} evaluation episodes "
                  f"per policy (seed {args.seed})"
-                 + (f"; bar first met at {first['wall_time_s']:.0f} s" if first else "; bar not met"))
+                 + (f"; bar first met at {first['training_time_s']:.0f} s" if first else "; bar not met"))
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 
@@ -131,7 +134,9 @@ def main():
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--min-success", type=float, default=0.99)
     p.add_argument("--max-deg", type=float, default=2.0)
-    p.add_argument("--eval", default=os.path.join(ROOT, "build", "learner", "truav-eval"))
+    p.add_argument("--build-dir", default=os.path.join(ROOT, "build"),
+                   help="build directory to find truav-eval in (default: build/)")
+    p.add_argument("--eval", help="truav-eval to run (default: the one in --build-dir)")
     args = p.parse_args()
     if args.episodes < 1:
         fail(f"--episodes {args.episodes}: must be >= 1")
@@ -140,6 +145,11 @@ def main():
     if not args.max_deg > 0:
         fail(f"--max-deg {args.max_deg}: must be > 0")
     args.config = args.config or os.path.join(args.run, "config.pbtxt")
+    if args.eval is None:
+        try:
+            args.eval = tools.find_tool(args.build_dir, "truav-eval")
+        except tools.ToolError as e:
+            fail(str(e))
     for f in (args.config, args.eval):
         if not os.path.exists(f):
             fail(f"{f}: no such file")
@@ -166,15 +176,15 @@ def main():
         if it not in metrics:
             fail(f"{policies[it]}: iteration {it} is not in {args.run}/metrics.csv")
         r = evaluate(args, policies[it], os.path.join(out_root, f"iter_{it:07d}"))
-        r.update(iteration=it, wall_time_s=metrics[it][0], env_steps=metrics[it][1])
-        r["meets"] = (r["success_rate"] >= args.min_success
-                      and max(r["roll"], r["pitch"], r["yaw"]) < args.max_deg)
+        r.update(iteration=it, training_time_s=metrics[it][0], env_steps=metrics[it][1])
+        r["meets"] = stats.meets_success_bar(r["success_rate"], [r["roll"], r["pitch"], r["yaw"]],
+                                             args.min_success, args.max_deg)
         rows.append(r)
-        print(f"[criterion] {n}/{len(policies)} iteration {it} ({r['wall_time_s']:.0f} s): success "
+        print(f"[criterion] {n}/{len(policies)} iteration {it} ({r['training_time_s']:.0f} s): success "
               f"{100 * r['success_rate']:.1f} %, |roll| {r['roll']:.2f} |pitch| {r['pitch']:.2f} "
               f"|yaw| {r['yaw']:.2f} deg{'  MEETS THE BAR' if r['meets'] else ''}", flush=True)
 
-    cols = ["iteration", "wall_time_s", "env_steps", "success_rate", "roll", "pitch", "yaw", "speed",
+    cols = ["iteration", "training_time_s", "env_steps", "success_rate", "roll", "pitch", "yaw", "speed",
             "meets"]
     with open(os.path.join(out_root, "criterion.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=cols, extrasaction="ignore")
@@ -187,14 +197,14 @@ def main():
                 "episodes": args.episodes, "seed": args.seed},
         "first_meeting": first,
         "final": final,
-        "time_to_criterion_s": first["wall_time_s"] if first else None,
+        "time_to_criterion_s": first["training_time_s"] if first else None,
     }
     with open(os.path.join(out_root, "criterion.json"), "w") as f:
         json.dump(answer, f, indent=2)
     plot(rows, args, os.path.join(out_root, "criterion.png"))
     if first:
         print(f"[criterion] bar first met at iteration {first['iteration']}, "
-              f"{first['wall_time_s']:.0f} s of training; the final policy "
+              f"{first['training_time_s']:.0f} s of training; the final policy "
               f"{'meets' if final['meets'] else 'does NOT meet'} it")
     else:
         print("[criterion] no policy of this run meets the bar")

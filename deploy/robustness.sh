@@ -4,7 +4,8 @@
 # task >= 99 %.
 # Usage: deploy/robustness.sh OUT_DIR [--seed N] CONTROLLER...
 #   CONTROLLER: --policy FILE (a policy or learner checkpoint) or --controller pid
-# Writes OUT_DIR/<case>/summary.json for each case and OUT_DIR/table.md.
+# Writes OUT_DIR/<case>/summary.json (and truav-eval's other files) for each case and
+# OUT_DIR/table.md. truav-eval is looked up in TRUAV_BUILD_DIR (default build/).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 if (($# < 3)); then
@@ -18,8 +19,8 @@ if [[ "$1" == "--seed" ]]; then
   SEED="$2"
   shift 2
 fi
-EVAL="$ROOT/build/learner/truav-eval"
-[[ -x "$EVAL" ]] || { echo "deploy/robustness.sh: $EVAL is missing (run deploy/setup.sh)" >&2; exit 2; }
+EVAL="$(/usr/bin/python3 "$ROOT/deploy/truavlib/tools.py" truav-eval "${TRUAV_BUILD_DIR:-$ROOT/build}")" || {
+  echo "deploy/robustness.sh: no truav-eval (run deploy/setup.sh)" >&2; exit 2; }
 mkdir -p "$OUT"
 # name | config | extra truav-eval flags
 CASES=(
@@ -43,6 +44,6 @@ for c in "${CASES[@]}"; do
   echo "[robustness] $i/${#CASES[@]} $name" >&2
   # shellcheck disable=SC2086
   "$EVAL" "$@" --config "$ROOT/$config" $extra --episodes 1000 --seed "$SEED" \
-    --out "$OUT/$name" --force --log-level warn
+    --out "$OUT/$name" --force --log-level warn --csv-episodes 0
 done
 /usr/bin/python3 "$ROOT/deploy/robustness_table.py" "$OUT" | tee "$OUT/table.md"

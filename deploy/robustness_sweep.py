@@ -4,7 +4,7 @@ breaks (docs/robustness.md).
 
 Usage:
   deploy/robustness_sweep.py OUT_DIR --controller NAME=ARGS [--controller NAME=ARGS ...]
-                             [--episodes N] [--seed S]
+                             [--episodes N] [--seed S] [--build-dir DIR]
   ARGS are truav-eval's controller flags, e.g. robust="--policy runs/robust-s1/checkpoint.bin"
   or pid="--controller pid".
 
@@ -22,8 +22,12 @@ import shlex
 import subprocess
 import sys
 
+sys.dont_write_bytecode = True  # no __pycache__ in the checkout
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from truavlib import stats, tools  # noqa: E402
+
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-EVAL = ROOT / "build" / "learner" / "truav-eval"
+EVAL = None  # truav-eval of --build-dir, set by main()
 NOMINAL = ROOT / "configs" / "cases" / "nominal.pbtxt"
 
 # The sensor levels of configs/cases/sensor_noise.pbtxt, scaled by the sweep.
@@ -82,7 +86,8 @@ def run_point(out, sweep, value, name, args, episodes, seed):
         config.write_text('base: "%s"\nsim { disturbances { %s } }\n' % (NOMINAL, section))
     cmd = [str(EVAL)] + shlex.split(args) + ["--config", str(config), "--episodes",
                                              str(episodes), "--seed", str(seed), "--out",
-                                             str(point), "--force", "--log-level", "warn"] + flags
+                                             str(point), "--force", "--log-level", "warn",
+                                             "--csv-episodes", "0"] + flags
     result = subprocess.run(cmd, capture_output=True, text=True)
     if result.returncode != 0:
         sys.exit("robustness_sweep: %s failed (%d): %s" % (" ".join(cmd), result.returncode,
@@ -102,9 +107,16 @@ def main():
     ap.add_argument("--controller", action="append", required=True, metavar="NAME=ARGS")
     ap.add_argument("--episodes", type=int, default=1000)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--build-dir", default=str(ROOT / "build"),
+                    help="build directory to find truav-eval in (default: build/)")
     a = ap.parse_args()
-    if not EVAL.exists():
-        sys.exit("robustness_sweep: %s is missing (run deploy/setup.sh)" % EVAL)
+    if a.episodes < 1:
+        sys.exit("robustness_sweep: --episodes %d: must be >= 1" % a.episodes)
+    global EVAL
+    try:
+        EVAL = tools.find_tool(a.build_dir, "truav-eval")
+    except tools.ToolError as e:
+        sys.exit("robustness_sweep: %s" % e)
     controllers = []
     for spec in a.controller:
         name, sep, args = spec.partition("=")
@@ -177,11 +189,10 @@ def report(out, controllers, results, episodes, seed):
         for value, case in bar.items():
             cases.append((case, sweep, value))
     for case, sweep, value in cases:
-        need = 0.99 if case == "nominal" else 0.95
         cells = []
         for n in names:
             s, ang, _ = results[(sweep, value, n)]
-            ok = s >= need and max(ang) < 3
+            ok = stats.meets_robustness_bar(case, s, ang)
             cells.append("%.1f %%, %.2f%s" % (100 * s, max(ang), "" if ok else " (not met)"))
         lines.append("| %s | %s |" % (case, " | ".join(cells)))
     lines += ["", "Where each sweep breaks (the swept values at which success is >= 95 %):", "",

@@ -4,6 +4,10 @@ import json
 import pathlib
 import sys
 
+sys.dont_write_bytecode = True  # no __pycache__ in the checkout
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from truavlib import stats  # noqa: E402
+
 ORDER = ["nominal", "mass_0.7", "mass_1.3", "wheelbase_0.7", "wheelbase_1.5", "tilt_linear",
          "tilt_power", "tilt_sine", "tilt_quadratic", "turbulence_moderate", "sensor_noise",
          "motor_70"]
@@ -25,8 +29,8 @@ def main(out_dir):
         angles = [s[k]["mean_abs"]
                   for k in ("final_roll_deg", "final_pitch_deg", "final_yaw_deg")]
         speed = s["final_speed_m_s"]["mean"]
-        need = 0.99 if name == "nominal" else 0.95
-        ok = success >= need and all(a < 3.0 for a in angles)
+        need = stats.robustness_need(name)
+        ok = stats.meets_robustness_bar(name, success, angles)
         met += ok
         rows += 1
         print(f"| {name} | {100 * success:.1f} % | "

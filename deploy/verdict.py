@@ -13,6 +13,10 @@ import json
 import os
 import sys
 
+sys.dont_write_bytecode = True  # no __pycache__ in the checkout
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from truavlib import stats  # noqa: E402
+
 
 def load(path):
     try:
@@ -52,19 +56,26 @@ def main():
         c = crit["criterion"]
     except KeyError as e:
         sys.exit(f"{crit_path}: lacks {e}")
-    bar = (f">= {100 * c['min_success_rate']:g} % success, mean |final angle| < "
-           f"{c['max_mean_abs_angle_deg']:g} deg, mean speed in [{c['min_mean_speed_m_s']:g}, "
-           f"{c['max_mean_speed_m_s']:g}] m/s")
-    test_ok = (success >= c["min_success_rate"] - 1e-12
-               and all(a < c["max_mean_abs_angle_deg"] for a in angles)
-               and c["min_mean_speed_m_s"] <= speed <= c["max_mean_speed_m_s"])
-    resumed = " (a resumed run: this process's time)" if crit.get("resumed") else ""
+    try:
+        bar = (f">= {100 * c['min_success_rate']:g} % success, mean |final angle| < "
+               f"{c['max_mean_abs_angle_deg']:g} deg, mean speed in [{c['min_mean_speed_m_s']:g}, "
+               f"{c['max_mean_speed_m_s']:g}] m/s")
+        test_ok = stats.meets_test_criterion(success, angles, speed, c)
+    except KeyError as e:
+        sys.exit(f"{crit_path}: criterion lacks {e}")
+    # training_time_s: the learner time over every process of the run; a criterion.json written
+    # before the learner recorded it has only this process's wall time.
+    if "training_time_s" in crit:
+        seconds, note = crit["training_time_s"], ""
+    else:
+        seconds = crit["wall_time_s"]
+        note = " (a resumed run: this process's time)" if crit.get("resumed") else ""
     if crit.get("met"):
         when = (f"training met it on validation at iteration {crit['iteration']} after "
-                f"{crit['wall_time_s']:.0f} s{resumed} ({crit['env_steps']:,} env steps)")
+                f"{seconds:.0f} s{note} ({crit['env_steps']:,} env steps)")
     else:
         when = (f"training did NOT meet it on validation (last check at iteration "
-                f"{crit['iteration']}, {crit['wall_time_s']:.0f} s{resumed})")
+                f"{crit['iteration']}, {seconds:.0f} s{note})")
     verdict = "MEETS" if test_ok else "does NOT meet"
     print(f"[run] the controller {verdict} the criterion ({bar}) on the test set; {when}")
 

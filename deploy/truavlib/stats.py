@@ -128,7 +128,7 @@ def last_share(values, share=0.1):
     values = _floats(values)
     if not values:
         raise ValueError("last_share of no values")
-    k = max(1, int(len(values) * share))
+    k = max(1, int(len(values) * share + 1e-9))
     return mean(values[-k:])
 
 
