@@ -251,7 +251,10 @@ def precheck(plan, claims, P, runs, out):
     for name in plan.data["plots"]:
         plan.plot_signals(name)
         for label, group, given in plan.plot_curves(name, P):
-            plan.group_dir(out, group, given, P)
+            try:
+                plan.group_dir(out, group, given, P)
+            except PlanError as e:
+                raise PlanError(plan.w(f"plots.{name}: curve {label!r}: {e}")) from None
     for c in claims.claims:
         if c["rule"] != "seeds":
             continue

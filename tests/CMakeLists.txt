@@ -28,3 +28,4 @@ add_subdirectory(learner)
 add_subdirectory(dds)
 add_subdirectory(dist)
 add_subdirectory(fuzz)
+add_subdirectory(deploy)   # the experiment pipeline's Python library and data files
