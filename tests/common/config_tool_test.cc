@@ -1,7 +1,8 @@
 // truav-config run as a program: the values it prints are the loader's (base chains resolved),
 // and an unknown or unset field or a refused config is an error naming it, with nothing printed.
-#include <gtest/gtest.h>
 #include <google/protobuf/text_format.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
 #include <fstream>
