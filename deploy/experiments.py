@@ -77,11 +77,15 @@ class Runner:
         with open(log, "w") as f, subprocess.Popen(
                 cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env,
                 bufsize=1) as p:
-            for line in p.stdout:
-                f.write(line)
-                f.flush()
-                if echo and line.startswith(tuple(echo)):
-                    print("  " + line.rstrip("\n"), flush=True)
+            try:
+                for line in p.stdout:
+                    f.write(line)
+                    f.flush()
+                    if echo and line.startswith(tuple(echo)):
+                        print("  " + line.rstrip("\n"), flush=True)
+            except BaseException:
+                p.terminate()  # interrupted: the tool goes too; its finished work is kept
+                raise
             return p.wait()
 
     # ------------------------------------------------------------ stages
