@@ -123,6 +123,7 @@ endforeach()
 install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/truav/configs
         FILES_MATCHING PATTERN "*.pbtxt")
 install(TARGETS truav-learner truav-actor truav-launch truav-monitor truav-eval truav-export
+                truav-config
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(TRUAV_BUILD_TESTS OR TRUAV_BUILD_BENCHMARKS)

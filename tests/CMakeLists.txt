@@ -38,6 +38,7 @@ if(TRUAV_BUILD_TESTS)
   add_subdirectory(control)
   add_subdirectory(dist)
   add_subdirectory(fuzz)
+  add_subdirectory(deploy)   # the experiment pipeline's Python library and data files
 endif()
 add_subdirectory(learner)
 add_subdirectory(policy)
