@@ -102,14 +102,14 @@ TEST(Checkpoint, TrainingTimeIsKeptOldStatesReadZeroBadOnesAreRefused) {
   EXPECT_EQ(b.value().training_time_s(), 1234.5);
   learn::LearnerState old = a.ToProto();
   old.clear_training_time_s();  // what a learner without the field wrote
-  StatusOr<Learner> c = DecodeLearner(WrapPayload(kLearnerKind, old.SerializeAsString()), "old");
+  StatusOr<Learner> c = DecodeLearner(policy::WrapPayload(policy::kLearnerKind, old.SerializeAsString()), "old");
   ASSERT_TRUE(c.ok()) << c.message();
   EXPECT_EQ(c.value().training_time_s(), 0.0);
   EXPECT_EQ(c.value().iteration(), a.iteration());
   for (double bad : {-1.0, std::numeric_limits<double>::infinity()}) {
     learn::LearnerState s = a.ToProto();
     s.set_training_time_s(bad);
-    StatusOr<Learner> d = DecodeLearner(WrapPayload(kLearnerKind, s.SerializeAsString()), "bad");
+    StatusOr<Learner> d = DecodeLearner(policy::WrapPayload(policy::kLearnerKind, s.SerializeAsString()), "bad");
     ASSERT_FALSE(d.ok()) << bad;
     EXPECT_NE(d.message().find("learner.training_time_s"), std::string::npos) << d.message();
   }
