@@ -7,8 +7,8 @@ import os
 import subprocess
 import sys
 
-# Folders searched first, in order: where the programs are gathered (bin/), then where CMake
-# builds each of them today. Anything else in the build directory is searched after these.
+# Folders searched first, in order: bin/, where every truav program is built, then the program
+# folders of older build layouts. Anything else in the build directory is searched after these.
 PREFERRED = ("bin", "common", "learner", "actor")
 SKIPPED = {"CMakeFiles", "Testing", "_deps"}
 
