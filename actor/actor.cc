@@ -1,19 +1,18 @@
 #include "actor/actor.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
 
-#include <spdlog/spdlog.h>
-
-#include "common/sim/params.h"
 #include "common/policy/policy_file.h"
+#include "common/sim/params.h"
 
 namespace truav::actor {
 namespace {
 
 // How long one wait for weights lasts at most, so that *stop is noticed promptly.
 constexpr auto kStopCheckPeriod = std::chrono::milliseconds(200);
-
 
 dds::Duration FromSeconds(double s) {
   return std::chrono::duration_cast<dds::Duration>(std::chrono::duration<double>(s));
@@ -47,11 +46,17 @@ Actor::Actor(const sim::SimParams& params, const ActorOptions& options,
     : options_(options),
       env_(params, sim::BatchEnv::Options{options.num_envs, options.env_seed, true,
                                           sim::InitialMode::kRandom}),
-      weights_(weights), segments_(segments), status_(status), clock_(clock),
-      rejected_messages_(std::move(rejected_messages)), rng_(options.action_seed),
+      weights_(weights),
+      segments_(segments),
+      status_(status),
+      clock_(clock),
+      rejected_messages_(std::move(rejected_messages)),
+      rng_(options.action_seed),
       actions_(static_cast<size_t>(options.num_envs) * sim::kActDim),
-      log_prob_(options.num_envs), episode_return_(options.num_envs, 0.0),
-      episode_length_(options.num_envs, 0), out_(options.num_envs) {
+      log_prob_(options.num_envs),
+      episode_return_(options.num_envs, 0.0),
+      episode_length_(options.num_envs, 0),
+      out_(options.num_envs) {
   last_status_ = clock_->Now();
 }
 
@@ -80,7 +85,7 @@ Status Actor::TakeWeights(dds::Duration timeout) {
       continue;
     }
     if (!same_session && std::find(sessions_seen_.begin(), sessions_seen_.end(),
-                                    w.learner_session) != sessions_seen_.end()) {
+                                   w.learner_session) != sessions_seen_.end()) {
       refuse("from an earlier learner session");
       continue;
     }
@@ -123,17 +128,20 @@ StatusOr<bool> Actor::AwaitPolicy(const std::atomic<bool>& stop) {
   while (!has_policy_ || rollouts_left_ <= 0) {
     if (stop.load()) return false;
     MaybePublishStatus();
-    RETURN_IF_ERROR(
-        TakeWeights(std::min<dds::Duration>(kStopCheckPeriod, options_.status_period)));
+    RETURN_IF_ERROR(TakeWeights(std::min<dds::Duration>(kStopCheckPeriod, options_.status_period)));
     const auto now = clock_->Now();
     if (now >= next_log && (!has_policy_ || rollouts_left_ <= 0)) {
       const double waited = std::chrono::duration<double>(now - start).count();
       if (has_policy_) {
-        spdlog::warn("actor {}: waiting for weights newer than version {} for {:.0f} s (is the "
-                     "learner running?)", options_.actor_id, policy_.version(), waited);
+        spdlog::warn(
+            "actor {}: waiting for weights newer than version {} for {:.0f} s (is the "
+            "learner running?)",
+            options_.actor_id, policy_.version(), waited);
       } else {
-        spdlog::warn("actor {}: no weights yet after {:.0f} s (is the learner running with the "
-                     "same domain and tag?)", options_.actor_id, waited);
+        spdlog::warn(
+            "actor {}: no weights yet after {:.0f} s (is the learner running with the "
+            "same domain and tag?)",
+            options_.actor_id, waited);
       }
       next_log = now + options_.weights_log_period;
     }
@@ -179,7 +187,7 @@ void Actor::Rollout() {
                   m.actions.begin() + static_cast<size_t>(t) * kActDim);
       m.log_probs[t] = log_prob_[s];
       m.rewards[t] = result_.reward[s];
-      m.step_flags[t] = result_.terminated[s]   ? dds::kStepTerminated
+      m.step_flags[t] = result_.terminated[s]  ? dds::kStepTerminated
                         : result_.truncated[s] ? dds::kStepTruncated
                                                : 0;
       episode_return_[s] += result_.reward[s];
@@ -222,8 +230,8 @@ void Actor::Rollout() {
       continue;
     }
     counters_.segments_failed += static_cast<uint64_t>(n - s);
-    spdlog::warn("actor {}: dropped {} segments of policy version {}: {}", options_.actor_id,
-                 n - s, policy_.version(), st.message());
+    spdlog::warn("actor {}: dropped {} segments of policy version {}: {}", options_.actor_id, n - s,
+                 policy_.version(), st.message());
     break;
   }
   MaybePublishStatus();

@@ -21,31 +21,31 @@
 
 #include "common/dds/messages.h"
 #include "common/dds/transport.h"
-#include "common/sim/batch_env.h"
-#include "common/status.h"
 #include "common/policy/policy.h"
 #include "common/random/rng.h"
+#include "common/sim/batch_env.h"
+#include "common/status.h"
 #include "truav/config.pb.h"
 
 namespace truav::actor {
 
 struct ActorOptions {
   uint32_t actor_id = 0;
-  int num_envs = 1;          // dist.envs_per_actor
-  int steps = 1;             // learn.steps_per_rollout: segment length
-  int max_policy_lag = 0;    // dist.max_policy_lag: rollouts per weights sample = lag + 1
+  int num_envs = 1;        // dist.envs_per_actor
+  int steps = 1;           // learn.steps_per_rollout: segment length
+  int max_policy_lag = 0;  // dist.max_policy_lag: rollouts per weights sample = lag + 1
   // While waiting for weights, a log line this often (dist.weights_wait_timeout_s).
   dds::Duration weights_log_period = std::chrono::seconds(5);
   dds::Duration status_period = std::chrono::seconds(1);  // dist.status_period_s
-  uint64_t env_seed = 0;     // initial states of the instances
-  uint64_t action_seed = 0;  // action sampling
+  uint64_t env_seed = 0;                                  // initial states of the instances
+  uint64_t action_seed = 0;                               // action sampling
   // Names this process's segment streams: random and non-zero (main.cc draws it), so a
   // restarted actor, whose seqs start again from 0, never repeats a (actor, instance,
   // incarnation, seq) key.
   uint64_t incarnation = 1;
   std::string host;
   int32_t pid = 0;
-  int return_window = 100;   // episodes in the status's return statistics
+  int return_window = 100;  // episodes in the status's return statistics
 };
 
 // The options of a run config for actor `actor_id` (seeds derived from learn.seed and the id).
@@ -58,11 +58,11 @@ sim::SimParams TrainingParams(const config::RunConfig& config);
 struct ActorCounters {
   uint64_t rollouts = 0;
   uint64_t segments_sent = 0;
-  uint64_t segments_failed = 0;   // Publish failed (e.g. learner gone): dropped
+  uint64_t segments_failed = 0;  // Publish failed (e.g. learner gone): dropped
   uint64_t weights_received = 0;
-  uint64_t weights_refused = 0;   // did not decode into a policy
-  uint64_t weights_not_newer = 0; // version not advancing, disagreeing with the payload, or of
-                                  // a session seen before
+  uint64_t weights_refused = 0;    // did not decode into a policy
+  uint64_t weights_not_newer = 0;  // version not advancing, disagreeing with the payload, or of
+                                   // a session seen before
   uint64_t env_steps = 0;
   uint64_t episodes = 0;
 };
@@ -106,10 +106,10 @@ class Actor {
 
   policy::Policy policy_;
   bool has_policy_ = false;
-  uint64_t session_ = 0;              // learner_session of the current policy
-  uint64_t checksum_ = 0;             // of the current policy's sample
+  uint64_t session_ = 0;                // learner_session of the current policy
+  uint64_t checksum_ = 0;               // of the current policy's sample
   std::deque<uint64_t> sessions_seen_;  // the most recent kMaxSessions, current last
-  int rollouts_left_ = 0;  // with the current weights
+  int rollouts_left_ = 0;               // with the current weights
   random::Rng rng_;
   uint64_t next_seq_ = 0;
   ActorCounters counters_;

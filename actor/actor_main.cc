@@ -1,27 +1,27 @@
 // truav-actor: one actor process of a distributed run (see actor.h).
 //   truav-actor --config C --actor-id N [--domain D] [--tag T] [--log-level L]
 // Exit 0 on SIGINT/SIGTERM, 1 on errors, CLI11's non-zero code for bad flags.
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <optional>
 #include <random>
 
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
-
 #include "actor/actor.h"
 #include "common/config/load.h"
 #include "common/dds/dds.h"
-#include "common/sim/params.h"
 #include "common/proc/process.h"
+#include "common/sim/params.h"
 
 using namespace truav;
 
 int main(int argc, char** argv) {
-  CLI::App app{"truav-actor: simulates, samples actions with the latest weights and streams "
-               "trajectory segments to the learner over DDS"};
+  CLI::App app{
+      "truav-actor: simulates, samples actions with the latest weights and streams "
+      "trajectory segments to the learner over DDS"};
   std::string config_path, log_level = "info";
   uint32_t actor_id = 0;
   std::optional<int> domain;
@@ -38,8 +38,7 @@ int main(int argc, char** argv) {
   if (!s.ok()) return proc::Fail(s.message());
   const std::atomic<bool>& stop = proc::InstallStopSignals();
 
-  StatusOr<config::RunConfig> config =
-      config::LoadRunConfig(config_path, {"sim", "learn", "dist"});
+  StatusOr<config::RunConfig> config = config::LoadRunConfig(config_path, {"sim", "learn", "dist"});
   if (!config.ok()) return proc::Fail(config.message());
   StatusOr<proc::RunIdentity> run = proc::ResolveRun(config.value().dist(), domain, tag);
   if (!run.ok()) return proc::Fail(run.message());
@@ -71,9 +70,8 @@ int main(int argc, char** argv) {
   actor::Actor a(actor::TrainingParams(config.value()), options, weights.value().get(),
                  segments.value().get(), status.value().get(), &dds::SystemClock::Instance(),
                  [w] { return w->rejected_total(); });
-  spdlog::info("truav-actor {}: domain {} tag {}, {} instances x {} steps per segment",
-               actor_id, run.value().domain_id, run.value().run_tag, options.num_envs,
-               options.steps);
+  spdlog::info("truav-actor {}: domain {} tag {}, {} instances x {} steps per segment", actor_id,
+               run.value().domain_id, run.value().run_tag, options.num_envs, options.steps);
 
   s = a.Run(stop);
   const actor::ActorCounters& c = a.counters();

@@ -122,11 +122,11 @@ Status AsStatus(const StatusOr<T>& s) {
 #define TRUAV_STATUS_CONCAT(a, b) TRUAV_STATUS_CONCAT_INNER(a, b)
 
 // Returns the error of `expr` (a Status or a StatusOr) from the enclosing function, if any.
-#define RETURN_IF_ERROR(expr)                                                     \
-  do {                                                                            \
-    if (auto&& truav_status_ = (expr); !truav_status_.ok()) {                     \
-      return ::truav::status_internal::AsStatus(truav_status_);                   \
-    }                                                                             \
+#define RETURN_IF_ERROR(expr)                                   \
+  do {                                                          \
+    if (auto&& truav_status_ = (expr); !truav_status_.ok()) {   \
+      return ::truav::status_internal::AsStatus(truav_status_); \
+    }                                                           \
   } while (false)
 
 // `lhs = value of expr` (a StatusOr), or returns its error from the enclosing function. `lhs`

@@ -10,10 +10,10 @@ ActorCriticLayout::ActorCriticLayout(policy::MlpShape policy_shape, policy::MlpS
 }
 
 ActorCriticLayout ActorCriticLayout::FromConfig(const config::LearnConfig& c) {
-  return ActorCriticLayout(
-      policy::MlpShape::Make(policy::kObsDim, c.policy_net().hidden_width(), c.policy_net().hidden_layers(),
-                     policy::kActDim),
-      policy::MlpShape::Make(policy::kObsDim, c.value_net().hidden_width(), c.value_net().hidden_layers(), 1));
+  return ActorCriticLayout(policy::MlpShape::Make(policy::kObsDim, c.policy_net().hidden_width(),
+                                                  c.policy_net().hidden_layers(), policy::kActDim),
+                           policy::MlpShape::Make(policy::kObsDim, c.value_net().hidden_width(),
+                                                  c.value_net().hidden_layers(), 1));
 }
 
 }  // namespace truav::learner

@@ -5,7 +5,10 @@
 namespace truav::learner {
 
 Adam::Adam(int num_params, double beta1, double beta2, double epsilon)
-    : beta1_(beta1), beta2_(beta2), eps_(epsilon), m_(Eigen::VectorXf::Zero(num_params)),
+    : beta1_(beta1),
+      beta2_(beta2),
+      eps_(epsilon),
+      m_(Eigen::VectorXf::Zero(num_params)),
       v_(Eigen::VectorXf::Zero(num_params)) {}
 
 void Adam::Set(int64_t steps, const Eigen::VectorXf& m, const Eigen::VectorXf& v) {

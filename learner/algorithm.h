@@ -17,9 +17,9 @@ namespace truav::learner {
 
 // How one update goes over a batch of rows.
 struct UpdatePlan {
-  int epochs = 1;       // passes over the batch
-  int minibatches = 1;  // per pass; N % minibatches rows (different each pass) are left out
-  bool shuffle = false; // rows shuffled (by the learner's RNG) before each pass
+  int epochs = 1;        // passes over the batch
+  int minibatches = 1;   // per pass; N % minibatches rows (different each pass) are left out
+  bool shuffle = false;  // rows shuffled (by the learner's RNG) before each pass
 };
 
 class Algorithm {

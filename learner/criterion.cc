@@ -27,7 +27,8 @@ CriterionResult CriterionCheck::Check(const policy::Policy& policy) const {
   o.stop_early = [allowed_failures](int done, int successes) {
     return done - successes > allowed_failures;
   };
-  const std::vector<eval::EpisodeRecord> records = eval::RunEpisodes(params_, controller, o, nullptr);
+  const std::vector<eval::EpisodeRecord> records =
+      eval::RunEpisodes(params_, controller, o, nullptr);
 
   // The same statistics truav-eval reports (angles in degrees).
   const eval::Summary sum = eval::Summarize(records);

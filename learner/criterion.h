@@ -5,8 +5,8 @@
 
 #include <array>
 
-#include "common/sim/params.h"
 #include "common/policy/policy.h"
+#include "common/sim/params.h"
 #include "truav/dist.pb.h"
 
 namespace truav::learner {
@@ -19,7 +19,7 @@ struct CriterionResult {
   double success_rate = 0;
   std::array<double, 3> mean_abs_final_angle_deg{};  // roll, pitch, yaw
   double mean_final_speed_m_s = 0;
-  double seconds = 0;                                // wall time of the check
+  double seconds = 0;  // wall time of the check
 };
 
 class CriterionCheck {

@@ -1,9 +1,9 @@
 #include "learner/dds_experience_source.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <spdlog/spdlog.h>
 
 namespace truav::learner {
 namespace {
@@ -17,7 +17,10 @@ DdsExperienceSource::DdsExperienceSource(dds::Source<dds::Segment>* segments,
                                          const GatherOptions& options, const dds::Clock* clock,
                                          const std::atomic<bool>* stop,
                                          std::function<void(const WaitReport&)> on_wait)
-    : source_(segments), options_(options), clock_(clock), stop_(stop),
+    : source_(segments),
+      options_(options),
+      clock_(clock),
+      stop_(stop),
       on_wait_(std::move(on_wait)) {}
 
 bool DdsExperienceSource::AdvanceStream(const dds::Segment& msg) {
@@ -39,16 +42,20 @@ bool DdsExperienceSource::AdvanceStream(const dds::Segment& msg) {
   if (msg.seq <= st.last_seq) {
     const uint64_t n = ++counters_.duplicate;
     if (n <= 5 || n % 1000 == 0)
-      spdlog::warn("dropped duplicate segment: actor {} instance {} seq {} (last seen {}; {} so "
-                   "far)", msg.actor_id, msg.env_instance, msg.seq, st.last_seq, n);
+      spdlog::warn(
+          "dropped duplicate segment: actor {} instance {} seq {} (last seen {}; {} so "
+          "far)",
+          msg.actor_id, msg.env_instance, msg.seq, st.last_seq, n);
     return false;
   }
   if (msg.seq - st.last_seq > dds::kMaxSeqStep) {
     const uint64_t n = ++counters_.seq_jump;
     if (n <= 5 || n % 1000 == 0)
-      spdlog::warn("dropped segment of actor {} instance {}: seq {} jumps {} past the stream's "
-                   "last {} (at most {} allowed; {} so far)", msg.actor_id, msg.env_instance,
-                   msg.seq, msg.seq - st.last_seq, st.last_seq, dds::kMaxSeqStep, n);
+      spdlog::warn(
+          "dropped segment of actor {} instance {}: seq {} jumps {} past the stream's "
+          "last {} (at most {} allowed; {} so far)",
+          msg.actor_id, msg.env_instance, msg.seq, msg.seq - st.last_seq, st.last_seq,
+          dds::kMaxSeqStep, n);
     return false;
   }
   st.last_seq = msg.seq;
@@ -63,8 +70,10 @@ bool DdsExperienceSource::LogProbsAgree(const dds::Segment& msg) {
   }
   if (policy == nullptr) {
     ++counters_.stale;
-    spdlog::debug("dropped segment of actor {}: policy version {} is not one this learner "
-                  "published", msg.actor_id, msg.policy_version);
+    spdlog::debug(
+        "dropped segment of actor {}: policy version {} is not one this learner "
+        "published",
+        msg.actor_id, msg.policy_version);
     return false;
   }
   using policy::kActDim;
@@ -92,10 +101,11 @@ bool DdsExperienceSource::LogProbsAgree(const dds::Segment& msg) {
     if (!(std::abs(check_lp_[i] - claimed) <= kLogProbTolerance)) {
       const uint64_t k = ++counters_.logprob_mismatch;
       if (k <= 5 || k % 1000 == 0)
-        spdlog::warn("dropped segment of actor {} instance {} seq {}: its log_probs disagree with "
-                     "policy version {} (step {}: {:.6g}, the policy gives {:.6g}; {} so far)",
-                     msg.actor_id, msg.env_instance, msg.seq, msg.policy_version, steps[i],
-                     claimed, check_lp_[i], k);
+        spdlog::warn(
+            "dropped segment of actor {} instance {} seq {}: its log_probs disagree with "
+            "policy version {} (step {}: {:.6g}, the policy gives {:.6g}; {} so far)",
+            msg.actor_id, msg.env_instance, msg.seq, msg.policy_version, steps[i], claimed,
+            check_lp_[i], k);
       return false;
     }
   }
@@ -107,8 +117,10 @@ void DdsExperienceSource::Admit(dds::Segment&& msg, uint64_t v) {
   if (msg.num_steps != static_cast<uint32_t>(options_.steps)) {
     const uint64_t n = ++counters_.wrong_shape;
     if (n <= 5 || n % 1000 == 0)
-      spdlog::warn("dropped segment of actor {} instance {}: {} steps, this run uses {} ({} so "
-                   "far)", msg.actor_id, msg.env_instance, msg.num_steps, options_.steps, n);
+      spdlog::warn(
+          "dropped segment of actor {} instance {}: {} steps, this run uses {} ({} so "
+          "far)",
+          msg.actor_id, msg.env_instance, msg.num_steps, options_.steps, n);
     return;
   }
   if (!AdvanceStream(msg)) return;
@@ -121,8 +133,10 @@ void DdsExperienceSource::Admit(dds::Segment&& msg, uint64_t v) {
   }
   if (msg.policy_version + lag < v) {
     ++counters_.stale;
-    spdlog::debug("dropped segment of actor {}: policy version {} lags the learner's {} by more "
-                  "than {}", msg.actor_id, msg.policy_version, v, lag);
+    spdlog::debug(
+        "dropped segment of actor {}: policy version {} lags the learner's {} by more "
+        "than {}",
+        msg.actor_id, msg.policy_version, v, lag);
     return;
   }
   if (!LogProbsAgree(msg)) return;
@@ -198,7 +212,8 @@ void ExpandSegment(const dds::Segment& msg, int s, learner::SegmentBatch* out) {
   std::copy(msg.actions.begin(), msg.actions.end(), out->actions.begin() + row0 * policy::kActDim);
   std::copy(msg.log_probs.begin(), msg.log_probs.end(), out->log_prob.begin() + row0);
   std::copy(msg.rewards.begin(), msg.rewards.end(), out->reward.begin() + row0);
-  std::fill_n(out->final_obs.begin() + row0 * policy::kObsDim, static_cast<size_t>(T) * policy::kObsDim, 0.0);
+  std::fill_n(out->final_obs.begin() + row0 * policy::kObsDim,
+              static_cast<size_t>(T) * policy::kObsDim, 0.0);
   size_t truncated = 0, ended = 0;
   for (int t = 0; t < T; ++t) {
     const size_t k = row0 + t;

@@ -34,8 +34,8 @@
 
 #include "common/dds/messages.h"
 #include "common/dds/transport.h"
-#include "learner/experience_source.h"
 #include "common/policy/policy.h"
+#include "learner/experience_source.h"
 
 namespace truav::learner {
 
@@ -49,7 +49,7 @@ struct GatherOptions {
 
 // Cumulative counts since construction.
 struct GatherCounters {
-  uint64_t received = 0;     // segments taken from the source
+  uint64_t received = 0;  // segments taken from the source
   uint64_t used = 0;
   uint64_t stale = 0;
   uint64_t ahead = 0;
@@ -64,9 +64,9 @@ struct GatherCounters {
 
 // Passed to on_wait while a batch is incomplete.
 struct WaitReport {
-  int have = 0, need = 0;          // segments gathered so far / needed
-  double waited_s = 0;             // since Collect started
-  bool nothing_arrived = false;    // no segment at all in the last wait_report_period
+  int have = 0, need = 0;        // segments gathered so far / needed
+  double waited_s = 0;           // since Collect started
+  bool nothing_arrived = false;  // no segment at all in the last wait_report_period
 };
 
 // Where a segment of the last batch came from.

@@ -7,8 +7,12 @@ namespace truav::learner {
 EnvSource::EnvSource(const sim::SimParams& params, int num_envs, int steps, uint64_t env_seed,
                      uint64_t action_seed)
     : env_(params, sim::BatchEnv::Options{num_envs, env_seed, true, sim::InitialMode::kRandom}),
-      steps_(steps), rng_(action_seed), actions_(static_cast<size_t>(num_envs) * policy::kActDim),
-      log_prob_(num_envs), episode_return_(num_envs, 0.0), episode_length_(num_envs, 0) {}
+      steps_(steps),
+      rng_(action_seed),
+      actions_(static_cast<size_t>(num_envs) * policy::kActDim),
+      log_prob_(num_envs),
+      episode_return_(num_envs, 0.0),
+      episode_length_(num_envs, 0) {}
 
 Status EnvSource::Collect(const policy::Policy& policy, SegmentBatch* out) {
   const int n = env_.num_envs(), T = steps_;
@@ -21,7 +25,8 @@ Status EnvSource::Collect(const policy::Policy& policy, SegmentBatch* out) {
     const double* obs = env_.observations();
     for (int s = 0; s < n; ++s) {
       const size_t k = static_cast<size_t>(s) * T + t;
-      std::copy_n(obs + static_cast<size_t>(s) * policy::kObsDim, policy::kObsDim, out->obs.begin() + k * policy::kObsDim);
+      std::copy_n(obs + static_cast<size_t>(s) * policy::kObsDim, policy::kObsDim,
+                  out->obs.begin() + k * policy::kObsDim);
     }
     acting_.Act(obs, n, rng_, actions_.data(), log_prob_.data());
     env_.Step(actions_.data(), &result_);
@@ -37,10 +42,11 @@ Status EnvSource::Collect(const policy::Policy& policy, SegmentBatch* out) {
       ++episode_length_[s];
       if (result_.terminated[s] || result_.truncated[s]) {
         if (result_.truncated[s]) {
-          std::copy_n(result_.final_obs.begin() + static_cast<size_t>(s) * policy::kObsDim, policy::kObsDim,
-                      out->final_obs.begin() + k * policy::kObsDim);
+          std::copy_n(result_.final_obs.begin() + static_cast<size_t>(s) * policy::kObsDim,
+                      policy::kObsDim, out->final_obs.begin() + k * policy::kObsDim);
         }
-        out->episodes.push_back({episode_return_[s], episode_length_[s], result_.terminated[s] != 0});
+        out->episodes.push_back(
+            {episode_return_[s], episode_length_[s], result_.terminated[s] != 0});
         episode_return_[s] = 0;
         episode_length_[s] = 0;
       }

@@ -5,9 +5,9 @@
 
 #include <vector>
 
+#include "common/random/rng.h"
 #include "common/sim/batch_env.h"
 #include "learner/experience_source.h"
-#include "common/random/rng.h"
 
 namespace truav::learner {
 

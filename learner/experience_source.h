@@ -2,8 +2,8 @@
 // the distributed setting, actors over DDS. The training loop sees only this interface.
 #pragma once
 
-#include "common/status.h"
 #include "common/policy/policy.h"
+#include "common/status.h"
 #include "learner/segment.h"
 
 namespace truav::learner {

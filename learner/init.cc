@@ -5,8 +5,8 @@
 
 namespace truav::learner {
 
-void OrthogonalInit(const policy::MlpShape& shape, double hidden_gain, double output_gain, random::Rng& rng,
-                    float* params) {
+void OrthogonalInit(const policy::MlpShape& shape, double hidden_gain, double output_gain,
+                    random::Rng& rng, float* params) {
   for (int l = 0; l < shape.layers(); ++l) {
     const int rows = shape.sizes()[l + 1], cols = shape.sizes()[l];
     const int big = std::max(rows, cols), small = std::min(rows, cols);

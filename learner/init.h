@@ -9,7 +9,7 @@ namespace truav::learner {
 
 // Writes shape.num_params() values at params: hidden layers with gain hidden_gain (sqrt(2) for
 // ReLU), the output layer with output_gain (0.01 for the policy mean, 1 for the value).
-void OrthogonalInit(const policy::MlpShape& shape, double hidden_gain, double output_gain, random::Rng& rng,
-                    float* params);
+void OrthogonalInit(const policy::MlpShape& shape, double hidden_gain, double output_gain,
+                    random::Rng& rng, float* params);
 
 }  // namespace truav::learner

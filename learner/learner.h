@@ -8,15 +8,15 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/policy/normalizer.h"
+#include "common/policy/policy.h"
+#include "common/random/rng.h"
 #include "common/status.h"
 #include "learner/actor_critic.h"
 #include "learner/adam.h"
 #include "learner/algorithm.h"
 #include "learner/loss.h"
-#include "common/policy/normalizer.h"
-#include "common/policy/policy.h"
 #include "learner/reward_scaler.h"
-#include "common/random/rng.h"
 #include "learner/segment.h"
 #include "truav/checkpoint.pb.h"
 #include "truav/learn.pb.h"
@@ -32,7 +32,7 @@ struct UpdateStats {
   double value_mean = 0;          // mean V over the batch before the update
   int epochs = 0;                 // epochs started
   int gradient_steps = 0;
-  bool stopped_early = false;     // target_kl reached
+  bool stopped_early = false;  // target_kl reached
 };
 
 // Parameters and gradients aligned alike in every learner, so that Eigen's vectorised reductions
@@ -98,9 +98,9 @@ class Learner {
   policy::Policy policy_;
 
   // Per-row buffers of the current batch.
-  policy::Mat<float> x_;                      // policy::kObsDim x rows, normalised
+  policy::Mat<float> x_;  // policy::kObsDim x rows, normalised
   std::vector<double> values_, boot_values_, rewards_, adv_, ret_;
-  std::vector<double> boot_obs_;      // bootstrap observations, gathered
+  std::vector<double> boot_obs_;  // bootstrap observations, gathered
   policy::Mat<float> x_boot_;
   policy::MlpWorkspace<float> eval_ws_;
   std::vector<int> index_;

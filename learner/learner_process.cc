@@ -1,24 +1,23 @@
 #include "learner/learner_process.h"
 
 #include <fcntl.h>
+#include <spdlog/spdlog.h>
 #include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
-#include <cstring>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
-#include <random>
 #include <map>
 #include <optional>
-
-#include <spdlog/spdlog.h>
+#include <random>
 
 #include "common/atomic_file.h"
-#include "common/sim/params.h"
 #include "common/policy/policy_file.h"
+#include "common/sim/params.h"
 #include "learner/checkpoint.h"
 #include "learner/metrics_csv.h"
 
@@ -63,8 +62,10 @@ void EpisodeStats(const learner::SegmentBatch& b, dds::LearnerMetrics* m) {
 // Which actors are alive: heard from (status or segment) within the timeout.
 class ActorRoster {
  public:
-  explicit ActorRoster(double timeout_s) : timeout_(std::chrono::duration_cast<Clock::duration>(
-                                               std::chrono::duration<double>(timeout_s))) {}
+  explicit ActorRoster(double timeout_s)
+      : timeout_(
+            std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s))) {
+  }
   void Heard(uint32_t actor, Clock::time_point t) {
     auto& last = last_[actor];
     last = std::max(last, t);
@@ -104,15 +105,16 @@ Status WriteCriterionJson(const std::filesystem::path& dir, const config::StopAt
       "  \"criterion\": {{\"min_success_rate\": {}, \"max_mean_abs_angle_deg\": {}, "
       "\"min_mean_speed_m_s\": {}, \"max_mean_speed_m_s\": {}}}\n}}\n",
       r.met, check.iteration, check.env_steps, check.wall_s, check.training_s, resumed, check_s,
-      c.seed(), r.episodes,
-      r.success_rate, a[0], a[1], a[2], r.mean_final_speed_m_s, c.min_success_rate(),
-      c.max_mean_abs_angle_deg(), c.min_mean_speed_m_s(), c.max_mean_speed_m_s());
+      c.seed(), r.episodes, r.success_rate, a[0], a[1], a[2], r.mean_final_speed_m_s,
+      c.min_success_rate(), c.max_mean_abs_angle_deg(), c.min_mean_speed_m_s(),
+      c.max_mean_speed_m_s());
   return WriteFileAtomically((dir / "criterion.json").string(), json);
 }
 
 }  // namespace
 
-LearnerProcessOptions OptionsFromConfig(const config::RunConfig& config, const std::string& run_dir) {
+LearnerProcessOptions OptionsFromConfig(const config::RunConfig& config,
+                                        const std::string& run_dir) {
   const config::DistConfig& d = config.dist();
   LearnerProcessOptions o;
   o.run_dir = run_dir;
@@ -129,8 +131,8 @@ LearnerProcessOptions OptionsFromConfig(const config::RunConfig& config, const s
   o.actor_timeout_s = d.actor_timeout_s();
   if (config.has_sim() && d.stop_at_criterion().every_iterations() > 0) {
     o.criterion_every = d.stop_at_criterion().every_iterations();
-    o.criterion = std::make_shared<CriterionCheck>(sim::MakeParams(config.sim()),
-                                                   d.stop_at_criterion());
+    o.criterion =
+        std::make_shared<CriterionCheck>(sim::MakeParams(config.sim()), d.stop_at_criterion());
   }
   return o;
 }
@@ -147,7 +149,10 @@ StatusOr<RunDirLock> RunDirLock::Acquire(const std::string& run_dir) {
     if (err == EWOULDBLOCK) {
       std::string pid = n > 0 ? std::string(buf, static_cast<size_t>(n)) : "unknown";
       while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
-      return Status::InvalidArgument("{}: the run directory is in use by another learner (pid {}, lock {}); stop it first, or use another run dir", run_dir, pid, path);
+      return Status::InvalidArgument(
+          "{}: the run directory is in use by another learner (pid {}, lock {}); stop it first, or "
+          "use another run dir",
+          run_dir, pid, path);
     }
     // flock fails otherwise only on a file system without locks (ENOLCK): not reproduced in tests.
     return Status::Unavailable("{}: cannot lock: {}", path, std::strerror(err));
@@ -157,7 +162,8 @@ StatusOr<RunDirLock> RunDirLock::Acquire(const std::string& run_dir) {
   if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
     const int err = errno;
     ::close(fd);
-    return Status::Unavailable("{}: cannot record this process's pid: {}", path, std::strerror(err));
+    return Status::Unavailable("{}: cannot record this process's pid: {}", path,
+                               std::strerror(err));
   }
   return RunDirLock(fd);
 }
@@ -188,7 +194,10 @@ StatusOr<learner::Learner> OpenLearner(const config::RunConfig& config, const st
     return l;
   }
   if (exists) {
-    return Status::InvalidArgument("{}: the run directory already has a checkpoint; pass --resume to continue it or use a new run directory", path);
+    return Status::InvalidArgument(
+        "{}: the run directory already has a checkpoint; pass --resume to continue it or use a new "
+        "run directory",
+        path);
   }
   return learner::Learner(config.learn());
 }
@@ -203,12 +212,15 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
   if (options.keep_policy_every > 0) {
     std::error_code ec;
     std::filesystem::create_directories(dir / "policies", ec);
-    if (ec) return Status::Unavailable("{}: cannot create: {}", (dir / "policies").string(), ec.message());
+    if (ec)
+      return Status::Unavailable("{}: cannot create: {}", (dir / "policies").string(),
+                                 ec.message());
   }
   FILE* audit = nullptr;
   if (options.record_segments) {
     audit = std::fopen((dir / "segments.csv").string().c_str(), "a");
-    if (audit == nullptr) return Status::Unavailable("{}: cannot open", (dir / "segments.csv").string());
+    if (audit == nullptr)
+      return Status::Unavailable("{}: cannot open", (dir / "segments.csv").string());
   }
   const int64_t batch_steps =
       static_cast<int64_t>(options.gather.num_segments) * options.gather.steps;
@@ -239,18 +251,18 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
     }
   };
 
-  DdsExperienceSource source(
-      io.segments, options.gather, &clock, &stop, [&](const WaitReport& r) {
-        drain_status();
-        spdlog::info("waiting for segments of policy version {}: have {}/{} after {:.1f} s; "
-                     "actors alive {}", learner.iteration(), r.have, r.need, r.waited_s,
-                     roster.Alive(clock.Now()));
-        if (r.nothing_arrived) {
-          // Nothing is flowing (segments lost, actors restarted): tell them again what to run.
-          Status s = publish_weights();
-          if (!s.ok()) spdlog::warn("{}", s.message());
-        }
-      });
+  DdsExperienceSource source(io.segments, options.gather, &clock, &stop, [&](const WaitReport& r) {
+    drain_status();
+    spdlog::info(
+        "waiting for segments of policy version {}: have {}/{} after {:.1f} s; "
+        "actors alive {}",
+        learner.iteration(), r.have, r.need, r.waited_s, roster.Alive(clock.Now()));
+    if (r.nothing_arrived) {
+      // Nothing is flowing (segments lost, actors restarted): tell them again what to run.
+      Status s = publish_weights();
+      if (!s.ok()) spdlog::warn("{}", s.message());
+    }
+  });
 
   const auto start = clock.Now();
   const int64_t first_iteration = learner.iteration();
@@ -259,9 +271,11 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
   const double earlier_training_s = learner.training_time_s();
   auto training_time = [&] { return earlier_training_s + Seconds(clock.Now() - start); };
   Status result = publish_weights();
-  spdlog::info("learner at iteration {} ({} env steps); batch {} segments x {} steps, max policy "
-               "lag {}", learner.iteration(), learner.iteration() * batch_steps,
-               options.gather.num_segments, options.gather.steps, options.gather.max_policy_lag);
+  spdlog::info(
+      "learner at iteration {} ({} env steps); batch {} segments x {} steps, max policy "
+      "lag {}",
+      learner.iteration(), learner.iteration() * batch_steps, options.gather.num_segments,
+      options.gather.steps, options.gather.max_policy_lag);
   learner::SegmentBatch batch;
   uint64_t dropped_before = 0;
   FILE* validation = nullptr;
@@ -272,9 +286,10 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
     validation = std::fopen(vpath.string().c_str(), "a");
     if (validation == nullptr) return Status::Unavailable("{}: cannot open", vpath.string());
     if (fresh) {
-      std::fprintf(validation, "iteration,env_steps,wall_time_s,episodes,gave_up_early,success_rate,"
-                               "mean_abs_final_roll_deg,mean_abs_final_pitch_deg,"
-                               "mean_abs_final_yaw_deg,mean_final_speed_m_s,met,check_s\n");
+      std::fprintf(validation,
+                   "iteration,env_steps,wall_time_s,episodes,gave_up_early,success_rate,"
+                   "mean_abs_final_roll_deg,mean_abs_final_pitch_deg,"
+                   "mean_abs_final_yaw_deg,mean_final_speed_m_s,met,check_s\n");
     }
   }
   double check_seconds = 0;
@@ -371,16 +386,19 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
     }
     if (options.keep_policy_every > 0 && learner.iteration() % options.keep_policy_every == 0) {
       result = policy::SavePolicy(learner.policy(),
-                                   PolicySnapshotPath(options.run_dir, learner.iteration()));
+                                  PolicySnapshotPath(options.run_dir, learner.iteration()));
       if (!result.ok()) break;
     }
 
     // Progress: remaining time from the mean iteration time of this process.
-    const double per_it = m.wall_time_s / static_cast<double>(learner.iteration() - first_iteration);
+    const double per_it =
+        m.wall_time_s / static_cast<double>(learner.iteration() - first_iteration);
     double remaining = -1;
-    if (options.max_iterations > 0) remaining = (options.max_iterations - learner.iteration()) * per_it;
+    if (options.max_iterations > 0)
+      remaining = (options.max_iterations - learner.iteration()) * per_it;
     if (options.max_env_steps > 0) {
-      const double r = (static_cast<double>(options.max_env_steps) - m.env_steps) / batch_steps * per_it;
+      const double r =
+          (static_cast<double>(options.max_env_steps) - m.env_steps) / batch_steps * per_it;
       remaining = remaining < 0 ? r : std::min(remaining, r);
     }
     if (options.max_wall_time_s > 0) {
@@ -389,14 +407,15 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
     }
     const std::string of =
         options.max_iterations > 0 ? fmt::format("/{}", options.max_iterations) : std::string();
-    spdlog::info("iter {}{} | steps {} | return {:.3f} | length {:.1f} | survived {:.0f}% crashed "
-                 "{:.0f}% ({} episodes) | {:.0f} steps/s | elapsed {} | remaining {} | wait "
-                 "{:.0f}% update {:.0f}% dds {:.2f}% | actors {} | dropped {}",
-                 m.iteration, of, m.env_steps, m.return_mean, m.episode_length_mean,
-                 100 * m.success_rate, m.episodes ? 100 * (1 - m.success_rate) : 0.0, m.episodes,
-                 m.env_steps_per_s, Hms(m.wall_time_s), Hms(remaining),
-                 100 * m.time_wait_s / wall, 100 * m.time_update_s / wall,
-                 100 * m.time_dds_s / wall, m.actors_alive, m.segments_dropped - dropped_before);
+    spdlog::info(
+        "iter {}{} | steps {} | return {:.3f} | length {:.1f} | survived {:.0f}% crashed "
+        "{:.0f}% ({} episodes) | {:.0f} steps/s | elapsed {} | remaining {} | wait "
+        "{:.0f}% update {:.0f}% dds {:.2f}% | actors {} | dropped {}",
+        m.iteration, of, m.env_steps, m.return_mean, m.episode_length_mean, 100 * m.success_rate,
+        m.episodes ? 100 * (1 - m.success_rate) : 0.0, m.episodes, m.env_steps_per_s,
+        Hms(m.wall_time_s), Hms(remaining), 100 * m.time_wait_s / wall,
+        100 * m.time_update_s / wall, 100 * m.time_dds_s / wall, m.actors_alive,
+        m.segments_dropped - dropped_before);
     dropped_before = m.segments_dropped;
 
     if (options.criterion != nullptr && options.criterion_every > 0 &&
@@ -410,27 +429,28 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
       last_check->training_s = earlier_training_s + wall_s;
       const auto& a = r.mean_abs_final_angle_deg;
       std::fprintf(validation, "%lld,%lld,%.3f,%d,%d,%.6f,%.4f,%.4f,%.4f,%.4f,%d,%.4f\n",
-                   static_cast<long long>(learner.iteration()),
-                   static_cast<long long>(m.env_steps), wall_s, r.episodes, r.gave_up_early ? 1 : 0,
-                   r.success_rate, a[0], a[1], a[2], r.mean_final_speed_m_s, r.met ? 1 : 0,
-                   r.seconds);
+                   static_cast<long long>(learner.iteration()), static_cast<long long>(m.env_steps),
+                   wall_s, r.episodes, r.gave_up_early ? 1 : 0, r.success_rate, a[0], a[1], a[2],
+                   r.mean_final_speed_m_s, r.met ? 1 : 0, r.seconds);
       std::fflush(validation);
-      spdlog::info("validation at iteration {}: success {:.1f}% of {} episodes{} | mean |final "
-                   "angle| {:.2f} / {:.2f} / {:.2f} deg | speed {:.2f} m/s | criterion {} | check "
-                   "{:.2f} s ({:.1f}% of the time so far)",
-                   learner.iteration(), 100 * r.success_rate, r.episodes,
-                   r.gave_up_early ? " (gave up: too many failures)" : "", a[0], a[1], a[2],
-                   r.mean_final_speed_m_s, r.met ? "MET" : "not met", r.seconds,
-                   wall_s > 0 ? 100 * check_seconds / wall_s : 0.0);
+      spdlog::info(
+          "validation at iteration {}: success {:.1f}% of {} episodes{} | mean |final "
+          "angle| {:.2f} / {:.2f} / {:.2f} deg | speed {:.2f} m/s | criterion {} | check "
+          "{:.2f} s ({:.1f}% of the time so far)",
+          learner.iteration(), 100 * r.success_rate, r.episodes,
+          r.gave_up_early ? " (gave up: too many failures)" : "", a[0], a[1], a[2],
+          r.mean_final_speed_m_s, r.met ? "MET" : "not met", r.seconds,
+          wall_s > 0 ? 100 * check_seconds / wall_s : 0.0);
       if (r.met) {
         result = policy::SavePolicy(learner.policy(), (dir / "policy.bin").string());
         if (!result.ok()) break;
-        result = WriteCriterionJson(dir, options.criterion->criterion(), *last_check,
-                                    check_seconds, first_iteration > 0);
+        result = WriteCriterionJson(dir, options.criterion->criterion(), *last_check, check_seconds,
+                                    first_iteration > 0);
         if (!result.ok()) break;
-        spdlog::info("stop: the success criterion is met at iteration {} ({} env steps, {:.1f} s "
-                     "of training); its policy is {}", learner.iteration(), m.env_steps, wall_s,
-                     (dir / "policy.bin").string());
+        spdlog::info(
+            "stop: the success criterion is met at iteration {} ({} env steps, {:.1f} s "
+            "of training); its policy is {}",
+            learner.iteration(), m.env_steps, wall_s, (dir / "policy.bin").string());
       }
     }
   }
@@ -438,8 +458,8 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
     std::fclose(validation);
     const double total = Seconds(clock.Now() - start);
     if (last_check.has_value() && !last_check->r.met) {
-      Status w = WriteCriterionJson(dir, options.criterion->criterion(), *last_check,
-                                    check_seconds, first_iteration > 0);
+      Status w = WriteCriterionJson(dir, options.criterion->criterion(), *last_check, check_seconds,
+                                    first_iteration > 0);
       if (!w.ok()) spdlog::warn("{}", w.message());
       spdlog::info("the success criterion was not met (last check at iteration {})",
                    last_check->iteration);
@@ -450,10 +470,11 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
   if (audit != nullptr) std::fclose(audit);
   if (source.stopped()) spdlog::info("stop requested");
   const GatherCounters& c = source.counters();
-  spdlog::info("segments: {} received, {} used; dropped {} invalid, {} stale, {} ahead, {} "
-               "duplicate, {} seq jumps, {} wrong length, {} log-prob mismatches",
-               c.received, c.used, io.segments_invalid ? io.segments_invalid() : 0, c.stale,
-               c.ahead, c.duplicate, c.seq_jump, c.wrong_shape, c.logprob_mismatch);
+  spdlog::info(
+      "segments: {} received, {} used; dropped {} invalid, {} stale, {} ahead, {} "
+      "duplicate, {} seq jumps, {} wrong length, {} log-prob mismatches",
+      c.received, c.used, io.segments_invalid ? io.segments_invalid() : 0, c.stale, c.ahead,
+      c.duplicate, c.seq_jump, c.wrong_shape, c.logprob_mismatch);
   learner.set_training_time_s(training_time());
   Status saved = learner::SaveLearner(learner, CheckpointPath(options.run_dir));
   if (saved.ok()) {

@@ -21,17 +21,17 @@
 namespace truav::learner {
 
 struct LearnerProcessOptions {
-  std::string run_dir;          // must exist; holds checkpoint.bin, metrics.csv (segments.csv)
+  std::string run_dir;  // must exist; holds checkpoint.bin, metrics.csv (segments.csv)
   GatherOptions gather;
-  int checkpoint_every = 10;    // iterations
-  int keep_policy_every = 0;    // iterations; 0 = keep no policy snapshots (PolicySnapshotPath)
+  int checkpoint_every = 10;  // iterations
+  int keep_policy_every = 0;  // iterations; 0 = keep no policy snapshots (PolicySnapshotPath)
   // Stop conditions (0 = unlimited); iterations and env steps absolute, wall time of this call.
   int64_t max_iterations = 0;
   int64_t max_env_steps = 0;
   double max_wall_time_s = 0;
   double actor_timeout_s = 10;  // an actor not heard from for this long is not alive
-  // Append (iteration, actor_id, env_instance, seq, policy_version, incarnation) of every segment used to
-  // <run-dir>/segments.csv, to audit that none is used twice or beyond the lag bound.
+  // Append (iteration, actor_id, env_instance, seq, policy_version, incarnation) of every segment
+  // used to <run-dir>/segments.csv, to audit that none is used twice or beyond the lag bound.
   bool record_segments = false;
   // Stop at a success criterion (dist.stop_at_criterion): check the current policy every
   // criterion_every iterations (0 = never); null = no check.
@@ -42,7 +42,8 @@ struct LearnerProcessOptions {
 // The options of a run config's learn and dist sections, for run_dir; the criterion check also
 // needs the sim section (without it, or with dist.stop_at_criterion.every_iterations 0, there is
 // none).
-LearnerProcessOptions OptionsFromConfig(const config::RunConfig& config, const std::string& run_dir);
+LearnerProcessOptions OptionsFromConfig(const config::RunConfig& config,
+                                        const std::string& run_dir);
 
 struct LearnerIo {
   dds::Source<dds::Segment>* segments = nullptr;

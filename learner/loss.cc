@@ -113,7 +113,7 @@ LossStats LossAndGradient(const ActorCriticLayout& layout, const LossOptions& o,
 
   policy::MlpBackward(layout.policy, params, b.obs, &ws->policy, grad);
   policy::MlpBackward(layout.value, params + layout.value_offset, b.obs, &ws->value,
-              grad + layout.value_offset);
+                      grad + layout.value_offset);
   return st;
 }
 

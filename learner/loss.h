@@ -9,8 +9,8 @@
 // At the clip boundary (r exactly 1 +- eps) the unclipped branch is taken, so the gradient flows.
 #pragma once
 
-#include "learner/actor_critic.h"
 #include "common/policy/mlp.h"
+#include "learner/actor_critic.h"
 
 namespace truav::learner {
 
@@ -18,8 +18,8 @@ enum class LossKind { kPpo, kA2c };
 
 struct LossOptions {
   LossKind kind = LossKind::kPpo;
-  double clip_range = 0.2;        // eps of Eq. 9 (PPO)
-  double value_clip_range = 0;    // c; 0 = no value clipping (PPO)
+  double clip_range = 0.2;      // eps of Eq. 9 (PPO)
+  double value_clip_range = 0;  // c; 0 = no value clipping (PPO)
   double entropy_coef = 0;
   double value_coef = 0.5;
 };
@@ -27,23 +27,23 @@ struct LossOptions {
 // One minibatch, samples as columns. All sized by the caller to n columns.
 template <class S>
 struct LossBatch {
-  policy::Mat<S> obs;          // policy::kObsDim x n, normalised
-  policy::Mat<S> actions;      // policy::kActDim x n, the unclipped samples
-  policy::Vec<S> old_log_prob; // n, behaviour log-densities
-  policy::Vec<S> advantages;   // n (already normalised if wanted)
-  policy::Vec<S> returns;      // n, value targets R
-  policy::Vec<S> old_values;   // n, V before the update (value clipping)
+  policy::Mat<S> obs;           // policy::kObsDim x n, normalised
+  policy::Mat<S> actions;       // policy::kActDim x n, the unclipped samples
+  policy::Vec<S> old_log_prob;  // n, behaviour log-densities
+  policy::Vec<S> advantages;    // n (already normalised if wanted)
+  policy::Vec<S> returns;       // n, value targets R
+  policy::Vec<S> old_values;    // n, V before the update (value clipping)
   void Resize(int n);
   int size() const { return static_cast<int>(obs.cols()); }
 };
 
 struct LossStats {
-  double loss = 0;          // L
-  double policy_loss = 0;   // L_pi
-  double value_loss = 0;    // L_V (without value_coef)
-  double entropy = 0;       // H (nats)
-  double approx_kl = 0;     // mean((r - 1) - log r), KL(behaviour || current) estimate
-  double clip_fraction = 0; // fraction with |r - 1| > eps
+  double loss = 0;           // L
+  double policy_loss = 0;    // L_pi
+  double value_loss = 0;     // L_V (without value_coef)
+  double entropy = 0;        // H (nats)
+  double approx_kl = 0;      // mean((r - 1) - log r), KL(behaviour || current) estimate
+  double clip_fraction = 0;  // fraction with |r - 1| > eps
   // this += w * other, field by field (sums and weighted means of minibatch statistics).
   void AddScaled(const LossStats& other, double w) {
     loss += w * other.loss;

@@ -3,22 +3,23 @@
 //   truav-learner --check --config C --run-dir D [--resume]
 // Exit 0 at a stop condition or on SIGINT/SIGTERM (after the final checkpoint), 1 on errors,
 // CLI11's non-zero code for bad flags.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <optional>
 
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
-
 #include "common/config/load.h"
 #include "common/dds/dds.h"
-#include "learner/learner_process.h"
 #include "common/proc/process.h"
+#include "learner/learner_process.h"
 
 using namespace truav;
 
 int main(int argc, char** argv) {
-  CLI::App app{"truav-learner: PPO learner of a distributed truav run (segments in over DDS, "
-               "weights and metrics out)"};
+  CLI::App app{
+      "truav-learner: PPO learner of a distributed truav run (segments in over DDS, "
+      "weights and metrics out)"};
   std::string config_path, run_dir, log_level = "info";
   std::optional<int> domain;
   std::optional<std::string> tag;
@@ -46,8 +47,10 @@ int main(int argc, char** argv) {
 
   StatusOr<config::RunConfig> config = config::LoadRunConfig(config_path, {"learn", "dist"});
   if (!config.ok()) return proc::Fail(config.message());
-  if (config.value().dist().stop_at_criterion().every_iterations() > 0 && !config.value().has_sim()) {
-    return proc::Fail(config_path + ": dist.stop_at_criterion.every_iterations > 0 needs a sim "
+  if (config.value().dist().stop_at_criterion().every_iterations() > 0 &&
+      !config.value().has_sim()) {
+    return proc::Fail(config_path +
+                      ": dist.stop_at_criterion.every_iterations > 0 needs a sim "
                       "section (the task the policy is validated on)");
   }
   if (check) {

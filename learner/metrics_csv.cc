@@ -58,7 +58,10 @@ StatusOr<MetricsCsv> MetricsCsv::Open(const std::string& path, int64_t keep_thro
     std::ifstream in(path);
     std::string header;
     if (in && std::getline(in, header) && !header.empty() && header != Header()) {
-      return Status::InvalidArgument("{}: its header is not this learner's ({}); it was written by another version: move it aside to resume", path, Header());
+      return Status::InvalidArgument(
+          "{}: its header is not this learner's ({}); it was written by another version: move it "
+          "aside to resume",
+          path, Header());
     }
   }
   Status t = TruncateCsvAfterIteration(path, keep_through_iteration);
@@ -85,10 +88,9 @@ Status MetricsCsv::Append(const dds::LearnerMetrics& m, double training_time_s) 
       "%.9g,%.9g,%u,%" PRIu64 ",%" PRIu64 ",%" PRId64 "\n",
       m.iteration, m.env_steps, m.policy_version, m.episodes, m.return_mean, m.return_std,
       m.return_min, m.return_max, m.episode_length_mean, m.success_rate, m.policy_loss,
-      m.value_loss, m.entropy, m.approx_kl, m.clip_fraction, m.explained_variance,
-      m.learning_rate, m.env_steps_per_s, m.time_wait_s, m.time_update_s, m.time_dds_s,
-      m.wall_time_s, training_time_s, m.actors_alive, m.segments_used, m.segments_dropped,
-      m.timestamp_ns);
+      m.value_loss, m.entropy, m.approx_kl, m.clip_fraction, m.explained_variance, m.learning_rate,
+      m.env_steps_per_s, m.time_wait_s, m.time_update_s, m.time_dds_s, m.wall_time_s,
+      training_time_s, m.actors_alive, m.segments_used, m.segments_dropped, m.timestamp_ns);
   if (n < 0 || std::fflush(f_) != 0) return Status::Unavailable("{}: write failed", path_);
   return Status::Ok();
 }

@@ -44,10 +44,12 @@ learn::RewardScaler RewardScaler::ToProto() const {
 Status RewardScaler::FromProto(const learn::RewardScaler& p) {
   if (!std::isfinite(p.count()) || p.count() < 0 || !std::isfinite(p.mean()) ||
       !std::isfinite(p.var()) || p.var() < 0) {
-    return Status::InvalidArgument("learner.reward_scaler: statistics must be finite, count and var >= 0");
+    return Status::InvalidArgument(
+        "learner.reward_scaler: statistics must be finite, count and var >= 0");
   }
   for (double r : p.running_return()) {
-    if (!std::isfinite(r)) return Status::InvalidArgument("learner.reward_scaler: non-finite return");
+    if (!std::isfinite(r))
+      return Status::InvalidArgument("learner.reward_scaler: non-finite return");
   }
   enabled_ = p.enabled();
   count_ = p.count();

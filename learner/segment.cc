@@ -34,7 +34,8 @@ void SegmentBatch::Resize(int s, int t) {
 
 Status SegmentBatch::Validate() const {
   if (num_segments < 1 || steps < 1) {
-    return Status::InvalidArgument("segment batch: needs >= 1 segment of >= 1 step (got {} x {})", num_segments, steps);
+    return Status::InvalidArgument("segment batch: needs >= 1 segment of >= 1 step (got {} x {})",
+                                   num_segments, steps);
   }
   const size_t n = static_cast<size_t>(rows());
   struct Check {
@@ -50,12 +51,14 @@ Status SegmentBatch::Validate() const {
       {"terminated", terminated.size(), n, true},
       {"truncated", truncated.size(), n, true},
       {"final_obs", final_obs.size(), n * policy::kObsDim, Finite(final_obs)},
-      {"last_obs", last_obs.size(), static_cast<size_t>(num_segments) * policy::kObsDim, Finite(last_obs)},
+      {"last_obs", last_obs.size(), static_cast<size_t>(num_segments) * policy::kObsDim,
+       Finite(last_obs)},
       {"policy_version", policy_version.size(), static_cast<size_t>(num_segments), true},
   };
   for (const Check& c : checks) {
     if (c.size != c.expected) {
-      return Status::InvalidArgument("segment batch: {}: size {}, expected {}", c.name, c.size, c.expected);
+      return Status::InvalidArgument("segment batch: {}: size {}, expected {}", c.name, c.size,
+                                     c.expected);
     }
     if (!c.finite) return Status::InvalidArgument("segment batch: {}: not finite", c.name);
   }

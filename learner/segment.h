@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "common/status.h"
 #include "common/policy/dims.h"
+#include "common/status.h"
 
 namespace truav::learner {
 
@@ -22,14 +22,16 @@ struct EpisodeSummary {
 struct SegmentBatch {
   int num_segments = 0;
   int steps = 0;
-  std::vector<double> obs;           // rows x policy::kObsDim: the observation acted on
-  std::vector<double> actions;       // rows x policy::kActDim: the Gaussian sample as drawn (NOT clipped)
-  std::vector<double> log_prob;      // rows: behaviour policy's log-density of `actions`
-  std::vector<double> reward;        // rows: Eq. 11 reward of the step
-  std::vector<uint8_t> terminated;   // rows: the episode ended by a crash: no bootstrap
-  std::vector<uint8_t> truncated;    // rows: the episode reached its step limit: bootstrap
-  std::vector<double> final_obs;     // rows x policy::kObsDim: last observation where truncated, else 0
-  std::vector<double> last_obs;      // num_segments x policy::kObsDim: observation after the last step
+  std::vector<double> obs;  // rows x policy::kObsDim: the observation acted on
+  std::vector<double>
+      actions;  // rows x policy::kActDim: the Gaussian sample as drawn (NOT clipped)
+  std::vector<double> log_prob;     // rows: behaviour policy's log-density of `actions`
+  std::vector<double> reward;       // rows: Eq. 11 reward of the step
+  std::vector<uint8_t> terminated;  // rows: the episode ended by a crash: no bootstrap
+  std::vector<uint8_t> truncated;   // rows: the episode reached its step limit: bootstrap
+  std::vector<double>
+      final_obs;                 // rows x policy::kObsDim: last observation where truncated, else 0
+  std::vector<double> last_obs;  // num_segments x policy::kObsDim: observation after the last step
   std::vector<uint64_t> policy_version;  // num_segments: version that acted in the segment
   std::vector<EpisodeSummary> episodes;  // episodes that ended in this batch
 

@@ -9,12 +9,12 @@
 namespace truav::learner {
 
 struct IterationReport {
-  int64_t iteration = 0;          // learner iteration after the update
+  int64_t iteration = 0;  // learner iteration after the update
   UpdateStats update;
-  int episodes = 0;               // episodes that ended in the batch
-  double mean_episode_return = 0; // over those episodes (0 if none)
+  int episodes = 0;                // episodes that ended in the batch
+  double mean_episode_return = 0;  // over those episodes (0 if none)
   double mean_episode_length = 0;
-  double terminated_fraction = 0; // of those episodes, the share that crashed
+  double terminated_fraction = 0;  // of those episodes, the share that crashed
 };
 
 // Runs `iterations` iterations, calling on_iteration (may be empty) after each. Stops at and

@@ -54,8 +54,8 @@ Allocation Allocate(const sim::SimParams& p, double tilt_rad, const WrenchReques
 
   out.thrust_n = {0.5 * (f + d), 0.5 * (f - d), 0.5 * (r + e), 0.5 * (r - e)};
   for (double& t : out.thrust_n) t = std::clamp(t, 0.0, tm);
-  const sim::Wrench<double> w = sim::RotorWrench(p, s, c, out.thrust_n[0], out.thrust_n[1],
-                                                 out.thrust_n[2], out.thrust_n[3]);
+  const sim::Wrench<double> w =
+      sim::RotorWrench(p, s, c, out.thrust_n[0], out.thrust_n[1], out.thrust_n[2], out.thrust_n[3]);
   out.fx_n = w.force_B.x;
   out.fz_n = w.force_B.z;
   out.mx_nm = w.moment_B.x;

@@ -34,9 +34,9 @@ struct Allocation {
   std::array<double, 4> thrust_n{};  // r1..r4, each in [0, T_max]
   // What those thrusts produce (A(i_t) T): fx, fz, mx, my, mz.
   double fx_n = 0, fz_n = 0, mx_nm = 0, my_nm = 0, mz_nm = 0;
-  bool pitch_limited = false;       // My had to be clipped
-  bool roll_yaw_limited = false;    // (Mx, Mz) had to be scaled down
-  bool force_limited = false;       // F was clipped to the motor limits
+  bool pitch_limited = false;     // My had to be clipped
+  bool roll_yaw_limited = false;  // (Mx, Mz) had to be scaled down
+  bool force_limited = false;     // F was clipped to the motor limits
 };
 
 // Thrusts for `request` at tilt angle `tilt_rad` in [0, pi/2], each motor within

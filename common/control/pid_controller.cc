@@ -64,8 +64,9 @@ std::array<double, sim::kActDim> PidController::ActOne(int i, const sim::State<d
   // Outer loops: desired world acceleration (m/s^2).
   const double ez = target.z_m() - p_W.z();
   m.z_integral = std::clamp(m.z_integral + ez * dt, -g_.z_integral_max_m_s, g_.z_integral_max_m_s);
-  const double az = std::clamp(g_.kp_z_1_s2 * ez - g_.kd_z_1_s * v_W.z() + g_.ki_z_1_s3 * m.z_integral,
-                               g_.az_min_m_s2, g_.az_max_m_s2);
+  const double az =
+      std::clamp(g_.kp_z_1_s2 * ez - g_.kd_z_1_s * v_W.z() + g_.ki_z_1_s3 * m.z_integral,
+                 g_.az_min_m_s2, g_.az_max_m_s2);
   const double ay = g_.kp_y_1_s2 * (target.y_m() - p_W.y()) - g_.kd_y_1_s * v_W.y();
   const double ax = g_.kv_1_s * (target.speed_m_s() - v_W.x());
   const Vector3d a_W(ax, ay, az);
@@ -84,7 +85,8 @@ std::array<double, sim::kActDim> PidController::ActOne(int i, const sim::State<d
   const Vector3d kp_rate(g_.kp_rate_rp_1_s, g_.kp_rate_rp_1_s, g_.kp_rate_yaw_1_s);
   Vector3d alpha;
   for (int k = 0; k < 3; ++k) {
-    const double w_ref = std::clamp(kp_angle[k] * e_B[k], -g_.rate_ref_max_rad_s, g_.rate_ref_max_rad_s);
+    const double w_ref =
+        std::clamp(kp_angle[k] * e_B[k], -g_.rate_ref_max_rad_s, g_.rate_ref_max_rad_s);
     const double ew = w_ref - w_B[k];
     m.rate_integral[k] = std::clamp(m.rate_integral[k] + ew * dt, -g_.rate_integral_max_rad_s,
                                     g_.rate_integral_max_rad_s);

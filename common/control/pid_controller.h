@@ -37,11 +37,11 @@ struct PidGains {
   Scheduled kp_roll{{6.0, 6.0, 6.0, 6.0}}, kp_pitch{{6.0, 6.0, 6.0, 6.0}};
   Scheduled kp_yaw{{0.3, 1.0, 2.0, 3.0}};
   // Attitude, inner rate loop: angular acceleration = kp_rate (w_ref - w) + ki_rate integral.
-  double kp_rate_rp_1_s = 18.0;   // roll and pitch (1/s)
-  double kp_rate_yaw_1_s = 6.0;   // yaw (1/s)
-  double ki_rate_1_s2 = 10.0;     // all axes (1/s^2)
-  double rate_integral_max_rad_s = 0.5;   // anti-windup clamp of each rate integral (rad/s * s / s)
-  double rate_ref_max_rad_s = 3.0;        // clamp of the rate reference (rad/s)
+  double kp_rate_rp_1_s = 18.0;          // roll and pitch (1/s)
+  double kp_rate_yaw_1_s = 6.0;          // yaw (1/s)
+  double ki_rate_1_s2 = 10.0;            // all axes (1/s^2)
+  double rate_integral_max_rad_s = 0.5;  // anti-windup clamp of each rate integral (rad/s * s / s)
+  double rate_ref_max_rad_s = 3.0;       // clamp of the rate reference (rad/s)
   // Altitude (world z): acceleration command (m/s^2).
   double kp_z_1_s2 = 4.0, kd_z_1_s = 6.0, ki_z_1_s3 = 1.0;
   double z_integral_max_m_s = 2.0;  // anti-windup clamp of the altitude integral (m s)

@@ -1,11 +1,11 @@
 #include "common/dds/config.h"
 
+#include <spdlog/spdlog.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <spdlog/spdlog.h>
 
 #include "common/data_files.h"
 
@@ -22,7 +22,8 @@ StatusOr<std::string> UseDefaultConfigIfUnset(const std::string& path) {
   std::error_code ec;
   const auto abs = std::filesystem::absolute(file, ec);
   if (ec || !std::filesystem::is_regular_file(abs, ec))
-    return Status::NotFound("DDS configuration {} not found; set CYCLONEDDS_URI=file:///path/to/cyclonedds.xml", file);
+    return Status::NotFound(
+        "DDS configuration {} not found; set CYCLONEDDS_URI=file:///path/to/cyclonedds.xml", file);
   const std::string uri = "file://" + abs.string();
   if (setenv("CYCLONEDDS_URI", uri.c_str(), 1) != 0)  // ENOMEM only: the name is valid
     return Status::Internal("setting CYCLONEDDS_URI failed");
@@ -31,8 +32,7 @@ StatusOr<std::string> UseDefaultConfigIfUnset(const std::string& path) {
 }
 
 std::string BaseConfigUri() {
-  if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && uri[0] != '\0')
-    return uri;
+  if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && uri[0] != '\0') return uri;
   std::error_code ec;
   return "file://" + std::filesystem::absolute(DefaultLocalConfigPath(), ec).string();
 }

@@ -35,18 +35,18 @@ struct Segment {
   uint64_t policy_version = 0;
   uint64_t seq = 0;                     // per (actor_id, env_instance, incarnation): 0, 1, ...
   uint32_t num_steps = 0;               // T
-  std::vector<double> obs;               // T x kObsDim: what the policy acted on
-  std::vector<double> actions;           // T x kActDim: as sampled (before clipping)
-  std::vector<double> log_probs;         // T: behaviour log-probabilities
-  std::vector<double> rewards;           // T
+  std::vector<double> obs;              // T x kObsDim: what the policy acted on
+  std::vector<double> actions;          // T x kActDim: as sampled (before clipping)
+  std::vector<double> log_probs;        // T: behaviour log-probabilities
+  std::vector<double> rewards;          // T
   std::vector<uint8_t> step_flags;      // T: 0, kStepTerminated or kStepTruncated
-  std::vector<double> final_obs;         // (#truncated steps) x kObsDim, in step order
-  std::vector<double> next_obs;          // kObsDim: observation after the last step
-  std::vector<double> episode_returns;   // per episode ended in this segment
+  std::vector<double> final_obs;        // (#truncated steps) x kObsDim, in step order
+  std::vector<double> next_obs;         // kObsDim: observation after the last step
+  std::vector<double> episode_returns;  // per episode ended in this segment
   std::vector<uint32_t> episode_lengths;
   std::vector<uint8_t> episode_success;  // 0 or 1
-  int64_t timestamp_ns = 0;             // Unix ns; 0 = filled in by Publisher
-  uint64_t incarnation = 0;             // random, non-zero, per actor process
+  int64_t timestamp_ns = 0;              // Unix ns; 0 = filled in by Publisher
+  uint64_t incarnation = 0;              // random, non-zero, per actor process
 };
 
 // Learner -> actors. policy is opaque bytes (a serialised Protobuf policy); checksum is

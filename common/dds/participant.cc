@@ -1,11 +1,11 @@
 #include "common/dds/participant.h"
 
+#include <spdlog/spdlog.h>
+
 #include <cstdlib>
 #include <cstring>
 #include <map>
 #include <mutex>
-
-#include <spdlog/spdlog.h>
 
 #include "common/dds/security.h"
 
@@ -35,7 +35,8 @@ Status AcquireDomain(uint32_t id, const std::string& config) {
   auto it = domains.find(id);
   if (it != domains.end()) {
     if (it->second.config != config)
-      return Status::Unavailable("DDS domain {} already exists in this process with another configuration", id);
+      return Status::Unavailable(
+          "DDS domain {} already exists in this process with another configuration", id);
     ++it->second.refs;
     return Status::Ok();
   }
@@ -130,8 +131,8 @@ StatusOr<std::unique_ptr<ParticipantDiscovery>> ParticipantDiscovery::Create(
   d->participant_ = participant;
   dds_return_t rc = dds_get_guid(participant->handle(), &d->self_);
   if (rc < 0) return DdsError("getting participant GUID", rc);
-  d->reader_ = dds_create_reader(participant->handle(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT,
-                                 nullptr, nullptr);
+  d->reader_ =
+      dds_create_reader(participant->handle(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr);
   if (d->reader_ < 0) return DdsError("creating DCPSParticipant reader", d->reader_);
   return d;
 }

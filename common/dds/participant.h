@@ -3,12 +3,12 @@
 // keep it alive. Creation errors are Status values carrying the DDS return code text.
 #pragma once
 
+#include <dds/dds.h>
+
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <dds/dds.h>
 
 #include "common/dds/messages.h"
 #include "common/status.h"

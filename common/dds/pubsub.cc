@@ -1,9 +1,9 @@
 #include "common/dds/pubsub.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <type_traits>
-
-#include <spdlog/spdlog.h>
 
 namespace truav::dds {
 
@@ -57,7 +57,8 @@ dds_qos_t* MakeQos(TopicKind kind, bool writer, const PublisherOptions& pub,
     case TopicKind::kActorStatus:
     case TopicKind::kLearnerMetrics:
       dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
-      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, writer ? 1 : std::max<int32_t>(1, sub.history_depth));
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST,
+                       writer ? 1 : std::max<int32_t>(1, sub.history_depth));
       break;
   }
   return q;
@@ -107,7 +108,8 @@ Status Publisher<Msg>::Publish(const Msg& msg) {
   if (auto rej = Wire<Msg>::Validate(c, tag)) {
     invalid_.fetch_add(1, std::memory_order_relaxed);
     busy_ns_.fetch_add(ElapsedNs(t0), std::memory_order_relaxed);
-    return Status::InvalidArgument("not publishing invalid message on {}: {}: {}", topic_name_, RejectReasonName(rej->reason), rej->detail);
+    return Status::InvalidArgument("not publishing invalid message on {}: {}: {}", topic_name_,
+                                   RejectReasonName(rej->reason), rej->detail);
   }
   const dds_return_t rc = dds_write(writer_, &c);
   busy_ns_.fetch_add(ElapsedNs(t0), std::memory_order_relaxed);
@@ -138,7 +140,8 @@ Status Publisher<Msg>::WaitForSubscribers(uint32_t n, Duration timeout) {
     if (matched_subscribers() >= n) return Status::Ok();
     const auto left = deadline - SteadyClock::now();
     if (left <= Duration::zero())
-      return Status::Unavailable("timed out waiting for {} subscriber(s) on {} ({} matched)", n, topic_name_, matched_subscribers());
+      return Status::Unavailable("timed out waiting for {} subscriber(s) on {} ({} matched)", n,
+                                 topic_name_, matched_subscribers());
     const dds_return_t rc = dds_waitset_wait(match_ws_, nullptr, 0, ToDds(left));
     if (rc < 0) return DdsError("waiting on " + topic_name_, rc);
   }
@@ -173,8 +176,8 @@ StatusOr<std::unique_ptr<Subscriber<Msg>>> Subscriber<Msg>::Create(
   s->participant_ = participant;
   s->topic_name_ = participant->topic_name(Wire<Msg>::kKind);
   const dds_entity_t pp = participant->handle();
-  s->topic_ = dds_create_topic(pp, Wire<Msg>::Descriptor(), s->topic_name_.c_str(), nullptr,
-                               nullptr);
+  s->topic_ =
+      dds_create_topic(pp, Wire<Msg>::Descriptor(), s->topic_name_.c_str(), nullptr, nullptr);
   if (s->topic_ < 0) return DdsError("creating DDS topic " + s->topic_name_, s->topic_);
   if constexpr (kValidatedByFilter<Msg>) {
     // Validation as a topic filter: an invalid sample never enters the reader's cache, so a
@@ -243,8 +246,7 @@ void Subscriber<Msg>::CountRejection(const Rejection& r) {
 }
 
 template <class Msg>
-StatusOr<size_t> Subscriber<Msg>::TakeAvailable(std::vector<Msg>* out, size_t max,
-                                                size_t* taken) {
+StatusOr<size_t> Subscriber<Msg>::TakeAvailable(std::vector<Msg>* out, size_t max, size_t* taken) {
   constexpr size_t kBatch = 32;
   using C = typename Wire<Msg>::C;
   const std::string& tag = participant_->run_tag();
@@ -319,7 +321,8 @@ Status Subscriber<Msg>::WaitForPublishers(uint32_t n, Duration timeout) {
     if (matched_publishers() >= n) return Status::Ok();
     const auto left = deadline - SteadyClock::now();
     if (left <= Duration::zero())
-      return Status::Unavailable("timed out waiting for {} publisher(s) on {} ({} matched)", n, topic_name_, matched_publishers());
+      return Status::Unavailable("timed out waiting for {} publisher(s) on {} ({} matched)", n,
+                                 topic_name_, matched_publishers());
     const dds_return_t rc = dds_waitset_wait(match_ws_, nullptr, 0, ToDds(left));
     if (rc < 0) return DdsError("waiting on " + topic_name_, rc);
   }

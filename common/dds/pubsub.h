@@ -2,18 +2,20 @@
 //
 //   topic                      reliability  durability       history           resources
 //   truav/<tag>/weights        reliable     transient-local  keep-last 1       -
-//   truav/<tag>/segments       reliable     volatile         writer keep-last N, reader keep-all, bounded (options)
-//   truav/<tag>/actor_status   reliable     transient-local  keep-last 1/key   - (key actor_id)
-//   truav/<tag>/learner_metrics reliable    transient-local  keep-last 1/key   - (key run_tag)
+//   truav/<tag>/segments       reliable     volatile         writer keep-last N, reader keep-all,
+//   bounded (options) truav/<tag>/actor_status   reliable     transient-local  keep-last 1/key   -
+//   (key actor_id) truav/<tag>/learner_metrics reliable    transient-local  keep-last 1/key   -
+//   (key run_tag)
 //
 // Weights: a late-joining actor receives the current policy at once. Segments: nothing is lost
 // while the learner keeps up; a writer never blocks on a reader that does not read (a stalled
 // third-party reader cannot stall the run): a reader whose cache (SubscriberOptions::max_samples)
 // stays full loses what the writer's last PublisherOptions::max_samples no longer hold, so memory
 // stays bounded on both sides. (A reader in the writer's own process is served synchronously by
-// Cyclone and can hold a write back for up to max_blocking.) Segments and weights are validated by a topic filter before they
-// enter the reader's cache, so a flood of invalid samples pushes nothing out. Status/metrics: a monitor started at any
-// time sees the latest sample of every actor and the learner's latest metrics.
+// Cyclone and can hold a write back for up to max_blocking.) Segments and weights are validated by
+// a topic filter before they enter the reader's cache, so a flood of invalid samples pushes nothing
+// out. Status/metrics: a monitor started at any time sees the latest sample of every actor and the
+// learner's latest metrics.
 //
 // Subscriber::Take waits on a DDS waitset (never sleep-polls), skips samples without valid data,
 // validates every sample (wire.h) and drops, counts and logs bad ones. Publisher::Publish
@@ -24,6 +26,8 @@
 // Interrupt, stats and counters from any thread.
 #pragma once
 
+#include <dds/dds.h>
+
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -31,8 +35,6 @@
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <dds/dds.h>
 
 #include "common/dds/messages.h"
 #include "common/dds/participant.h"
@@ -70,10 +72,10 @@ struct PublisherStats {
 };
 
 struct SubscriberStats {
-  uint64_t received = 0;  // valid samples returned by Take
+  uint64_t received = 0;                               // valid samples returned by Take
   std::array<uint64_t, kNumRejectReasons> rejected{};  // by RejectReason
   uint64_t rejected_total = 0;
-  int64_t busy_ns = 0;    // time spent taking, validating and converting (not waiting)
+  int64_t busy_ns = 0;  // time spent taking, validating and converting (not waiting)
 };
 
 template <class Msg>

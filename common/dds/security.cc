@@ -93,9 +93,11 @@ Status CheckSecurityFiles(const std::string& config) {
     head.resize(static_cast<size_t>(in.gcount()));
     if (head.empty()) return Status::InvalidArgument("{}: is empty", what);
     if (!LooksRight(f.element, head))
-      return Status::InvalidArgument("{}{}", what, (f.element == "Governance" || f.element == "Permissions"
-                                       ? ": not an S/MIME signed document (openssl smime -sign -text)"
-                                       : ": not a PEM file"));
+      return Status::InvalidArgument(
+          "{}{}", what,
+          (f.element == "Governance" || f.element == "Permissions"
+               ? ": not an S/MIME signed document (openssl smime -sign -text)"
+               : ": not a PEM file"));
   }
   return Status::Ok();
 }

@@ -12,19 +12,27 @@ static_assert(truav_msg_ACT_DIM == sim::kActDim, "idl/truav_msgs.idl ACT_DIM != 
 static_assert(truav_msg_SCHEMA_VERSION == kSchemaVersion, "schema version mismatch");
 static_assert(truav_msg_RUN_TAG_MAX == kMaxRunTagLength, "run tag length mismatch");
 static_assert(truav_msg_HOST_MAX == kMaxHostLength, "host length mismatch");
-static_assert(truav_msg_STEP_TERMINATED == kStepTerminated && truav_msg_STEP_TRUNCATED == kStepTruncated);
+static_assert(truav_msg_STEP_TERMINATED == kStepTerminated &&
+              truav_msg_STEP_TRUNCATED == kStepTruncated);
 static_assert(sizeof(truav_msg_Segment::run_tag) == kMaxRunTagLength + 1);
 static_assert(sizeof(truav_msg_ActorStatus::host) == kMaxHostLength + 1);
-static_assert(truav_msg_MAX_SEQ_STEP == kMaxSeqStep, "idl/truav_msgs.idl MAX_SEQ_STEP != kMaxSeqStep");
+static_assert(truav_msg_MAX_SEQ_STEP == kMaxSeqStep,
+              "idl/truav_msgs.idl MAX_SEQ_STEP != kMaxSeqStep");
 
 const char* RejectReasonName(RejectReason reason) {
   switch (reason) {
-    case RejectReason::kSchemaVersion: return "schema_version";
-    case RejectReason::kSizes: return "sizes";
-    case RejectReason::kNonFinite: return "non_finite";
-    case RejectReason::kRunTag: return "run_tag";
-    case RejectReason::kChecksum: return "checksum";
-    case RejectReason::kInvalidValue: return "invalid_value";
+    case RejectReason::kSchemaVersion:
+      return "schema_version";
+    case RejectReason::kSizes:
+      return "sizes";
+    case RejectReason::kNonFinite:
+      return "non_finite";
+    case RejectReason::kRunTag:
+      return "run_tag";
+    case RejectReason::kChecksum:
+      return "checksum";
+    case RejectReason::kInvalidValue:
+      return "invalid_value";
   }
   return "unknown";  // only for an integer cast to RejectReason: every enumerator is named above
 }
@@ -73,13 +81,13 @@ std::optional<Rejection> Reject(RejectReason r, std::string detail) {
 template <class C>
 std::optional<Rejection> CheckHeader(const C& c, std::string_view run_tag) {
   if (c.schema_version != kSchemaVersion)
-    return Reject(RejectReason::kSchemaVersion,
-                  "schema_version " + std::to_string(c.schema_version) + ", expected " +
-                      std::to_string(kSchemaVersion));
+    return Reject(RejectReason::kSchemaVersion, "schema_version " +
+                                                    std::to_string(c.schema_version) +
+                                                    ", expected " + std::to_string(kSchemaVersion));
   if (c.obs_dim != static_cast<uint32_t>(kObsDim) || c.act_dim != static_cast<uint32_t>(kActDim))
-    return Reject(RejectReason::kSizes, "obs_dim/act_dim " + std::to_string(c.obs_dim) + "/" +
-                                            std::to_string(c.act_dim) + ", expected " +
-                                            std::to_string(kObsDim) + "/" + std::to_string(kActDim));
+    return Reject(RejectReason::kSizes,
+                  "obs_dim/act_dim " + std::to_string(c.obs_dim) + "/" + std::to_string(c.act_dim) +
+                      ", expected " + std::to_string(kObsDim) + "/" + std::to_string(kActDim));
   auto tag = ReadString(c.run_tag);
   if (!tag) return Reject(RejectReason::kRunTag, "run_tag not terminated");
   if (*tag != run_tag)
@@ -104,7 +112,8 @@ std::optional<Rejection> CheckFinite(const char* field, const dds_sequence_doubl
 }
 
 std::optional<Rejection> CheckFinite(const char* field, double v) {
-  if (!std::isfinite(v)) return Reject(RejectReason::kNonFinite, std::string(field) + " is not finite");
+  if (!std::isfinite(v))
+    return Reject(RejectReason::kNonFinite, std::string(field) + " is not finite");
   return std::nullopt;
 }
 
@@ -231,8 +240,8 @@ std::optional<Rejection> Wire<PolicyWeights>::Validate(const C& c, std::string_v
   if (c.learner_session == 0) return Reject(RejectReason::kInvalidValue, "learner_session 0");
   if (c.policy._length == 0 || c.policy._length > kMaxPolicyBytes)
     return Reject(RejectReason::kSizes, "policy of " + std::to_string(c.policy._length) +
-                                            " bytes outside [1, " + std::to_string(kMaxPolicyBytes) +
-                                            "]");
+                                            " bytes outside [1, " +
+                                            std::to_string(kMaxPolicyBytes) + "]");
   const uint64_t sum = Checksum64(
       std::string_view(reinterpret_cast<const char*>(c.policy._buffer), c.policy._length));
   if (sum != c.checksum)
@@ -254,12 +263,13 @@ void Wire<PolicyWeights>::FromWire(const C& c, PolicyWeights* m) {
 // ActorStatus
 
 #define TRUAV_STATUS_DOUBLES(X) \
-  X(env_steps_per_s) X(return_mean) X(return_std) X(return_min) X(return_max) \
-  X(episode_length_mean) X(success_rate)
-#define TRUAV_STATUS_OTHERS(X) \
-  X(actor_id) X(pid) X(num_envs) X(env_steps) X(episodes) X(segments_sent) X(policy_version) \
-  X(return_count) X(messages_rejected) X(weights_invalid) X(weights_undecodable) \
-  X(weights_not_newer) X(segments_failed)
+  X(env_steps_per_s)            \
+  X(return_mean) X(return_std) X(return_min) X(return_max) X(episode_length_mean) X(success_rate)
+#define TRUAV_STATUS_OTHERS(X)                                                                   \
+  X(actor_id)                                                                                    \
+  X(pid) X(num_envs) X(env_steps) X(episodes) X(segments_sent) X(policy_version) X(return_count) \
+      X(messages_rejected) X(weights_invalid) X(weights_undecodable) X(weights_not_newer)        \
+          X(segments_failed)
 
 void Wire<ActorStatus>::ToWire(const ActorStatus& m, std::string_view run_tag, int64_t now_ns,
                                C* c) {
@@ -283,8 +293,7 @@ std::optional<Rejection> Wire<ActorStatus>::Validate(const C& c, std::string_vie
   if (auto r = CheckFinite(#f, c.f)) return r;
   TRUAV_STATUS_DOUBLES(X)
 #undef X
-  if (c.env_steps_per_s < 0)
-    return Reject(RejectReason::kInvalidValue, "env_steps_per_s < 0");
+  if (c.env_steps_per_s < 0) return Reject(RejectReason::kInvalidValue, "env_steps_per_s < 0");
   if (c.success_rate < 0 || c.success_rate > 1)
     return Reject(RejectReason::kInvalidValue, "success_rate outside [0, 1]");
   return std::nullopt;
@@ -302,19 +311,21 @@ void Wire<ActorStatus>::FromWire(const C& c, ActorStatus* m) {
 // ---------------------------------------------------------------------------------------------
 // LearnerMetrics
 
-#define TRUAV_METRICS_DOUBLES(X) \
-  X(return_mean) X(return_std) X(return_min) X(return_max) X(episode_length_mean) \
-  X(success_rate) X(policy_loss) X(value_loss) X(entropy) X(approx_kl) X(clip_fraction) \
-  X(explained_variance) X(learning_rate) X(env_steps_per_s) X(time_wait_s) X(time_update_s) \
-  X(time_dds_s) X(wall_time_s)
-#define TRUAV_METRICS_OTHERS(X) \
-  X(iteration) X(env_steps) X(policy_version) X(episodes) X(actors_alive) X(segments_used) \
-  X(segments_dropped) X(segments_invalid) X(segments_stale) X(segments_ahead) \
-  X(segments_duplicate) X(segments_seq_jump) X(segments_wrong_shape) X(segments_logprob_mismatch) \
-  X(status_invalid)
+#define TRUAV_METRICS_DOUBLES(X)                                                                  \
+  X(return_mean)                                                                                  \
+  X(return_std) X(return_min) X(return_max) X(episode_length_mean) X(success_rate) X(policy_loss) \
+      X(value_loss) X(entropy) X(approx_kl) X(clip_fraction) X(explained_variance)                \
+          X(learning_rate) X(env_steps_per_s) X(time_wait_s) X(time_update_s) X(time_dds_s)       \
+              X(wall_time_s)
+#define TRUAV_METRICS_OTHERS(X)                                                                   \
+  X(iteration)                                                                                    \
+  X(env_steps) X(policy_version) X(episodes) X(actors_alive) X(segments_used) X(segments_dropped) \
+      X(segments_invalid) X(segments_stale) X(segments_ahead) X(segments_duplicate)               \
+          X(segments_seq_jump) X(segments_wrong_shape) X(segments_logprob_mismatch)               \
+              X(status_invalid)
 
-void Wire<LearnerMetrics>::ToWire(const LearnerMetrics& m, std::string_view run_tag,
-                                  int64_t now_ns, C* c) {
+void Wire<LearnerMetrics>::ToWire(const LearnerMetrics& m, std::string_view run_tag, int64_t now_ns,
+                                  C* c) {
   *c = C{};
   c->schema_version = kSchemaVersion;
   c->obs_dim = kObsDim;
@@ -357,22 +368,28 @@ uint64_t Checksum64(std::string_view bytes) {
 
 Status CheckRunTag(std::string_view run_tag) {
   if (run_tag.empty() || run_tag.size() > kMaxRunTagLength)
-    return Status::InvalidArgument("run tag '{}' must have 1 to {} characters", run_tag, kMaxRunTagLength);
+    return Status::InvalidArgument("run tag '{}' must have 1 to {} characters", run_tag,
+                                   kMaxRunTagLength);
   for (char ch : run_tag) {
     const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
                     (ch >= '0' && ch <= '9') || ch == '_';
     if (!ok)
-      return Status::InvalidArgument("run tag '{}' may only contain letters, digits and '_'", run_tag);
+      return Status::InvalidArgument("run tag '{}' may only contain letters, digits and '_'",
+                                     run_tag);
   }
   return Status::Ok();
 }
 
 const char* TopicKindName(TopicKind kind) {
   switch (kind) {
-    case TopicKind::kSegments: return "segments";
-    case TopicKind::kWeights: return "weights";
-    case TopicKind::kActorStatus: return "actor_status";
-    case TopicKind::kLearnerMetrics: return "learner_metrics";
+    case TopicKind::kSegments:
+      return "segments";
+    case TopicKind::kWeights:
+      return "weights";
+    case TopicKind::kActorStatus:
+      return "actor_status";
+    case TopicKind::kLearnerMetrics:
+      return "learner_metrics";
   }
   return "unknown";  // only for an integer cast to TopicKind: every enumerator is named above
 }

@@ -65,7 +65,8 @@ Status ValidateEvalArgs(const EvalArgs& a) {
     return bad("--controller", "unknown controller '" + a.controller + "' (known: pid)");
   }
   if (a.config_path.empty()) return bad("--config", "must name a file");
-  if (a.episodes < 1) return bad("--episodes", "must be >= 1 (got " + std::to_string(a.episodes) + ")");
+  if (a.episodes < 1)
+    return bad("--episodes", "must be >= 1 (got " + std::to_string(a.episodes) + ")");
   // Every episode's record is kept in memory until the summary is written.
   constexpr long long kMaxEpisodes = 10'000'000;
   if (a.episodes > kMaxEpisodes) {
@@ -77,7 +78,8 @@ Status ValidateEvalArgs(const EvalArgs& a) {
     return bad("--initial", "must be 'random' or 'level' (got '" + a.initial + "')");
   }
   if (!std::isfinite(a.mass_scale) || a.mass_scale <= 0) {
-    return bad("--mass-scale", "must be a finite number > 0 (got " + std::to_string(a.mass_scale) + ")");
+    return bad("--mass-scale",
+               "must be a finite number > 0 (got " + std::to_string(a.mass_scale) + ")");
   }
   if (!std::isfinite(a.wheelbase_scale) || a.wheelbase_scale <= 0) {
     return bad("--wheelbase-scale",
@@ -105,8 +107,8 @@ Status ValidateEvalArgs(const EvalArgs& a) {
   if (fs::exists(out, ec)) {
     if (!fs::is_directory(out, ec)) return bad("--out", "'" + a.out_dir + "' is not a directory");
     if (!fs::is_empty(out, ec) && !a.force) {
-      return bad("--out", "'" + a.out_dir +
-                              "' is not empty; refusing to overwrite results (use --force)");
+      return bad("--out",
+                 "'" + a.out_dir + "' is not empty; refusing to overwrite results (use --force)");
     }
   }
   return Status::Ok();

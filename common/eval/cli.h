@@ -9,26 +9,26 @@
 
 #include "common/control/controller.h"
 #include "common/data_files.h"
-#include "common/status.h"
 #include "common/sim/params.h"
+#include "common/status.h"
 
 namespace truav::eval {
 
 struct EvalArgs {
-  std::string controller = "pid";          // "pid", or "policy" (set by --policy)
-  std::string policy_path;                 // --policy: a policy file or a learner checkpoint
+  std::string controller = "pid";  // "pid", or "policy" (set by --policy)
+  std::string policy_path;         // --policy: a policy file or a learner checkpoint
   std::string config_path = DataFilePath("configs/paper.pbtxt");  // a copy of configs/paper.pbtxt
   int episodes = 1000;
   uint64_t seed = 0;
-  std::string initial = "random";          // "random" (Table 2) or "level"
+  std::string initial = "random";  // "random" (Table 2) or "level"
   double mass_scale = 1.0;
   double wheelbase_scale = 1.0;
-  std::string tilt_schedule;               // empty: the config's; else linear|power|sine|quadratic
-  std::string out_dir;                     // required
-  bool force = false;                      // allow a non-empty out_dir (files are replaced)
-  int csv_episodes = 100;                  // episodes written to steps.csv (0: no CSV)
+  std::string tilt_schedule;  // empty: the config's; else linear|power|sine|quadratic
+  std::string out_dir;        // required
+  bool force = false;         // allow a non-empty out_dir (files are replaced)
+  int csv_episodes = 100;     // episodes written to steps.csv (0: no CSV)
   int batch = 64;
-  bool plot = false;                       // run deploy/plot_eval.py on the CSV
+  bool plot = false;  // run deploy/plot_eval.py on the CSV
   std::string python = "/usr/bin/python3";
   std::string plot_script = DataFilePath("plot_eval.py");
   std::string log_level = "info";

@@ -13,22 +13,22 @@ namespace truav::eval {
 // What one finished episode contributes to a summary. Angles in rad, SI units.
 struct EpisodeRecord {
   uint64_t episode_id = 0;
-  bool terminated = false;        // crashed or left the bounds before max_steps
-  bool success = false;           // under the config's criterion (IsSuccess)
+  bool terminated = false;  // crashed or left the bounds before max_steps
+  bool success = false;     // under the config's criterion (IsSuccess)
   // Survived max_steps but missed this bound of the criterion at the last step.
   bool failed_attitude = false, failed_altitude = false, failed_lateral = false,
        failed_speed = false;
-  bool non_finite = false;        // the simulation went non-finite (ended as a crash)
+  bool non_finite = false;  // the simulation went non-finite (ended as a crash)
   int length_steps = 0;
   std::array<double, 3> final_euler_rad{};
   std::array<double, 3> final_position_m{};  // world x, y, z at the last step
-  double final_speed_m_s = 0;     // world forward speed vx at the last step
-  double final_altitude_error_m = 0;  // z - target_z
-  double final_lateral_error_m = 0;   // y - target_y
-  double rms_attitude_error_rad = 0;  // sqrt(mean over steps of |euler|^2)
-  double mean_abs_action = 0;     // mean over steps and motors of |a|
-  double mean_action_jitter = 0;  // mean over steps t >= 2 and motors of |a_t - a_{t-1}|
-  double mean_throttle = 0;       // mean over steps and motors of the throttle (a + 1) / 2
+  double final_speed_m_s = 0;                // world forward speed vx at the last step
+  double final_altitude_error_m = 0;         // z - target_z
+  double final_lateral_error_m = 0;          // y - target_y
+  double rms_attitude_error_rad = 0;         // sqrt(mean over steps of |euler|^2)
+  double mean_abs_action = 0;                // mean over steps and motors of |a|
+  double mean_action_jitter = 0;             // mean over steps t >= 2 and motors of |a_t - a_{t-1}|
+  double mean_throttle = 0;  // mean over steps and motors of the throttle (a + 1) / 2
 };
 
 // Success of an episode that ended in state `last`: it was not terminated, reached

@@ -1,7 +1,7 @@
 #include "common/eval/eval_factory.h"
 
-#include "common/policy/policy_file.h"
 #include "common/policy/policy_controller.h"
+#include "common/policy/policy_file.h"
 
 namespace truav::eval {
 

@@ -59,8 +59,9 @@ std::vector<EpisodeRecord> RunEpisodes(const sim::SimParams& params,
       }
     }
   }
-  std::sort(records.begin(), records.end(),
-            [](const EpisodeRecord& a, const EpisodeRecord& b) { return a.episode_id < b.episode_id; });
+  std::sort(records.begin(), records.end(), [](const EpisodeRecord& a, const EpisodeRecord& b) {
+    return a.episode_id < b.episode_id;
+  });
   return records;
 }
 

@@ -12,11 +12,11 @@
 namespace truav::eval {
 
 struct EvalOptions {
-  int episodes = 1000;             // >= 1
-  uint64_t seed = 0;               // initial states are a pure function of (seed, episode id)
+  int episodes = 1000;  // >= 1
+  uint64_t seed = 0;    // initial states are a pure function of (seed, episode id)
   sim::InitialMode initial = sim::InitialMode::kRandom;
-  int batch = 64;                  // instances stepped at once (>= 1); results do not depend on it
-  int csv_episodes = 0;            // episodes 0 .. csv_episodes-1 go to the CSV, if one is given
+  int batch = 64;        // instances stepped at once (>= 1); results do not depend on it
+  int csv_episodes = 0;  // episodes 0 .. csv_episodes-1 go to the CSV, if one is given
   // Called after each finished episode with (episodes done, successes so far); may be empty.
   std::function<void(int, int)> progress;
   // Called after each finished episode with (episodes done, successes so far); when it returns

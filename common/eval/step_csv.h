@@ -14,7 +14,6 @@ const char* StepCsvHeader();
 inline constexpr int kStepCsvColumns = 28;
 
 // Appends one row for episode `episode_id` with state `s` (after the step) and `reward`.
-void WriteStepCsvRow(std::ostream& out, uint64_t episode_id, const sim::Snapshot& s,
-                     double reward);
+void WriteStepCsvRow(std::ostream& out, uint64_t episode_id, const sim::Snapshot& s, double reward);
 
 }  // namespace truav::eval

@@ -38,8 +38,7 @@ void WriteFinalsCsv(std::ostream& out, const std::vector<EpisodeRecord>& records
   out << FinalsCsvHeader() << '\n';
   char buf[512];
   for (const EpisodeRecord& r : records) {
-    std::snprintf(buf, sizeof buf,
-                  "%llu,%d,%d,%d,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+    std::snprintf(buf, sizeof buf, "%llu,%d,%d,%d,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
                   static_cast<unsigned long long>(r.episode_id), r.length_steps,
                   r.terminated ? 0 : 1, r.success ? 1 : 0, FailureReason(r).c_str(),
                   r.final_euler_rad[0] * kDeg, r.final_euler_rad[1] * kDeg,
@@ -51,7 +50,7 @@ void WriteFinalsCsv(std::ostream& out, const std::vector<EpisodeRecord>& records
 
 const std::array<const char*, StepAggregates::kSignals>& StepAggregates::SignalNames() {
   static const std::array<const char*, kSignals> names = {
-      "vx",   "y",    "z",    "roll",     "pitch", "yaw",   "thr1", "thr2",
+      "vx",   "y",    "z",        "roll",  "pitch", "yaw",   "thr1", "thr2",
       "thr3", "thr4", "thr_mean", "dthr1", "dthr2", "dthr3", "dthr4"};
   return names;
 }

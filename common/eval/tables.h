@@ -68,10 +68,10 @@ class StepAggregates {
   };
   const Moments& at(int step, int signal) const { return m_.at(step - 1)[signal]; }
 
-  std::vector<int64_t> n_;                               // per step index - 1
-  std::vector<std::array<Moments, kSignals>> m_;         // per step index - 1
-  std::vector<std::array<double, sim::kActDim>> prev_;   // per instance: last throttles
-  std::vector<uint8_t> has_prev_;                        // per instance
+  std::vector<int64_t> n_;                              // per step index - 1
+  std::vector<std::array<Moments, kSignals>> m_;        // per step index - 1
+  std::vector<std::array<double, sim::kActDim>> prev_;  // per instance: last throttles
+  std::vector<uint8_t> has_prev_;                       // per instance
 };
 
 }  // namespace truav::eval

@@ -1,6 +1,7 @@
 #include "common/launch/launch.h"
 
 #include <signal.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,14 +13,12 @@
 #include <thread>
 #include <vector>
 
-#include <spdlog/spdlog.h>
-
-#include "common/launch/launch_security.h"
 #include "common/atomic_file.h"
 #include "common/config/load.h"
 #include "common/dds/config.h"
-#include "common/proc/supervisor.h"
+#include "common/launch/launch_security.h"
 #include "common/proc/process.h"
+#include "common/proc/supervisor.h"
 
 namespace truav::launch {
 namespace {
@@ -75,7 +74,8 @@ std::string DefaultExecutable(const std::string& name) {
 }
 
 int RunLaunch(const LaunchOptions& o) {
-  StatusOr<config::RunConfig> config = config::LoadRunConfig(o.config_path, {"sim", "learn", "dist"});
+  StatusOr<config::RunConfig> config =
+      config::LoadRunConfig(o.config_path, {"sim", "learn", "dist"});
   if (!config.ok()) {
     spdlog::error("{}", config.message());
     return 1;
@@ -118,12 +118,12 @@ int RunLaunch(const LaunchOptions& o) {
     const int64_t used = config.value().learn().num_envs();
     if (made > used) {
       const int64_t fit = std::max<int64_t>(1, used / config.value().dist().envs_per_actor());
-      spdlog::warn("{} actors x {} environments (dist.envs_per_actor) make {} segments per policy "
-                   "version, but an iteration uses learn.num_envs = {}: about {:.0f}% of them "
-                   "will be dropped as stale. Use --actors {} or raise learn.num_envs to {}.",
-                   actors, config.value().dist().envs_per_actor(), made, used,
-                   100.0 * static_cast<double>(made - used) / static_cast<double>(made), fit,
-                   made);
+      spdlog::warn(
+          "{} actors x {} environments (dist.envs_per_actor) make {} segments per policy "
+          "version, but an iteration uses learn.num_envs = {}: about {:.0f}% of them "
+          "will be dropped as stale. Use --actors {} or raise learn.num_envs to {}.",
+          actors, config.value().dist().envs_per_actor(), made, used,
+          100.0 * static_cast<double>(made - used) / static_cast<double>(made), fit, made);
     }
   }
   const fs::path dir(o.run_dir), logs = dir / "logs";
@@ -146,9 +146,9 @@ int RunLaunch(const LaunchOptions& o) {
     // learner program checks it (--check touches nothing).
     const std::string learner_bin =
         o.learner_bin.empty() ? DefaultExecutable("truav-learner") : o.learner_bin;
-    StatusOr<int> checked = proc::RunToCompletion({learner_bin, "--check", "--resume", "--config",
-                                                   o.config_path, "--run-dir", o.run_dir,
-                                                   "--log-level", "error"});
+    StatusOr<int> checked =
+        proc::RunToCompletion({learner_bin, "--check", "--resume", "--config", o.config_path,
+                               "--run-dir", o.run_dir, "--log-level", "error"});
     if (!checked.ok() || checked.value() != 0) {
       spdlog::error("{}: the learner refuses to resume this run{}", o.run_dir,
                     checked.ok() ? " (see its message above)" : ": " + checked.message());
@@ -181,9 +181,10 @@ int RunLaunch(const LaunchOptions& o) {
       return 1;
     }
     security = made.value();
-    spdlog::info("truav-launch: DDS Security on, identities in {}; a monitor joins with "
-                 "CYCLONEDDS_URI='{}'",
-                 security->dir(), security->UriFor("monitor"));
+    spdlog::info(
+        "truav-launch: DDS Security on, identities in {}; a monitor joins with "
+        "CYCLONEDDS_URI='{}'",
+        security->dir(), security->UriFor("monitor"));
   }
   auto secure_env = [&](const std::string& name) {
     return security ? std::vector<std::string>{"CYCLONEDDS_URI=" + security->UriFor(name)}
@@ -197,13 +198,14 @@ int RunLaunch(const LaunchOptions& o) {
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
   proc::Supervisor supervisor;
-  proc::ChildSpec learner{"learner",
-                          {o.learner_bin.empty() ? DefaultExecutable("truav-learner") : o.learner_bin,
-                           "--config", config_copy, "--run-dir", o.run_dir, "--domain", domain,
-                           "--tag", tag, "--log-level", o.log_level},
-                          (logs / "learner.log").string(),
-                          false,
-                          secure_env("learner")};
+  proc::ChildSpec learner{
+      "learner",
+      {o.learner_bin.empty() ? DefaultExecutable("truav-learner") : o.learner_bin, "--config",
+       config_copy, "--run-dir", o.run_dir, "--domain", domain, "--tag", tag, "--log-level",
+       o.log_level},
+      (logs / "learner.log").string(),
+      false,
+      secure_env("learner")};
   if (o.resume) learner.argv.push_back("--resume");
   if (o.record_segments) learner.argv.push_back("--record-segments");
   StatusOr<pid_t> pid = supervisor.Start(learner);
@@ -217,8 +219,8 @@ int RunLaunch(const LaunchOptions& o) {
   for (int i = 0; i < actors; ++i) {
     proc::ChildSpec a{"actor-" + std::to_string(i),
                       {o.actor_bin.empty() ? DefaultExecutable("truav-actor") : o.actor_bin,
-                       "--config", config_copy, "--actor-id", std::to_string(i), "--domain",
-                       domain, "--tag", tag, "--log-level", o.log_level},
+                       "--config", config_copy, "--actor-id", std::to_string(i), "--domain", domain,
+                       "--tag", tag, "--log-level", o.log_level},
                       (logs / ("actor-" + std::to_string(i) + ".log")).string(),
                       true,
                       secure_env("actor-" + std::to_string(i))};

@@ -12,11 +12,11 @@ namespace truav::launch {
 struct LaunchOptions {
   std::string config_path;
   std::string run_dir;
-  int actors = 0;                   // 0 = DefaultActorCount()
-  std::optional<int> domain;        // overrides dist.domain_id
-  std::optional<std::string> tag;   // overrides dist.run_tag
+  int actors = 0;                  // 0 = DefaultActorCount()
+  std::optional<int> domain;       // overrides dist.domain_id
+  std::optional<std::string> tag;  // overrides dist.run_tag
   bool resume = false;
-  bool record_segments = false;     // passed to the learner (audit file, for tests)
+  bool record_segments = false;  // passed to the learner (audit file, for tests)
   // DDS Security: identities in <run-dir>/security (made, or kept on resume) and a <Security>
   // block added to each child's CYCLONEDDS_URI (launch_security.h, docs/security.md).
   bool secure = false;

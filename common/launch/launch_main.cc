@@ -3,15 +3,17 @@
 //                [--secure] [--log-level L]
 // Exit: the learner's exit code; 1 when the run cannot start; CLI11's non-zero code for bad
 // flags.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 
 #include "common/launch/launch.h"
 #include "common/proc/process.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"truav-launch: runs a distributed truav training (learner + actors) in a run "
-               "directory"};
+  CLI::App app{
+      "truav-launch: runs a distributed truav training (learner + actors) in a run "
+      "directory"};
   truav::launch::LaunchOptions o;
   app.add_option("--config", o.config_path, "run config (.pbtxt)")->required();
   app.add_option("--run-dir", o.run_dir, "run directory (config.pbtxt, checkpoint, metrics, logs)")
@@ -26,7 +28,8 @@ int main(int argc, char** argv) {
   app.add_flag("--secure", o.secure,
                "DDS Security: identities in <run-dir>/security (kept on --resume), "
                "authenticated and encrypted traffic, per-process topic permissions");
-  app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, off (all processes)");
+  app.add_option("--log-level", o.log_level,
+                 "trace, debug, info, warn, error, off (all processes)");
   CLI11_PARSE(app, argc, argv);
   truav::Status s = truav::proc::SetLogLevel(o.log_level);
   if (!s.ok()) {

@@ -36,11 +36,17 @@ StatusOr<RunSecurity> RunSecurity::Prepare(const std::string& run_dir, uint32_t 
                                            const std::string& script,
                                            std::chrono::seconds timeout) {
   if (dds::HasSecurity(base_uri))
-    return Status::InvalidArgument("--secure: the base DDS configuration ({}) already has a <Security> block; unset CYCLONEDDS_URI or remove it", base_uri);
+    return Status::InvalidArgument(
+        "--secure: the base DDS configuration ({}) already has a <Security> block; unset "
+        "CYCLONEDDS_URI or remove it",
+        base_uri);
   std::error_code ec;
   const std::string dir = (fs::absolute(run_dir, ec) / "security").lexically_normal().string();
   if (dir.find_first_of(",<>&\"'") != std::string::npos)
-    return Status::InvalidArgument("--secure: the run directory {} must not contain , < > & or quotes (it goes into CYCLONEDDS_URI)", dir);
+    return Status::InvalidArgument(
+        "--secure: the run directory {} must not contain , < > & or quotes (it goes into "
+        "CYCLONEDDS_URI)",
+        dir);
   if (!fs::exists(script, ec))
     return Status::NotFound("--secure: identity script {} not found", script);
 
@@ -56,12 +62,15 @@ StatusOr<RunSecurity> RunSecurity::Prepare(const std::string& run_dir, uint32_t 
     if (code >= 0) break;
     if (std::chrono::steady_clock::now() > deadline) {
       sup.Stop({}, SIGKILL, std::chrono::seconds(5));
-      return Status::Unavailable("--secure: {} did not finish within {} s (log: {})", script, timeout.count(), log_path);
+      return Status::Unavailable("--secure: {} did not finish within {} s (log: {})", script,
+                                 timeout.count(), log_path);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   if (code != 0)
-    return Status::Unavailable("--secure: making the run's identities failed (exit code {}): {} (log: {})", code, LastLine(log_path), log_path);
+    return Status::Unavailable(
+        "--secure: making the run's identities failed (exit code {}): {} (log: {})", code,
+        LastLine(log_path), log_path);
   RunSecurity security(dir, base_uri);
   for (const std::string& name : names) {
     const std::string fragment = dir + "/" + name + ".xml";

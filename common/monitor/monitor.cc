@@ -1,9 +1,9 @@
 #include "common/monitor/monitor.h"
 
-#include <cstdio>
-
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
+
+#include <cstdio>
 
 #include "common/proc/process.h"
 
@@ -29,7 +29,8 @@ void PutBool(pb::Struct* s, const std::string& key, bool v) {
 }  // namespace
 
 MonitorView::MonitorView(uint32_t domain_id, std::string run_tag, double actor_timeout_s)
-    : domain_id_(domain_id), run_tag_(std::move(run_tag)),
+    : domain_id_(domain_id),
+      run_tag_(std::move(run_tag)),
       actor_timeout_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
           std::chrono::duration<double>(actor_timeout_s))) {}
 
@@ -46,10 +47,9 @@ void MonitorView::OnParticipants(const std::vector<dds::DiscoveredParticipant>& 
   members_.clear();
   for (const dds::DiscoveredParticipant& p : all) {
     if (p.self || proc::UserDataField(p.user_data, "tag") != run_tag_) continue;
-    members_.push_back({proc::UserDataField(p.user_data, "role"),
-                        proc::UserDataField(p.user_data, "id"),
-                        proc::UserDataField(p.user_data, "pid"),
-                        proc::UserDataField(p.user_data, "host")});
+    members_.push_back(
+        {proc::UserDataField(p.user_data, "role"), proc::UserDataField(p.user_data, "id"),
+         proc::UserDataField(p.user_data, "pid"), proc::UserDataField(p.user_data, "host")});
   }
 }
 
@@ -95,8 +95,9 @@ std::string MonitorView::Table(TimePoint now) const {
   } else {
     out += "learner: no metrics yet\n";
   }
-  out += "  actor  alive  host              pid      envs  steps/s   version  lag  episodes  "
-         "return    length  survived\n";
+  out +=
+      "  actor  alive  host              pid      envs  steps/s   version  lag  episodes  "
+      "return    length  survived\n";
   for (const auto& [id, a] : actors_) {
     const dds::ActorStatus& s = a.status;
     const long long lag = metrics_ ? static_cast<long long>(metrics_->policy_version) -
@@ -107,8 +108,8 @@ std::string MonitorView::Table(TimePoint now) const {
                   "%7.0f%%\n",
                   s.actor_id, Alive(a, now) ? "yes" : "no", s.host.c_str(), s.pid, s.num_envs,
                   s.env_steps_per_s, static_cast<unsigned long long>(s.policy_version), lag,
-                  static_cast<unsigned long long>(s.episodes), s.return_mean,
-                  s.episode_length_mean, 100 * s.success_rate);
+                  static_cast<unsigned long long>(s.episodes), s.return_mean, s.episode_length_mean,
+                  100 * s.success_rate);
     out += line;
   }
   return out;
@@ -152,8 +153,8 @@ std::string MonitorView::Json(TimePoint now) const {
     Put(s, "segments_sent", static_cast<double>(st.segments_sent));
     Put(s, "policy_version", static_cast<double>(st.policy_version));
     if (metrics_) {
-      Put(s, "policy_lag", static_cast<double>(metrics_->policy_version) -
-                               static_cast<double>(st.policy_version));
+      Put(s, "policy_lag",
+          static_cast<double>(metrics_->policy_version) - static_cast<double>(st.policy_version));
     }
     Put(s, "return_mean", st.return_mean);
     Put(s, "return_std", st.return_std);

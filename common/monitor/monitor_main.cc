@@ -4,20 +4,19 @@
 // With --run-dir of a secured run (truav-launch --secure) it joins with the run's monitor
 // identity (<run-dir>/security/monitor.xml added to CYCLONEDDS_URI).
 // Exit 0; 1 when DDS cannot be joined; CLI11's non-zero code for bad flags.
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <thread>
 
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
-
-#include "common/monitor/monitor.h"
 #include "common/config/load.h"
 #include "common/dds/dds.h"
+#include "common/monitor/monitor.h"
 #include "common/proc/process.h"
 
 using namespace truav;
@@ -82,10 +81,9 @@ int main(int argc, char** argv) {
   const bool tty = isatty(STDOUT_FILENO) != 0;
   const auto period = std::chrono::duration_cast<dds::Duration>(
       std::chrono::duration<double>(once ? 0.2 : refresh_s));
-  const auto deadline =
-      std::chrono::steady_clock::now() +
-      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-          std::chrono::duration<double>(wait_s));
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(wait_s));
   std::vector<dds::ActorStatus> st;
   std::vector<dds::LearnerMetrics> mt;
   while (!stop.load()) {

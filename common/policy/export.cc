@@ -36,7 +36,8 @@ void Array(std::ostringstream& out, const std::string& name, const float* v, int
 
 StatusOr<std::string> ExportHeader(const Policy& policy, const ExportInfo& info) {
   if (!IsIdentifier(info.name_space)) {
-    return Status::InvalidArgument("--namespace: '{}' is not a C++ identifier ([A-Za-z_][A-Za-z0-9_]*)", info.name_space);
+    return Status::InvalidArgument(
+        "--namespace: '{}' is not a C++ identifier ([A-Za-z_][A-Za-z0-9_]*)", info.name_space);
   }
   const MlpShape& shape = policy.shape();
   const ObsNormalizer& norm = policy.normalizer();
@@ -68,7 +69,8 @@ StatusOr<std::string> ExportHeader(const Policy& policy, const ExportInfo& info)
        "//   obs[3]  v      velocity along body y (left), B, m/s\n"
        "//   obs[4]  w      velocity along body z (up), B, m/s\n"
        "//   obs[5]  roll   ZYX Euler angles of B in W, rad: R_WB = Rz(yaw) Ry(pitch) Rx(roll);\n"
-       "//   obs[6]  pitch    pitch is positive NOSE DOWN (a rotation about +y, which points left)\n"
+       "//   obs[6]  pitch    pitch is positive NOSE DOWN (a rotation about +y, which points "
+       "left)\n"
        "//   obs[7]  yaw      yaw relative to the transition direction\n"
        "//   obs[8]  p      body rate about body x, rad/s\n"
        "//   obs[9]  q      body rate about body y (left), rad/s\n"
@@ -78,7 +80,8 @@ StatusOr<std::string> ExportHeader(const Policy& policy, const ExportInfo& info)
        "// offset), z = -down, (u, v, w) = (u, -v, -w) of FRD, roll = roll, pitch = -pitch,\n"
        "// yaw = -(yaw - heading), (p, q, r) = (p, -q, -r) of FRD.\n"
        "//\n"
-       "// throttle[4]: each motor's thrust command as a fraction of its maximum thrust, in [0, 1].\n";
+       "// throttle[4]: each motor's thrust command as a fraction of its maximum thrust, in [0, "
+       "1].\n";
   if (info.max_thrust_n > 0) {
     char buf[96];
     std::snprintf(buf, sizeof buf, "// The airframe trained on: %.4g N maximum thrust per motor.\n",
@@ -86,7 +89,8 @@ StatusOr<std::string> ExportHeader(const Policy& policy, const ExportInfo& info)
     o << buf;
   }
   o << ""
-       "// Motor order: 1 front left, 2 front right (the tilting pair), 3 rear right, 4 rear left.\n"
+       "// Motor order: 1 front left, 2 front right (the tilting pair), 3 rear right, 4 rear "
+       "left.\n"
        "// The tilt schedule i_t is flown by the vehicle, not by this policy.\n"
        "#pragma once\n\n"
        "namespace "
@@ -94,7 +98,8 @@ StatusOr<std::string> ExportHeader(const Policy& policy, const ExportInfo& info)
     << " {\n\n"
        "inline constexpr int kObsDim = 12;\n"
        "inline constexpr int kMotors = 4;\n\n"
-       "// Observation normaliser: x = clamp((obs - kObsShift) * kObsScale, -kObsClip, kObsClip).\n";
+       "// Observation normaliser: x = clamp((obs - kObsShift) * kObsScale, -kObsClip, "
+       "kObsClip).\n";
   Array(o, "kObsShift", norm.shift().data(), kObsDim);
   Array(o, "kObsScale", norm.scale().data(), kObsDim);
   o << "inline constexpr bool kObsClipOn = " << (norm.enabled() ? "true" : "false") << ";\n"
@@ -106,12 +111,14 @@ StatusOr<std::string> ExportHeader(const Policy& policy, const ExportInfo& info)
     // Column-major (out x in) in truav: W(j, i) at weight_offset + i * out + j.
     std::vector<float> w(static_cast<size_t>(in) * out);
     for (int j = 0; j < out; ++j)
-      for (int i = 0; i < in; ++i) w[static_cast<size_t>(j) * in + i] = p[shape.weight_offset(l) + i * out + j];
+      for (int i = 0; i < in; ++i)
+        w[static_cast<size_t>(j) * in + i] = p[shape.weight_offset(l) + i * out + j];
     Array(o, "kW" + std::to_string(l), w.data(), in * out);
     Array(o, "kB" + std::to_string(l), p + shape.bias_offset(l), out);
   }
   o << "\nnamespace detail {\n\n"
-       "inline void Dense(const float* w, const float* b, int in, int out, const float* x, float* y,\n"
+       "inline void Dense(const float* w, const float* b, int in, int out, const float* x, float* "
+       "y,\n"
        "                  bool relu) noexcept {\n"
        "  for (int j = 0; j < out; ++j) {\n"
        "    float s = 0.0f;\n"
@@ -135,15 +142,13 @@ StatusOr<std::string> ExportHeader(const Policy& policy, const ExportInfo& info)
     const bool last = l + 1 == shape.layers();
     const char* from = l % 2 == 0 ? "a" : "b";
     const char* to = l % 2 == 0 ? "b" : "a";
-    o << "  detail::Dense(kW" << l << ", kB" << l << ", " << sizes[l] << ", " << sizes[l + 1] << ", "
-      << from << ", " << to << ", " << (last ? "false" : "true") << ");\n";
+    o << "  detail::Dense(kW" << l << ", kB" << l << ", " << sizes[l] << ", " << sizes[l + 1]
+      << ", " << from << ", " << to << ", " << (last ? "false" : "true") << ");\n";
   }
   const char* result = shape.layers() % 2 == 1 ? "b" : "a";
   o << "  for (int m = 0; m < kMotors; ++m) {\n"
        "    const float mean = "
-    << result
-    << "[m] < -1.0f ? -1.0f : ("
-    << result << "[m] > 1.0f ? 1.0f : " << result
+    << result << "[m] < -1.0f ? -1.0f : (" << result << "[m] > 1.0f ? 1.0f : " << result
     << "[m]);\n"
        "    throttle[m] = (mean + 1.0f) * 0.5f;\n"
        "  }\n"

@@ -7,15 +7,15 @@
 
 #include <string>
 
-#include "common/status.h"
 #include "common/policy/policy.h"
+#include "common/status.h"
 
 namespace truav::policy {
 
 struct ExportInfo {
   std::string name_space = "truav_policy";  // the header's namespace, a C++ identifier
-  std::string source;                        // where the policy came from, for the comment
-  double max_thrust_n = 0;                   // per motor, for the comment (0: not stated)
+  std::string source;                       // where the policy came from, for the comment
+  double max_thrust_n = 0;                  // per motor, for the comment (0: not stated)
 };
 
 // The header's text. Error for a namespace that is not a C++ identifier.

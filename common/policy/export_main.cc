@@ -3,16 +3,16 @@
 //   truav-export --policy runs/<name>/policy.bin --out truav_policy.h
 //                [--namespace truav_policy] [--config runs/<name>/config.pbtxt]
 // --config, when given, states the airframe's maximum thrust per motor in the header's comment.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <filesystem>
 
 #include "common/atomic_file.h"
 #include "common/config/load.h"
-#include "common/sim/params.h"
-#include "common/policy/policy_file.h"
 #include "common/policy/export.h"
+#include "common/policy/policy_file.h"
+#include "common/sim/params.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Write a trained truav policy as a dependency-free C++17 header"};

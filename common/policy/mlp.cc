@@ -25,7 +25,7 @@ void MlpWorkspace<S>::Resize(const MlpShape& shape, int batch) {
   act.resize(shape.layers());
   grad.resize(shape.layers());
   for (int l = 0; l < shape.layers(); ++l) {
-    act[l].resize(shape.sizes()[l + 1], batch);   // no-op when the size is unchanged
+    act[l].resize(shape.sizes()[l + 1], batch);  // no-op when the size is unchanged
     grad[l].resize(shape.sizes()[l + 1], batch);
   }
 }

@@ -6,7 +6,9 @@
 namespace truav::policy {
 
 ObsNormalizer::ObsNormalizer(int dim, bool enabled, double clip)
-    : enabled_(enabled), clip_(clip), mean_(Eigen::VectorXd::Zero(dim)),
+    : enabled_(enabled),
+      clip_(clip),
+      mean_(Eigen::VectorXd::Zero(dim)),
       var_(Eigen::VectorXd::Ones(dim)) {
   Refresh();
 }
@@ -38,8 +40,8 @@ void ObsNormalizer::Update(const double* obs, int n) {
   const double total = count_ + n;
   const Eigen::VectorXd delta = batch_mean_ - mean_;
   mean_ += delta * (n / total);
-  var_ = (var_ * count_ + batch_var_ * n + delta.cwiseProduct(delta) * (count_ * n / total)) /
-         total;
+  var_ =
+      (var_ * count_ + batch_var_ * n + delta.cwiseProduct(delta) * (count_ * n / total)) / total;
   count_ = total;
   Refresh();
 }
@@ -47,9 +49,8 @@ void ObsNormalizer::Update(const double* obs, int n) {
 void ObsNormalizer::Apply(const double* obs, int n, Mat<float>* out) const {
   Eigen::Map<const Eigen::MatrixXd> x(obs, dim(), n);
   const float c = enabled_ ? static_cast<float>(clip_) : std::numeric_limits<float>::infinity();
-  out->array() = ((x.cast<float>().colwise() - shift_).array().colwise() * scale_.array())
-                     .max(-c)
-                     .min(c);
+  out->array() =
+      ((x.cast<float>().colwise() - shift_).array().colwise() * scale_.array()).max(-c).min(c);
 }
 
 }  // namespace truav::policy

@@ -42,7 +42,7 @@ class ObsNormalizer {
   double clip_ = 0;
   double count_ = 0;
   Eigen::VectorXd mean_, var_;
-  Eigen::VectorXf shift_, scale_;  // float copies used by Apply: mean, 1 / sqrt(var + eps)
+  Eigen::VectorXf shift_, scale_;           // float copies used by Apply: mean, 1 / sqrt(var + eps)
   Eigen::VectorXd batch_mean_, batch_var_;  // scratch of Update
 };
 

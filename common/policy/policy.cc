@@ -11,8 +11,11 @@ namespace truav::policy {
 
 Policy::Policy(MlpShape shape, std::vector<float> params, std::vector<float> log_std,
                ObsNormalizer normalizer, uint64_t version)
-    : shape_(std::move(shape)), params_(std::move(params)), log_std_(std::move(log_std)),
-      normalizer_(std::move(normalizer)), version_(version) {
+    : shape_(std::move(shape)),
+      params_(std::move(params)),
+      log_std_(std::move(log_std)),
+      normalizer_(std::move(normalizer)),
+      version_(version) {
   assert(shape_.in() == kObsDim && shape_.out() == kActDim);
   assert(static_cast<int>(params_.size()) == shape_.num_params());
   assert(static_cast<int>(log_std_.size()) == kActDim && normalizer_.dim() == kObsDim);
@@ -54,8 +57,7 @@ void Policy::LogProb(const double* obs, int n, const double* actions, double* lo
   Eigen::Map<const Eigen::Array<float, kActDim, 1>> log_std(log_std_.data());
   const Eigen::Array<double, kActDim, 1> inv_sigma = (-log_std.cast<double>()).exp();
   Eigen::Map<const Eigen::Matrix<double, kActDim, Eigen::Dynamic>> a(actions, kActDim, n);
-  const Eigen::ArrayXXd z =
-      (a - ws_.output().cast<double>()).array().colwise() * inv_sigma;
+  const Eigen::ArrayXXd z = (a - ws_.output().cast<double>()).array().colwise() * inv_sigma;
   const double constant = -log_std.cast<double>().sum() - kActDim * kHalfLog2Pi;
   Eigen::Map<Eigen::VectorXd> lp(log_prob, n);
   lp = (-0.5 * z.square().colwise().sum()).transpose() + constant;
@@ -87,7 +89,9 @@ learn::Normalizer NormalizerToProto(const ObsNormalizer& n) {
 StatusOr<ObsNormalizer> NormalizerFromProto(const learn::Normalizer& p, int dim,
                                             const std::string& where) {
   if (p.mean_size() != dim || p.var_size() != dim) {
-    return Status::InvalidArgument("{}.normalizer: {} means and {} variances, expected {} (observation size)", where, p.mean_size(), p.var_size(), dim);
+    return Status::InvalidArgument(
+        "{}.normalizer: {} means and {} variances, expected {} (observation size)", where,
+        p.mean_size(), p.var_size(), dim);
   }
   if (!std::isfinite(p.count()) || p.count() < 0 || !std::isfinite(p.clip()) ||
       (p.enabled() && p.clip() <= 0)) {
@@ -98,7 +102,9 @@ StatusOr<ObsNormalizer> NormalizerFromProto(const learn::Normalizer& p, int dim,
     mean[i] = p.mean(i);
     var[i] = p.var(i);
     if (!std::isfinite(mean[i]) || !std::isfinite(var[i]) || var[i] < 0) {
-      return Status::InvalidArgument("{}.normalizer: component {}: mean must be finite and variance finite and >= 0", where, i);
+      return Status::InvalidArgument(
+          "{}.normalizer: component {}: mean must be finite and variance finite and >= 0", where,
+          i);
     }
   }
   if (p.enabled() && p.clip() > kMaxObservation) {
@@ -109,7 +115,8 @@ StatusOr<ObsNormalizer> NormalizerFromProto(const learn::Normalizer& p, int dim,
   // What Apply computes with is float: statistics finite in double can still overflow it.
   for (int i = 0; i < dim; ++i) {
     if (!std::isfinite(n.shift()[i]) || !std::isfinite(n.scale()[i]) || !(n.scale()[i] > 0)) {
-      return Status::InvalidArgument("{}.normalizer: component {}: mean or variance beyond float range", where, i);
+      return Status::InvalidArgument(
+          "{}.normalizer: component {}: mean or variance beyond float range", where, i);
     }
   }
   return n;
@@ -130,17 +137,20 @@ StatusOr<std::vector<float>> MlpFromProto(const learn::Mlp& p, int in, int out,
       if (!got.empty()) got += ',';
       got += std::to_string(s);
     }
-    return Status::InvalidArgument("{}: network sizes [{}] do not go from {} inputs to {} outputs", where, got, in, out);
+    return Status::InvalidArgument("{}: network sizes [{}] do not go from {} inputs to {} outputs",
+                                   where, got, in, out);
   }
   // The config's limits (learn.*_net: at most 16 hidden layers of at most 4096 units), which
   // also keep the parameter count far from int overflow.
   if (p.sizes_size() > 18) return Status::InvalidArgument("{}: more than 16 hidden layers", where);
   for (int s : p.sizes()) {
-    if (s < 1 || s > 4096) return Status::InvalidArgument("{}: layer size out of range [1, 4096]", where);
+    if (s < 1 || s > 4096)
+      return Status::InvalidArgument("{}: layer size out of range [1, 4096]", where);
   }
   *shape = MlpShape(std::vector<int>(p.sizes().begin(), p.sizes().end()));
   if (p.params_size() != shape->num_params()) {
-    return Status::InvalidArgument("{}: {} parameters, the layer sizes need {}", where, p.params_size(), shape->num_params());
+    return Status::InvalidArgument("{}: {} parameters, the layer sizes need {}", where,
+                                   p.params_size(), shape->num_params());
   }
   std::vector<float> params(p.params().begin(), p.params().end());
   for (float v : params) {
@@ -161,7 +171,8 @@ static double OutputBound(const MlpShape& shape, const float* params, double inp
     next.assign(static_cast<size_t>(out), 0.0);
     for (int j = 0; j < out; ++j) {
       double sum = std::abs(params[shape.bias_offset(l) + j]);
-      for (int i = 0; i < in; ++i) sum += std::abs(params[shape.weight_offset(l) + i * out + j]) * m[i];
+      for (int i = 0; i < in; ++i)
+        sum += std::abs(params[shape.weight_offset(l) + i * out + j]) * m[i];
       next[j] = sum;
     }
     m.swap(next);
@@ -182,13 +193,16 @@ learn::PolicyState Policy::ToProto() const {
 
 StatusOr<Policy> Policy::FromProto(const learn::PolicyState& p) {
   if (p.obs_dim() != kObsDim || p.act_dim() != kActDim) {
-    return Status::InvalidArgument("policy: made for {} observations and {} actions, this build uses {} and {}", p.obs_dim(), p.act_dim(), kObsDim, kActDim);
+    return Status::InvalidArgument(
+        "policy: made for {} observations and {} actions, this build uses {} and {}", p.obs_dim(),
+        p.act_dim(), kObsDim, kActDim);
   }
   MlpShape shape;
   ASSIGN_OR_RETURN(std::vector<float> params,
                    MlpFromProto(p.net(), kObsDim, kActDim, "policy.net", &shape));
   if (p.log_std_size() != kActDim) {
-    return Status::InvalidArgument("policy.log_std: {} values, expected {}", p.log_std_size(), kActDim);
+    return Status::InvalidArgument("policy.log_std: {} values, expected {}", p.log_std_size(),
+                                   kActDim);
   }
   std::vector<float> log_std(p.log_std().begin(), p.log_std().end());
   for (float v : log_std) {
@@ -200,8 +214,10 @@ StatusOr<Policy> Policy::FromProto(const learn::PolicyState& p) {
   const double bound =
       OutputBound(shape, params.data(), norm.enabled() ? norm.clip() : kMaxObservation);
   if (!(bound < kMaxOutputBound)) {
-    return Status::InvalidArgument("policy.net: outputs can overflow (bound {} for inputs within +-{}): weights far beyond a trained network's", bound,
-        norm.enabled() ? norm.clip() : kMaxObservation);
+    return Status::InvalidArgument(
+        "policy.net: outputs can overflow (bound {} for inputs within +-{}): weights far beyond a "
+        "trained network's",
+        bound, norm.enabled() ? norm.clip() : kMaxObservation);
   }
   return Policy(std::move(shape), std::move(params), std::move(log_std), std::move(norm),
                 p.version());

@@ -6,11 +6,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "common/status.h"
 #include "common/policy/dims.h"
 #include "common/policy/mlp.h"
 #include "common/policy/normalizer.h"
 #include "common/random/rng.h"
+#include "common/status.h"
 #include "truav/checkpoint.pb.h"
 
 namespace truav::policy {

@@ -1,6 +1,7 @@
 #include "common/proc/process.h"
 
 #include <signal.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,8 +13,6 @@
 #include <random>
 #include <sstream>
 #include <thread>
-
-#include <spdlog/spdlog.h>
 
 #include "common/dds/config.h"
 #include "common/dds/messages.h"
@@ -40,7 +39,8 @@ Status SetLogLevel(const std::string& level) {
   const spdlog::level::level_enum l = spdlog::level::from_str(level);
   // from_str maps anything unknown to "off": accept "off" only when asked for.
   if (l == spdlog::level::off && level != "off") {
-    return Status::InvalidArgument("--log-level: unknown level '{}' (trace, debug, info, warn, error, off)", level);
+    return Status::InvalidArgument(
+        "--log-level: unknown level '{}' (trace, debug, info, warn, error, off)", level);
   }
   spdlog::set_level(l);
   return Status::Ok();
@@ -82,8 +82,9 @@ std::string DeriveRunTag(const std::string& run_dir) {
   }
   if (base.empty()) base = "run";
   std::random_device rd;
-  const uint64_t r = (static_cast<uint64_t>(rd()) << 32) ^ rd() ^
-                     static_cast<uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+  const uint64_t r =
+      (static_cast<uint64_t>(rd()) << 32) ^ rd() ^
+      static_cast<uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
   char hex[16];
   std::snprintf(hex, sizeof hex, "%012llx", static_cast<unsigned long long>(r & 0xffffffffffffULL));
   return base + "_" + hex;
@@ -132,7 +133,11 @@ Status RefuseSecondLearner(const std::shared_ptr<dds::Participant>& self, const 
       if (other_host == host && !pid.empty() && std::all_of(pid.begin(), pid.end(), ::isdigit) &&
           kill(static_cast<pid_t>(std::stol(pid)), 0) != 0 && errno == ESRCH)
         continue;  // a dead predecessor, still within its lease
-      return Status::Unavailable("another learner (pid {} on {}) already runs on DDS domain {} with run tag '{}'; two learners on one tag would train on each other's segments: stop it, or give this run another --tag or --domain", pid, other_host, run.domain_id, run.run_tag);
+      return Status::Unavailable(
+          "another learner (pid {} on {}) already runs on DDS domain {} with run tag '{}'; two "
+          "learners on one tag would train on each other's segments: stop it, or give this run "
+          "another --tag or --domain",
+          pid, other_host, run.domain_id, run.run_tag);
     }
     if (std::chrono::steady_clock::now() >= deadline) return Status::Ok();
     std::this_thread::sleep_for(std::chrono::milliseconds(50));

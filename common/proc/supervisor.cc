@@ -1,9 +1,9 @@
 #include "common/proc/supervisor.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/prctl.h>
-#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -64,7 +64,8 @@ StatusOr<pid_t> Supervisor::Spawn(Child& child) {
   if (spec.argv.empty()) return Status::InvalidArgument("{}: empty command line", spec.name);
   const int fd = ::open(spec.log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) {
-    return Status::Unavailable("{}: cannot open log file {}: {}", spec.name, spec.log_path, std::strerror(errno));
+    return Status::Unavailable("{}: cannot open log file {}: {}", spec.name, spec.log_path,
+                               std::strerror(errno));
   }
   std::vector<char*> argv;
   for (const std::string& a : spec.argv) argv.push_back(const_cast<char*>(a.c_str()));

@@ -25,11 +25,11 @@ struct ChildSpec {
 // What happened to a child in one Poll.
 struct ChildEvent {
   std::string name;
-  int exit_code = 0;    // valid when !signaled
-  int signal = 0;       // the signal that killed it, when signaled
+  int exit_code = 0;  // valid when !signaled
+  int signal = 0;     // the signal that killed it, when signaled
   bool signaled = false;
   bool restarted = false;
-  pid_t new_pid = -1;   // when restarted
+  pid_t new_pid = -1;  // when restarted
 };
 
 // Runs argv (argv[0] a program path) with this process's stdout and stderr and waits for it:

@@ -8,8 +8,9 @@
 
 namespace truav::random {
 
-// SplitMix64 (Steele, Lea, Flood 2014), a few nanoseconds per draw. The simulator gives each use a stream
-// of its own (sim::Stream), so that switching one disturbance on changes nothing another draws.
+// SplitMix64 (Steele, Lea, Flood 2014), a few nanoseconds per draw. The simulator gives each use a
+// stream of its own (sim::Stream), so that switching one disturbance on changes nothing another
+// draws.
 class EpisodeRng {
  public:
   EpisodeRng(uint64_t seed, uint64_t episode_id, uint64_t stream = 0)

@@ -3,9 +3,9 @@
 // actors' generator below. Every generator gives the same numbers on every platform (no std
 // distributions).
 //
-// Rng: xoshiro256++ (Blackman & Vigna), seeded by splitmix64. Its whole state is four 64-bit words, so it saves and restores exactly; the same
-// seed gives the same numbers on every platform (no std distributions). Not thread-safe: give
-// each thread its own.
+// Rng: xoshiro256++ (Blackman & Vigna), seeded by splitmix64. Its whole state is four 64-bit words,
+// so it saves and restores exactly; the same seed gives the same numbers on every platform (no std
+// distributions). Not thread-safe: give each thread its own.
 #pragma once
 
 #include <array>
@@ -31,7 +31,6 @@ inline uint64_t SplitMix64(uint64_t& state) { return Mix64(state += kGolden64); 
 inline uint64_t DeriveSeed(uint64_t seed, uint64_t a, uint64_t b) {
   return Mix64(seed ^ (a * kGolden64) ^ (b * 0xBF58476D1CE4E5B9ull));
 }
-
 
 class Rng {
  public:

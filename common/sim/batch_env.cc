@@ -19,8 +19,7 @@ Vec3<T> BodyToWorld(const Rotation<T>& R, const T& x, const T& y, const T& z) {
 
 std::array<double, kObsDim> Observe(const State<double>& x, double tilt_rad) {
   const Vec3<double> e = EulerFromQuaternion(x[kQw], x[kQx], x[kQy], x[kQz]);
-  return {x[kPy], x[kPz], x[kVx], x[kVy], x[kVz], e.x, e.y, e.z, x[kWx], x[kWy], x[kWz],
-          tilt_rad};
+  return {x[kPy], x[kPz], x[kVx], x[kVy], x[kVz], e.x, e.y, e.z, x[kWx], x[kWy], x[kWz], tilt_rad};
 }
 
 BatchEnv::BatchEnv(const SimParams& params, const Options& options)
@@ -41,10 +40,10 @@ BatchEnv::BatchEnv(const SimParams& params, const Options& options)
   tilt_offset_.assign(cap_, 0);
   // With random schedules, the tables of Eq. 12's four in the order of EpisodeDraw's index.
   const std::vector<config::TiltSchedule> schedules =
-      dist_.random_tilt() ? std::vector<config::TiltSchedule>{config::TILT_LINEAR,
-                                                              config::TILT_POWER, config::TILT_SINE,
-                                                              config::TILT_QUADRATIC}
-                          : std::vector<config::TiltSchedule>{p_.tilt_schedule};
+      dist_.random_tilt()
+          ? std::vector<config::TiltSchedule>{config::TILT_LINEAR, config::TILT_POWER,
+                                              config::TILT_SINE, config::TILT_QUADRATIC}
+          : std::vector<config::TiltSchedule>{p_.tilt_schedule};
   tilt_.resize(len * schedules.size());
   tilt_sin_.resize(tilt_.size());
   tilt_cos_.resize(tilt_.size());
@@ -93,8 +92,8 @@ void BatchEnv::Reset(int i, uint64_t episode_id) {
   const double v = R.r01 * v_W.x() + R.r11 * v_W.y() + R.r21 * v_W.z();
   const double w = R.r02 * v_W.x() + R.r12 * v_W.y() + R.r22 * v_W.z();
   const double hover_n = dist_.hover_thrust_n(i);
-  const State<double> s = {0.0, y,    z,    u,    v,    w,       q[0],    q[1],   q[2],
-                           q[3], 0.0, 0.0,  0.0,  hover_n, hover_n, hover_n, hover_n};
+  const State<double> s = {0.0,  y,   z,   u,   v,       w,       q[0],    q[1],   q[2],
+                           q[3], 0.0, 0.0, 0.0, hover_n, hover_n, hover_n, hover_n};
   for (int k = 0; k < kStateSize; ++k) x_[k * cap_ + i] = s[k];
   for (int m = 0; m < kActDim; ++m) prev_action_[m * cap_ + i] = dist_.hover_action(i);
   step_[i] = 0;
@@ -164,8 +163,8 @@ void BatchEnv::StepPacket(int base, const double* actions, StepResult* out) {
   for (int m = 0; m < kActDim; ++m) {
     prev[m] = Eigen::Map<const Packet>(&prev_action_[m * cap_ + base]);
     for (int l = 0; l < kLanes; ++l) {
-      a[m][l] = lane_active[l] ? std::clamp(actions[(base + l) * kActDim + m], -1.0, 1.0)
-                               : prev[m][l];
+      a[m][l] =
+          lane_active[l] ? std::clamp(actions[(base + l) * kActDim + m], -1.0, 1.0) : prev[m][l];
     }
   }
   dist_.Commands(base, lane_step, a, &cmd);
@@ -226,22 +225,21 @@ void BatchEnv::StepPacket(int base, const double* actions, StepResult* out) {
       out->reward_terms[static_cast<size_t>(i) * kRewardTerms + t] = terms[t][l];
       total += terms[t][l];
     }
-    double obs[kObsDim] = {x[kPy][l],      x[kPz][l],      x[kVx][l],      x[kVy][l],
-                                 x[kVz][l],      in.euler.x[l],  in.euler.y[l],  in.euler.z[l],
-                                 x[kWx][l],      x[kWy][l],      x[kWz][l],      tilt_now[l]};
+    double obs[kObsDim] = {x[kPy][l], x[kPz][l],     x[kVx][l],     x[kVy][l],
+                           x[kVz][l], in.euler.x[l], in.euler.y[l], in.euler.z[l],
+                           x[kWx][l], x[kWy][l],     x[kWz][l],     tilt_now[l]};
     dist_.Observe(i, obs, /*first=*/false);
     std::copy(obs, obs + kObsDim, obs_.begin() + static_cast<size_t>(i) * kObsDim);
 
     bool finite = std::isfinite(total);
     for (int k = 0; k < kStateSize && finite; ++k) finite = std::isfinite(x[k][l]);
     const double rate_max = bounds.body_rate_max_rad_s();
-    const bool crashed =
-        !finite || x[kPz][l] <= bounds.z_min_m() || x[kPz][l] > bounds.z_max_m() ||
-        std::abs(x[kPy][l]) > bounds.y_max_abs_m() ||
-        std::abs(in.euler.x[l]) > bounds.roll_pitch_max_abs_rad() ||
-        std::abs(in.euler.y[l]) > bounds.roll_pitch_max_abs_rad() ||
-        std::abs(x[kWx][l]) > rate_max || std::abs(x[kWy][l]) > rate_max ||
-        std::abs(x[kWz][l]) > rate_max;
+    const bool crashed = !finite || x[kPz][l] <= bounds.z_min_m() || x[kPz][l] > bounds.z_max_m() ||
+                         std::abs(x[kPy][l]) > bounds.y_max_abs_m() ||
+                         std::abs(in.euler.x[l]) > bounds.roll_pitch_max_abs_rad() ||
+                         std::abs(in.euler.y[l]) > bounds.roll_pitch_max_abs_rad() ||
+                         std::abs(x[kWx][l]) > rate_max || std::abs(x[kWy][l]) > rate_max ||
+                         std::abs(x[kWz][l]) > rate_max;
     out->reward[i] = finite ? total : 0.0;
     out->terminated[i] = crashed;
     out->truncated[i] = !crashed && step_[i] >= p_.max_steps;

@@ -19,7 +19,7 @@ enum class InitialMode {
 
 // The physical state of one instance, for logs, plots and evaluation.
 struct Snapshot {
-  int step = 0;                 // control steps taken in this episode
+  int step = 0;  // control steps taken in this episode
   double time_s = 0;
   double tilt_rad = 0;
   Eigen::Vector3d position_W, velocity_W, velocity_B, euler_rad, rates_B;
@@ -82,14 +82,14 @@ class BatchEnv {
 
   SimParams p_;
   Options opt_;
-  int n_, cap_;                       // instances, rounded up to whole packets
-  std::vector<double> x_;             // kStateSize x cap_, x_[s * cap_ + i]
-  std::vector<double> prev_action_;   // kActDim x cap_
-  std::vector<int> step_;             // control steps taken, per instance
+  int n_, cap_;                      // instances, rounded up to whole packets
+  std::vector<double> x_;            // kStateSize x cap_, x_[s * cap_ + i]
+  std::vector<double> prev_action_;  // kActDim x cap_
+  std::vector<int> step_;            // control steps taken, per instance
   std::vector<uint8_t> active_;
   std::vector<uint64_t> episode_id_;
   uint64_t next_episode_id_ = 0;
-  std::vector<double> obs_;           // n_ x kObsDim
+  std::vector<double> obs_;  // n_ x kObsDim
   // sin, cos and angle of the tilt at every half substep of an episode, index
   // step * 2 * substeps + 2 * j + stage; with random schedules one table per schedule, one after
   // the other, and each instance's offset into them.

@@ -95,11 +95,16 @@ Dryden MakeDryden(double w20_m_s, double altitude_m, double airspeed_m_s, double
 
 double TurbulenceW20(const config::Turbulence& t) {
   switch (t.intensity()) {
-    case config::TURBULENCE_LIGHT: return 15 * kKnotM_S;
-    case config::TURBULENCE_MODERATE: return 30 * kKnotM_S;
-    case config::TURBULENCE_SEVERE: return 45 * kKnotM_S;
-    case config::TURBULENCE_BY_WIND_SPEED: return t.wind_speed_at_6m_m_s();
-    default: return 0;
+    case config::TURBULENCE_LIGHT:
+      return 15 * kKnotM_S;
+    case config::TURBULENCE_MODERATE:
+      return 30 * kKnotM_S;
+    case config::TURBULENCE_SEVERE:
+      return 45 * kKnotM_S;
+    case config::TURBULENCE_BY_WIND_SPEED:
+      return t.wind_speed_at_6m_m_s();
+    default:
+      return 0;
   }
 }
 
@@ -125,8 +130,17 @@ double DrydenStep(const DrydenAxis& a, double x[2], double n0, double n1) {
 namespace {
 // The nominal aerodynamic coefficients, in EpisodeDraw::aero's order.
 std::array<double, 12> NominalAero(const config::Aero& a) {
-  return {a.cl0(), a.cl_alpha_per_rad(), a.cl_q(), a.cd0(), a.cm0(), a.cm_alpha_per_rad(),
-          a.cm_q(), a.cy_beta_per_rad(), a.cl_beta_per_rad(), a.cn_beta_per_rad(), a.cl_p(),
+  return {a.cl0(),
+          a.cl_alpha_per_rad(),
+          a.cl_q(),
+          a.cd0(),
+          a.cm0(),
+          a.cm_alpha_per_rad(),
+          a.cm_q(),
+          a.cy_beta_per_rad(),
+          a.cl_beta_per_rad(),
+          a.cn_beta_per_rad(),
+          a.cl_p(),
           a.cn_r()};
 }
 // The standard deviation of each observation component's noise (or bias): position for y, z,
@@ -160,11 +174,11 @@ Disturbances::Disturbances(const SimParams& p, int lanes)
   commands_ = d_.has_actuators() && (act.thrust_scatter() > 0 || act.failure_probability() > 0 ||
                                      act.throttle_levels() > 0);
   delay_ = d_.has_sensor_noise() ? sn.delay_steps() : 0;
-  observations_ = d_.has_sensor_noise() &&
-                  (delay_ > 0 || sn.position_noise_m() > 0 || sn.position_bias_m() > 0 ||
-                   sn.velocity_noise_m_s() > 0 || sn.velocity_bias_m_s() > 0 ||
-                   sn.attitude_noise_rad() > 0 || sn.attitude_bias_rad() > 0 ||
-                   sn.rate_noise_rad_s() > 0 || sn.rate_bias_rad_s() > 0);
+  observations_ =
+      d_.has_sensor_noise() &&
+      (delay_ > 0 || sn.position_noise_m() > 0 || sn.position_bias_m() > 0 ||
+       sn.velocity_noise_m_s() > 0 || sn.velocity_bias_m_s() > 0 || sn.attitude_noise_rad() > 0 ||
+       sn.attitude_bias_rad() > 0 || sn.rate_noise_rad_s() > 0 || sn.rate_bias_rad_s() > 0);
   if (turbulence_) {
     dryden_ = MakeDryden(TurbulenceW20(d_.turbulence()), p_.episode.target().z_m(),
                          p_.episode.target().speed_m_s(), p_.dt_s);
@@ -211,7 +225,6 @@ Disturbances::Disturbances(const SimParams& p, int lanes)
   }
 }
 
-
 void Disturbances::Reset(int i, uint64_t seed, uint64_t episode_id) {
   const double episode_s = p_.max_steps * p_.dt_s;
   const std::array<double, 12> aero = NominalAero(p_.aero);
@@ -221,7 +234,8 @@ void Disturbances::Reset(int i, uint64_t seed, uint64_t episode_id) {
     random::EpisodeRng rng(seed, episode_id, kStreamRandomisation);
     const double mass = p_.mass_kg * rng.Uniform(r.mass_scale_min(), r.mass_scale_max());
     Eigen::Matrix3d J = p_.inertia_kg_m2;
-    for (int k = 0; k < 3; ++k) J(k, k) *= rng.Uniform(r.inertia_scale_min(), r.inertia_scale_max());
+    for (int k = 0; k < 3; ++k)
+      J(k, k) *= rng.Uniform(r.inertia_scale_min(), r.inertia_scale_max());
     const double wheelbase = rng.Uniform(r.wheelbase_scale_min(), r.wheelbase_scale_max());
     double cg[3];
     for (double& v : cg) v = r.cg_offset_max_m() * rng.UniformSym();
@@ -328,9 +342,8 @@ const Model<Packet>& Disturbances::PacketModel(int base, const int* step, const 
     m->lx = load(kLx);
     m->ly = load(kLy);
     for (int k = 0; k < 4; ++k) m->inv_tau[k] = load(kInvTau + k);
-    Packet* aero[12] = {&m->cl0,     &m->cl_alpha, &m->cl_q,    &m->cd0,
-                        &m->cm0,     &m->cm_alpha, &m->cm_q,    &m->cy_beta,
-                        &m->cl_beta, &m->cn_beta,  &m->cl_p,    &m->cn_r};
+    Packet* aero[12] = {&m->cl0,  &m->cl_alpha, &m->cl_q,    &m->cd0,     &m->cm0,  &m->cm_alpha,
+                        &m->cm_q, &m->cy_beta,  &m->cl_beta, &m->cn_beta, &m->cl_p, &m->cn_r};
     for (int k = 0; k < 12; ++k) *aero[k] = load(kAero + k);
     m->has_cg_offset = cg_;
     m->cg_x = load(kCg);

@@ -10,8 +10,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "common/sim/dynamics.h"
 #include "common/random/episode_rng.h"
+#include "common/sim/dynamics.h"
 
 namespace truav::sim {
 
@@ -23,10 +23,9 @@ enum Stream : uint64_t {
   kStreamActuators = 2,
   kStreamGusts = 3,
   kStreamSensorBias = 4,
-  kStreamTurbulence = 5,    // per step
-  kStreamSensorNoise = 6,   // per step
+  kStreamTurbulence = 5,   // per step
+  kStreamSensorNoise = 6,  // per step
 };
-
 
 inline constexpr int kObsDim = 12;  // (y, z, u, v, w, roll, pitch, yaw, p, q, r, i_t), Eq. 10
 inline constexpr int kActDim = 4;   // throttle of r1..r4
@@ -35,18 +34,18 @@ inline constexpr int kActDim = 4;   // throttle of r1..r4
 // the exact discretisation of the shaping filter, scaled so that var(y) = sigma^2. `p0` is the
 // Cholesky factor of the stationary covariance, from which an episode's first state is drawn.
 struct DrydenAxis {
-  int order = 1;                 // 1: u (first-order filter); 2: v and w
+  int order = 1;  // 1: u (first-order filter); 2: v and w
   double phi[2][2] = {};
   double l[2][2] = {};
   double p0[2][2] = {};
   double c[2] = {};
-  double sigma = 0;              // m/s
-  double length_m = 0;           // scale length L
+  double sigma = 0;     // m/s
+  double length_m = 0;  // scale length L
 };
 
 struct Dryden {
   double w20_m_s = 0, altitude_m = 0, airspeed_m_s = 0, dt_s = 0;
-  DrydenAxis axis[3];            // u, v, w along world x, y, z
+  DrydenAxis axis[3];  // u, v, w along world x, y, z
 };
 
 // The low-altitude Dryden model (MIL-F-8785C / MIL-HDBK-1797) for W20, altitude h and airspeed
@@ -65,10 +64,10 @@ struct EpisodeDraw {
   std::array<double, 3> inertia_diag_kg_m2{};
   std::array<double, 3> cg_offset_m{};
   double lx_m = 0, ly_m = 0;
-  std::array<double, 12> aero{};   // cl0, cl_alpha, cl_q, cd0, cm0, cm_alpha, cm_q, cy_beta,
-                                   // cl_beta, cn_beta, cl_p, cn_r
+  std::array<double, 12> aero{};  // cl0, cl_alpha, cl_q, cd0, cm0, cm_alpha, cm_q, cy_beta,
+                                  // cl_beta, cn_beta, cl_p, cn_r
   std::array<double, 4> thrust_gain{}, time_constant_s{};
-  int failed_motor = -1;           // -1: none
+  int failed_motor = -1;  // -1: none
   int failure_step = 0;
   double failure_efficiency = 1;
   bool gust = false;
@@ -115,8 +114,18 @@ class Disturbances {
 
  private:
   enum Field : int {
-    kInvMass, kMg, kJ, kJi = kJ + 9, kLx = kJi + 9, kLy, kInvTau, kAero = kInvTau + 4,
-    kCg = kAero + 12, kGain = kCg + 3, kTau = kGain + 4, kFields = kTau + 4
+    kInvMass,
+    kMg,
+    kJ,
+    kJi = kJ + 9,
+    kLx = kJi + 9,
+    kLy,
+    kInvTau,
+    kAero = kInvTau + 4,
+    kCg = kAero + 12,
+    kGain = kCg + 3,
+    kTau = kGain + 4,
+    kFields = kTau + 4
   };
   double& at(int field, int i) { return lane_[static_cast<size_t>(field) * lanes_ + i]; }
   double at(int field, int i) const { return lane_[static_cast<size_t>(field) * lanes_ + i]; }
@@ -128,9 +137,9 @@ class Disturbances {
        air_ = false, turbulence_ = false, gusts_ = false, cg_ = false;
   Model<Packet> nominal_, scratch_;
   Dryden dryden_;
-  std::vector<double> lane_;               // kFields x lanes
+  std::vector<double> lane_;  // kFields x lanes
   std::vector<int> tilt_index_;
-  std::vector<double> mass_;               // drawn take-off mass, for hover
+  std::vector<double> mass_;  // drawn take-off mass, for hover
   // Failure and gusts.
   std::vector<int> failed_motor_, failure_step_;
   std::vector<double> failure_eff_;
@@ -139,7 +148,7 @@ class Disturbances {
   // Turbulence: filter states (5 per lane) and the per-step streams.
   std::vector<double> turb_;
   std::vector<uint64_t> turb_rng_, noise_rng_;
-  std::vector<double> wind_;               // 3 x lanes, the last air velocity
+  std::vector<double> wind_;  // 3 x lanes, the last air velocity
   // Sensors: bias (kObsDim per lane), delay line ((delay + 1) x kObsDim per lane), its head.
   int delay_ = 0;
   std::vector<double> bias_, delay_line_;

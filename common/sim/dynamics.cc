@@ -15,10 +15,10 @@ std::array<double, 4> QuaternionFromEuler(double roll, double pitch, double yaw)
 }
 
 const char* RewardTermName(int term) {
-  static const char* kNames[kRewardTerms] = {"survival", "position", "forward", "velocity_yz",
-                                             "attitude", "rates",    "action",  "action_change",
-                                             "position_hold", "speed_hold", "attitude_hold",
-                                             "transition_success"};
+  static const char* kNames[kRewardTerms] = {"survival",    "position",      "forward",
+                                             "velocity_yz", "attitude",      "rates",
+                                             "action",      "action_change", "position_hold",
+                                             "speed_hold",  "attitude_hold", "transition_success"};
   return term >= 0 && term < kRewardTerms ? kNames[term] : "unknown";
 }
 

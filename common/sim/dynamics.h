@@ -16,11 +16,23 @@ namespace truav::sim {
 
 // Indices into the state vector x = (p_W, v_B, q_WB, w_B, thrust).
 enum StateIndex : int {
-  kPx = 0, kPy, kPz,          // position in W (m)
-  kVx, kVy, kVz,              // velocity of the body in W, expressed in B: (u, v, w) (m/s)
-  kQw, kQx, kQy, kQz,         // attitude quaternion q_WB (unit)
-  kWx, kWy, kWz,              // body rates (p, q, r) (rad/s)
-  kT1, kT2, kT3, kT4,         // actual thrust of each motor (N), first-order lag of the command
+  kPx = 0,
+  kPy,
+  kPz,  // position in W (m)
+  kVx,
+  kVy,
+  kVz,  // velocity of the body in W, expressed in B: (u, v, w) (m/s)
+  kQw,
+  kQx,
+  kQy,
+  kQz,  // attitude quaternion q_WB (unit)
+  kWx,
+  kWy,
+  kWz,  // body rates (p, q, r) (rad/s)
+  kT1,
+  kT2,
+  kT3,
+  kT4,  // actual thrust of each motor (N), first-order lag of the command
   kStateSize
 };
 inline constexpr int kNumMotors = 4;
@@ -66,14 +78,14 @@ Rotation<T> RotationFromQuaternion(const T& w, const T& x, const T& y, const T& 
 // numbers in the same operations as before the model existed (bit for bit).
 template <class T>
 struct Model {
-  T inv_mass, mg;                    // 1 / m, m g
-  T J[3][3], Ji[3][3];               // inertia about the CoM and its inverse
-  T lx, ly;                          // rotor arms
-  T inv_tau[kNumMotors];             // 1 / motor time constant (0: instant, see Rk4Step)
+  T inv_mass, mg;         // 1 / m, m g
+  T J[3][3], Ji[3][3];    // inertia about the CoM and its inverse
+  T lx, ly;               // rotor arms
+  T inv_tau[kNumMotors];  // 1 / motor time constant (0: instant, see Rk4Step)
   // The aerodynamic coefficients that randomisation scales.
   T cl0, cl_alpha, cl_q, cd0, cm0, cm_alpha, cm_q, cy_beta, cl_beta, cn_beta, cl_p, cn_r;
-  T wind_x, wind_y, wind_z;          // air velocity in W (m/s)
-  bool has_cg_offset = false;        // when true, moments act about (cg_x, cg_y, cg_z) in B
+  T wind_x, wind_y, wind_z;    // air velocity in W (m/s)
+  bool has_cg_offset = false;  // when true, moments act about (cg_x, cg_y, cg_z) in B
   T cg_x, cg_y, cg_z;
 };
 
@@ -115,16 +127,16 @@ Model<T> NominalModel(const SimParams& p, const T& like) {
 
 // Eq. 3-4: rotor force and moment F_T^B, M_T^B = A(i_t) T, with sin/cos of the tilt angle.
 template <class T>
-Wrench<T> RotorWrench(const SimParams& p, const Model<T>& md, const T& s, const T& c,
-                      const T& t1, const T& t2, const T& t3, const T& t4) {
+Wrench<T> RotorWrench(const SimParams& p, const Model<T>& md, const T& s, const T& c, const T& t1,
+                      const T& t2, const T& t3, const T& t4) {
   const T front = t1 + t2, front_diff = t1 - t2;
   Wrench<T> w;
-  w.force_B.x = s * front;                                     // row 1
-  w.force_B.y = 0.0 * front;                                   // row 2
-  w.force_B.z = c * front + t3 + t4;                           // row 3
-  w.moment_B.x = (md.ly * c - p.k_m * s) * front_diff - md.ly * (t3 - t4);     // row 4
-  w.moment_B.y = -md.lx * c * front + md.lx * (t3 + t4);                       // row 5
-  w.moment_B.z = -(md.ly * s + p.k_m * c) * front_diff - p.k_m * (t3 - t4);    // row 6
+  w.force_B.x = s * front;                                                   // row 1
+  w.force_B.y = 0.0 * front;                                                 // row 2
+  w.force_B.z = c * front + t3 + t4;                                         // row 3
+  w.moment_B.x = (md.ly * c - p.k_m * s) * front_diff - md.ly * (t3 - t4);   // row 4
+  w.moment_B.y = -md.lx * c * front + md.lx * (t3 + t4);                     // row 5
+  w.moment_B.z = -(md.ly * s + p.k_m * c) * front_diff - p.k_m * (t3 - t4);  // row 6
   return w;
 }
 template <class T>
@@ -135,8 +147,8 @@ Wrench<T> RotorWrench(const SimParams& p, const T& s, const T& c, const T& t1, c
 
 // Eq. 5: aerodynamic force and moment in B for the air-relative velocity (u, v, w)_B and body
 // rates (p, q, r)_B, FLU. Stall blend sigma of Beard & McLain (Eq. 4.10) applied to lift, drag
-// and pitching moment; wing alpha = body alpha + incidence. Rate damping is written as (0.25 rho V S) * chord * rate, i.e. Q S c / (2V) * rate,
-// so it stays finite (and vanishes) as V -> 0.
+// and pitching moment; wing alpha = body alpha + incidence. Rate damping is written as (0.25 rho V
+// S) * chord * rate, i.e. Q S c / (2V) * rate, so it stays finite (and vanishes) as V -> 0.
 template <class T>
 Wrench<T> AeroWrench(const SimParams& p, const Model<T>& md, const T& u, const T& v_flu,
                      const T& w_flu, const T& p_rate, const T& q_flu, const T& r_flu) {
@@ -147,7 +159,7 @@ Wrench<T> AeroWrench(const SimParams& p, const Model<T>& md, const T& u, const T
   const T vxz = Sqrt(vxz2);
   const T V2 = vxz2 + v * v;
   const T V = Sqrt(V2);
-  const T beta = Atan2(v, vxz);                  // sideslip, = asin(v / V)
+  const T beta = Atan2(v, vxz);  // sideslip, = asin(v / V)
   const auto has_xz = vxz > 1e-12;
   const T inv_vxz = 1.0 / Select(has_xz, vxz, Broadcast(1.0, vxz));
   const T sa = Select(has_xz, T(w * inv_vxz), Broadcast(0.0, u));
@@ -181,10 +193,10 @@ Wrench<T> AeroWrench(const SimParams& p, const Model<T>& md, const T& u, const T
   // (|(u, w)| -> 0 with v != 0, where alpha is undefined), a common state when hovering with
   // lateral drift.
   const double rho_s = a.air_density_kg_m3() * a.wing_area_m2();
-  const T qs_lon = 0.5 * rho_s * vxz2;   // Q S with V cos(beta)
-  const T damp_lon = 0.25 * rho_s * vxz; // Q S / (2 V cos(beta))
-  const T qs = 0.5 * rho_s * V2;         // Q S
-  const T damp = 0.25 * rho_s * V;       // Q S / (2 V)
+  const T qs_lon = 0.5 * rho_s * vxz2;    // Q S with V cos(beta)
+  const T damp_lon = 0.25 * rho_s * vxz;  // Q S / (2 V cos(beta))
+  const T qs = 0.5 * rho_s * V2;          // Q S
+  const T damp = 0.25 * rho_s * V;        // Q S / (2 V)
   const double b = a.wing_span_m(), c = a.wing_chord_m();
   const T lift = qs_lon * cl + damp_lon * c * md.cl_q * q;
   const T drag = qs_lon * cd;
@@ -196,7 +208,7 @@ Wrench<T> AeroWrench(const SimParams& p, const Model<T>& md, const T& u, const T
   const T m = qs_lon * c * cm + damp_lon * c * c * md.cm_q * q;
   const T n = qs * b * md.cn_beta * beta + damp * b * b * md.cn_r * r;
   Wrench<T> out;
-  out.force_B = {fx, -fy, -fz};     // back to FLU
+  out.force_B = {fx, -fy, -fz};  // back to FLU
   out.moment_B = {l, -m, -n};
   return out;
 }

@@ -23,11 +23,11 @@ struct SimParams {
   double gravity_m_s2;
   // Rotors (Eq. 4).
   double lx_m, ly_m, k_m;
-  double max_thrust_n;        // per motor: fraction x NOMINAL weight (config mass, unscaled)
-  double motor_tau_s;         // 0 = instant
+  double max_thrust_n;  // per motor: fraction x NOMINAL weight (config mass, unscaled)
+  double motor_tau_s;   // 0 = instant
   // Aerodynamics (Eq. 5), coefficients in the FRD convention.
   config::Aero aero;
-  double aspect_ratio;        // b^2 / S
+  double aspect_ratio;  // b^2 / S
   double sin_incidence, cos_incidence;
   // Integration.
   double dt_s;

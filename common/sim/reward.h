@@ -30,11 +30,11 @@ const char* RewardTermName(int term);
 // Everything Eq. 11 looks at, after the step.
 template <class T>
 struct RewardInput {
-  T y, z;                 // position (m)
-  T vx_W, vy_W, vz_W;     // world velocity (m/s)
-  Vec3<T> euler;          // (rad)
-  T p, q, r;              // body rates (rad/s)
-  T tilt;                 // i_t (rad)
+  T y, z;                                // position (m)
+  T vx_W, vy_W, vz_W;                    // world velocity (m/s)
+  Vec3<T> euler;                         // (rad)
+  T p, q, r;                             // body rates (rad/s)
+  T tilt;                                // i_t (rad)
   std::array<T, 4> action, prev_action;  // network outputs after clipping, in [-1, 1]
   // 1 at the step that ends the evaluation episode (step sim.episode.max_steps: the end of the
   // transition, where sim.success is judged), else 0. Training episodes may go on past it. Read
@@ -48,8 +48,7 @@ struct RewardInput {
 // REWARD_TRUAV's own and 0 for the other variants.
 template <class T>
 std::array<T, kRewardTerms> RewardTerms(const config::Reward& c, const config::Target& target,
-                                        const config::Success& success,
-                                        const RewardInput<T>& in) {
+                                        const config::Success& success, const RewardInput<T>& in) {
   const bool standard = c.variant() == config::REWARD_STANDARD;
   const bool truav = c.variant() == config::REWARD_TRUAV;
   std::array<T, kRewardTerms> t;

@@ -21,8 +21,9 @@ SuccessMisses<T> MissedSuccessBounds(const config::Success& c, const config::Tar
   const T zero = Broadcast(0.0, y), one = Broadcast(1.0, y);
   const double ea = c.euler_max_abs_rad();
   SuccessMisses<T> m;
-  m.attitude = Max(Max(Select(Abs(euler.x) <= ea, zero, one), Select(Abs(euler.y) <= ea, zero, one)),
-                   Select(Abs(euler.z) <= ea, zero, one));
+  m.attitude =
+      Max(Max(Select(Abs(euler.x) <= ea, zero, one), Select(Abs(euler.y) <= ea, zero, one)),
+          Select(Abs(euler.z) <= ea, zero, one));
   m.altitude = Select(Abs(z - target.z_m()) <= c.z_max_dev_m(), zero, one);
   m.lateral = Select(Abs(y - target.y_m()) <= c.y_max_abs_m(), zero, one);
   m.speed = Select(vx >= c.speed_min_m_s(), zero, one);

@@ -41,11 +41,16 @@ config::TiltSchedule ParseTiltSchedule(const std::string& name) {
 
 const char* TiltScheduleName(config::TiltSchedule schedule) {
   switch (schedule) {
-    case config::TILT_LINEAR: return "linear";
-    case config::TILT_POWER: return "power";
-    case config::TILT_SINE: return "sine";
-    case config::TILT_QUADRATIC: return "quadratic";
-    default: return "unspecified";
+    case config::TILT_LINEAR:
+      return "linear";
+    case config::TILT_POWER:
+      return "power";
+    case config::TILT_SINE:
+      return "sine";
+    case config::TILT_QUADRATIC:
+      return "quadratic";
+    default:
+      return "unspecified";
   }
 }
 

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+
 #include "tests/common/temp_dir.h"
 
 namespace truav {
@@ -26,7 +27,8 @@ std::string Read(const fs::path& p) {
 class AtomicFile : public ::testing::Test {
  protected:
   size_t Entries() const {
-    return static_cast<size_t>(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
+    return static_cast<size_t>(
+        std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
   }
   ::truav::testing::TempDir tmp_{"atomic"};
   fs::path dir_ = tmp_.dir();

@@ -64,11 +64,10 @@ TEST(BatchEnv, ObservationIsEq10) {
 
 TEST(BatchEnv, FreeFallEndsInGroundContactOnTime) {
   config::SimConfig sim = PaperConfig().sim();
-  sim.mutable_aero()->set_air_density_kg_m3(0);     // no aerodynamics: a point falling
-  sim.mutable_motors()->set_time_constant_s(0);      // motors off at once
+  sim.mutable_aero()->set_air_density_kg_m3(0);  // no aerodynamics: a point falling
+  sim.mutable_motors()->set_time_constant_s(0);  // motors off at once
   const SimParams p = MakeParams(sim);
-  BatchEnv env(p, {.num_envs = 1, .seed = 1, .auto_reset = false,
-                   .initial = InitialMode::kLevel});
+  BatchEnv env(p, {.num_envs = 1, .seed = 1, .auto_reset = false, .initial = InitialMode::kLevel});
   StepResult r;
   const auto a = Actions(1, -1.0);
   int steps = 0;
@@ -86,8 +85,7 @@ TEST(BatchEnv, FreeFallEndsInGroundContactOnTime) {
 
 TEST(BatchEnv, LeavingTheAttitudeBoundsTerminates) {
   const SimParams p = PaperParams();
-  BatchEnv env(p, {.num_envs = 1, .seed = 1, .auto_reset = false,
-                   .initial = InitialMode::kLevel});
+  BatchEnv env(p, {.num_envs = 1, .seed = 1, .auto_reset = false, .initial = InitialMode::kLevel});
   StepResult r;
   const double a[4] = {1.0, -1.0, -1.0, 1.0};  // full roll moment
   int steps = 0;
@@ -113,16 +111,25 @@ TEST(BatchEnv, EachTerminationBoundEndsTheEpisodeOnItsOwn) {
   };
   const double hover = 2 * 0.83 - 1;  // about hover throttle (MODEL.md: 1.2 W of thrust)
   const std::vector<Case> cases = {
-      {"z_max", [](config::Bounds* b) { b->set_z_max_m(5.3); }, {1, 1, 1, 1},
+      {"z_max",
+       [](config::Bounds* b) { b->set_z_max_m(5.3); },
+       {1, 1, 1, 1},
        [](const double* o) { return o[1] > 5.3; }},
-      {"z_min", [](config::Bounds* b) { b->set_z_min_m(4.7); }, {-1, -1, -1, -1},
+      {"z_min",
+       [](config::Bounds* b) { b->set_z_min_m(4.7); },
+       {-1, -1, -1, -1},
        [](const double* o) { return o[1] <= 4.7; }},
-      {"|y|", [](config::Bounds* b) { b->set_y_max_abs_m(0.05); },
+      {"|y|",
+       [](config::Bounds* b) { b->set_y_max_abs_m(0.05); },
        {hover + 0.03, hover - 0.03, hover - 0.03, hover + 0.03},
        [](const double* o) { return std::abs(o[0]) > 0.05; }},
-      {"body rate", [](config::Bounds* b) { b->set_body_rate_max_rad_s(0.5); }, {1, -1, -1, 1},
+      {"body rate",
+       [](config::Bounds* b) { b->set_body_rate_max_rad_s(0.5); },
+       {1, -1, -1, 1},
        [](const double* o) { return std::abs(o[8]) > 0.5; }},
-      {"roll/pitch", [](config::Bounds* b) { b->set_roll_pitch_max_abs_rad(0.2); }, {1, -1, -1, 1},
+      {"roll/pitch",
+       [](config::Bounds* b) { b->set_roll_pitch_max_abs_rad(0.2); },
+       {1, -1, -1, 1},
        [](const double* o) { return std::abs(o[5]) > 0.2; }},
   };
   for (const Case& c : cases) {
@@ -134,8 +141,8 @@ TEST(BatchEnv, EachTerminationBoundEndsTheEpisodeOnItsOwn) {
     b->set_body_rate_max_rad_s(1e3);
     b->set_roll_pitch_max_abs_rad(1.5);
     c.narrow(b);
-    BatchEnv env(p, {.num_envs = 1, .seed = 1, .auto_reset = false,
-                     .initial = InitialMode::kLevel});
+    BatchEnv env(p,
+                 {.num_envs = 1, .seed = 1, .auto_reset = false, .initial = InitialMode::kLevel});
     StepResult r;
     int steps = 0;
     while (env.active(0) && steps < p.max_steps) {
@@ -280,9 +287,10 @@ TEST(BatchEnv, StepRewardTermsAreEq11OfTheStateAndTheThrottle) {
   EXPECT_DOUBLE_EQ(t[kRewardSurvival], 0.1);
   EXPECT_NEAR(t[kRewardPosition], c.c_p() * (dy * dy + dz * dz), 1e-15);
   EXPECT_NEAR(t[kRewardForward], c.c_vx() * std::min(s.velocity_W.x(), 10.0), 1e-15);
-  EXPECT_NEAR(t[kRewardVelocityYZ],
-              c.c_vyz() * (s.velocity_W.y() * s.velocity_W.y() + s.velocity_W.z() * s.velocity_W.z()),
-              1e-15);
+  EXPECT_NEAR(
+      t[kRewardVelocityYZ],
+      c.c_vyz() * (s.velocity_W.y() * s.velocity_W.y() + s.velocity_W.z() * s.velocity_W.z()),
+      1e-15);
   EXPECT_NEAR(t[kRewardAttitude], f * c.c_psi() * s.euler_rad.squaredNorm(), 1e-15);
   EXPECT_NEAR(t[kRewardRates], c.c_omega() * s.rates_B.squaredNorm(), 1e-15);
   EXPECT_NEAR(t[kRewardAction], c.c_a() * u2, 1e-15);

@@ -33,8 +33,8 @@ std::string Slurp(const std::string& path) {
 Result RunTool(const std::string& args) {
   testing::TempDir tmp("config_tool_io");
   const std::string out = tmp / "out", err = tmp / "err";
-  const std::string cmd = std::string("'") + TRUAV_CONFIG_BIN + "' " + args + " >'" + out +
-                          "' 2>'" + err + "'";
+  const std::string cmd =
+      std::string("'") + TRUAV_CONFIG_BIN + "' " + args + " >'" + out + "' 2>'" + err + "'";
   const int status = std::system(cmd.c_str());
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -52,10 +52,11 @@ config::RunConfig Load(const std::string& path) {
 TEST(ConfigToolTest, PrintsTheLoadersValuesOnePerLineInOrder) {
   const std::string path = kSource + "/configs/compare/proposed.pbtxt";
   const config::RunConfig c = Load(path);
-  const Result r = RunTool("--get learn.seed --get dist.max_iterations --get sim.airframe.mass_kg "
-                       "--get learn.algorithm --get learn.anneal_learning_rate "
-                       "--get dist.keep_policy_every_iterations --get learn.learning_rate '" +
-                       path + "'");
+  const Result r = RunTool(
+      "--get learn.seed --get dist.max_iterations --get sim.airframe.mass_kg "
+      "--get learn.algorithm --get learn.anneal_learning_rate "
+      "--get dist.keep_policy_every_iterations --get learn.learning_rate '" +
+      path + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   std::istringstream lines(r.out);
@@ -82,8 +83,8 @@ TEST(ConfigToolTest, FollowsTheBaseChainChildWins) {
   const std::string child = dir / "child.pbtxt";
   std::ofstream(child) << "base: \"" << kSource << "/configs/default.pbtxt\"\n"
                        << "learn { seed: 4242 }\ndist { max_iterations: 33 }\n";
-  const Result r = RunTool("--get learn.seed --get dist.max_iterations --get learn.num_envs '" +
-                       child + "'");
+  const Result r =
+      RunTool("--get learn.seed --get dist.max_iterations --get learn.num_envs '" + child + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   const config::RunConfig base = Load(kSource + "/configs/default.pbtxt");
   EXPECT_EQ(r.out, "4242\n33\n" + std::to_string(base.learn().num_envs()) + "\n");

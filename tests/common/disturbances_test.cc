@@ -209,8 +209,8 @@ TEST(StdNormal, HasUnitVarianceAndGaussianQuantiles) {
 TEST(DisturbedEnv, TurbulenceIsStationaryFromTheFirstStep) {
   const SimParams p = WithDisturbances(
       "turbulence { intensity: TURBULENCE_MODERATE wind_speed_at_6m_m_s: 0 }", -1, true);
-  BatchEnv env(p, {.num_envs = 4000, .seed = 2, .auto_reset = false,
-                   .initial = InitialMode::kLevel});
+  BatchEnv env(p,
+               {.num_envs = 4000, .seed = 2, .auto_reset = false, .initial = InitialMode::kLevel});
   const Dryden& d = env.disturbances().dryden();
   StepResult r;
   const std::vector<double> a = Hover(env);
@@ -225,7 +225,8 @@ TEST(DisturbedEnv, TurbulenceIsStationaryFromTheFirstStep) {
         s2 += env.wind_W(i)[ax] * env.wind_W(i)[ax];
         ++n;
       }
-      EXPECT_NEAR(std::sqrt(s2 / n) / d.axis[ax].sigma, 1.0, 0.06) << "step " << t << " axis " << ax;
+      EXPECT_NEAR(std::sqrt(s2 / n) / d.axis[ax].sigma, 1.0, 0.06)
+          << "step " << t << " axis " << ax;
     }
   }
 }
@@ -233,8 +234,8 @@ TEST(DisturbedEnv, TurbulenceIsStationaryFromTheFirstStep) {
 // The aerodynamics see the air-relative velocity: one step in turbulence is the same step in a
 // steady wind equal to the turbulence of that step.
 TEST(DisturbedEnv, TurbulenceActsAsTheWindOfItsStep) {
-  const SimParams p = WithDisturbances(
-      "turbulence { intensity: TURBULENCE_SEVERE wind_speed_at_6m_m_s: 0 }");
+  const SimParams p =
+      WithDisturbances("turbulence { intensity: TURBULENCE_SEVERE wind_speed_at_6m_m_s: 0 }");
   BatchEnv env(p, {.num_envs = 5, .seed = 4});
   StepResult r;
   const std::vector<double> a = Hover(env);
@@ -262,10 +263,18 @@ TEST(DisturbedEnv, RandomisedParametersStayInTheirRangesAndUseThem) {
   double lo_mass = 1e9, hi_mass = 0, lo_wb = 1e9, hi_wb = 0;
   int failures = 0, gusts = 0;
   double bias_s2 = 0;
-  const std::array<double, 12> nominal_aero = {
-      p.aero.cl0(), p.aero.cl_alpha_per_rad(), p.aero.cl_q(), p.aero.cd0(), p.aero.cm0(),
-      p.aero.cm_alpha_per_rad(), p.aero.cm_q(), p.aero.cy_beta_per_rad(),
-      p.aero.cl_beta_per_rad(), p.aero.cn_beta_per_rad(), p.aero.cl_p(), p.aero.cn_r()};
+  const std::array<double, 12> nominal_aero = {p.aero.cl0(),
+                                               p.aero.cl_alpha_per_rad(),
+                                               p.aero.cl_q(),
+                                               p.aero.cd0(),
+                                               p.aero.cm0(),
+                                               p.aero.cm_alpha_per_rad(),
+                                               p.aero.cm_q(),
+                                               p.aero.cy_beta_per_rad(),
+                                               p.aero.cl_beta_per_rad(),
+                                               p.aero.cn_beta_per_rad(),
+                                               p.aero.cl_p(),
+                                               p.aero.cn_r()};
   for (int i = 0; i < n; ++i) {
     const EpisodeDraw e = env.draw(i);
     ASSERT_GE(e.mass_kg, 0.7 * m0);
@@ -379,9 +388,10 @@ TEST(DisturbedEnv, SensorNoiseHasItsBiasSpreadAndDelay) {
     const SimParams p = WithDisturbances(
         "sensor_noise { position_noise_m: 0 position_bias_m: 0 velocity_noise_m_s: 0 "
         "velocity_bias_m_s: 0 attitude_noise_rad: 0.02 attitude_bias_rad: 0.05 "
-        "rate_noise_rad_s: 0 rate_bias_rad_s: 0 delay_steps: 0 }", -1, true);
-    BatchEnv env(p, {.num_envs = 1, .seed = 3, .auto_reset = false,
-                     .initial = InitialMode::kLevel});
+        "rate_noise_rad_s: 0 rate_bias_rad_s: 0 delay_steps: 0 }",
+        -1, true);
+    BatchEnv env(p,
+                 {.num_envs = 1, .seed = 3, .auto_reset = false, .initial = InitialMode::kLevel});
     const double bias = env.draw(0).obs_bias[6];
     EXPECT_NE(bias, 0.0);
     StepResult r;
@@ -430,9 +440,10 @@ TEST(DisturbedEnv, ActuatorsFailQuantiseAndScatter) {
   {
     const SimParams p = WithDisturbances(
         "actuators { thrust_scatter: 0 time_constant_scatter: 0 failure_probability: 1 "
-        "failure_efficiency_min: 0.6 failure_efficiency_max: 0.6 throttle_levels: 0 }", 0.0);
-    BatchEnv env(p, {.num_envs = 1, .seed = 12, .auto_reset = false,
-                     .initial = InitialMode::kLevel});
+        "failure_efficiency_min: 0.6 failure_efficiency_max: 0.6 throttle_levels: 0 }",
+        0.0);
+    BatchEnv env(p,
+                 {.num_envs = 1, .seed = 12, .auto_reset = false, .initial = InitialMode::kLevel});
     const EpisodeDraw e = env.draw(0);
     ASSERT_GE(e.failed_motor, 0);
     const std::vector<double> a(kActDim, 0.2);
@@ -450,7 +461,8 @@ TEST(DisturbedEnv, ActuatorsFailQuantiseAndScatter) {
   {
     const SimParams p = WithDisturbances(
         "actuators { thrust_scatter: 0 time_constant_scatter: 0 failure_probability: 0 "
-        "failure_efficiency_min: 1 failure_efficiency_max: 1 throttle_levels: 5 }", 0.0);
+        "failure_efficiency_min: 1 failure_efficiency_max: 1 throttle_levels: 5 }",
+        0.0);
     BatchEnv env(p, {.num_envs = 1, .seed = 1});
     const std::vector<double> a = {0.1, 0.3, -0.8, 0.74};  // throttles 0.55, 0.65, 0.1, 0.87
     StepResult r;
@@ -463,7 +475,8 @@ TEST(DisturbedEnv, ActuatorsFailQuantiseAndScatter) {
   {
     const SimParams p = WithDisturbances(
         "actuators { thrust_scatter: 0.1 time_constant_scatter: 0 failure_probability: 0 "
-        "failure_efficiency_min: 1 failure_efficiency_max: 1 throttle_levels: 0 }", 0.0);
+        "failure_efficiency_min: 1 failure_efficiency_max: 1 throttle_levels: 0 }",
+        0.0);
     BatchEnv env(p, {.num_envs = 1, .seed = 1});
     const std::vector<double> a(kActDim, 0.0);
     StepResult r;
@@ -481,8 +494,7 @@ TEST(DisturbedEnv, ActuatorsFailQuantiseAndScatter) {
 TEST(DisturbedEnv, GustFollowsTheOneMinusCosineShape) {
   const SimParams p = WithDisturbances(
       "gusts { probability: 1 amplitude_m_s: 4 duration_min_s: 1 duration_max_s: 1.5 }");
-  BatchEnv env(p, {.num_envs = 64, .seed = 6, .auto_reset = false,
-                   .initial = InitialMode::kLevel});
+  BatchEnv env(p, {.num_envs = 64, .seed = 6, .auto_reset = false, .initial = InitialMode::kLevel});
   StepResult r;
   const std::vector<double> a = Hover(env);
   double peak = 0;
@@ -535,8 +547,7 @@ TEST(DisturbedEnv, EachEpisodeFollowsItsTiltSchedule) {
       "randomisation { mass_scale_min: 1 mass_scale_max: 1 inertia_scale_min: 1 "
       "inertia_scale_max: 1 wheelbase_scale_min: 1 wheelbase_scale_max: 1 cg_offset_max_m: 0 "
       "aero_scale_max_fraction: 0 random_tilt_schedule: true }");
-  BatchEnv env(p, {.num_envs = 40, .seed = 2, .auto_reset = false,
-                   .initial = InitialMode::kLevel});
+  BatchEnv env(p, {.num_envs = 40, .seed = 2, .auto_reset = false, .initial = InitialMode::kLevel});
   StepResult r;
   const std::vector<double> a = Hover(env);
   for (int t = 1; t <= 60; ++t) {

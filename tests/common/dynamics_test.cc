@@ -27,11 +27,11 @@ State<double> Level(double z = 5.0) {
 Eigen::Matrix<double, 6, 4> PaperA(double i, double lx, double ly, double k) {
   const double s = std::sin(i), c = std::cos(i);
   Eigen::Matrix<double, 6, 4> A;
-  A << s, s, 0, 0,                                   //
-      0, 0, 0, 0,                                    //
-      c, c, 1, 1,                                    //
-      ly * c - k * s, -ly * c + k * s, -ly, ly,      //
-      -lx * c, -lx * c, lx, lx,                      //
+  A << s, s, 0, 0,                               //
+      0, 0, 0, 0,                                //
+      c, c, 1, 1,                                //
+      ly * c - k * s, -ly * c + k * s, -ly, ly,  //
+      -lx * c, -lx * c, lx, lx,                  //
       -ly * s - k * c, ly * s + k * c, -k, k;
   return A;
 }
@@ -102,8 +102,7 @@ TEST(AeroWrench, PitchStiffnessRestores) {
   const double V = 10;
   double prev = -1e9;
   for (double a : {-0.1, -0.05, 0.0, 0.05, 0.1}) {
-    const Wrench<double> w =
-        AeroWrench<double>(p, V * std::cos(a), 0.0, -V * std::sin(a), 0, 0, 0);
+    const Wrench<double> w = AeroWrench<double>(p, V * std::cos(a), 0.0, -V * std::sin(a), 0, 0, 0);
     EXPECT_GT(w.moment_B.y, prev) << "alpha " << a;
     prev = w.moment_B.y;
   }
@@ -132,8 +131,7 @@ TEST(AeroWrench, StallCapsLiftNearFourteenDegrees) {
   double best_cl = 0, best_alpha = 0;
   for (double aw = 0.0; aw < 0.5; aw += 0.001) {
     const double a = aw - p.aero.wing_incidence_rad();
-    const Wrench<double> w =
-        AeroWrench<double>(p, V * std::cos(a), 0.0, -V * std::sin(a), 0, 0, 0);
+    const Wrench<double> w = AeroWrench<double>(p, V * std::cos(a), 0.0, -V * std::sin(a), 0, 0, 0);
     // Lift is perpendicular to the air velocity: project the body force onto it.
     const double lift = w.force_B.z * std::cos(a) + w.force_B.x * std::sin(a);
     if (lift / qs > best_cl) best_cl = lift / qs, best_alpha = aw;
@@ -149,8 +147,8 @@ TEST(AeroWrench, DampingStaysFiniteAsAirspeedVanishes) {
   const SimParams p = PaperParams();
   for (double V : {1e-3, 1e-9, 0.0}) {
     const Wrench<double> w = AeroWrench<double>(p, V, 0.0, 0.0, 3.0, -2.0, 1.0);
-    for (double f : {w.force_B.x, w.force_B.y, w.force_B.z, w.moment_B.x, w.moment_B.y,
-                     w.moment_B.z}) {
+    for (double f :
+         {w.force_B.x, w.force_B.y, w.force_B.z, w.moment_B.x, w.moment_B.y, w.moment_B.z}) {
       EXPECT_TRUE(std::isfinite(f));
       EXPECT_LT(std::abs(f), 1e-2);
     }
@@ -225,13 +223,16 @@ TEST(Wind, AerodynamicsSeeTheAirRelativeVelocity) {
   flying[kVx] = -(R.r00 * w.x() + R.r10 * w.y() + R.r20 * w.z());
   flying[kVy] = -(R.r01 * w.x() + R.r11 * w.y() + R.r21 * w.z());
   flying[kVz] = -(R.r02 * w.x() + R.r12 * w.y() + R.r22 * w.z());
-  EXPECT_GT(flying[kVx], 9.9);  // nearly all along the nose
+  EXPECT_GT(flying[kVx], 9.9);                          // nearly all along the nose
   const double st = std::sin(0.3), ct = std::cos(0.3);  // some tilt
   const Wrench<double> a = TotalWrench(windy, still, R, st, ct);
   const Wrench<double> b = TotalWrench(calm, flying, R, st, ct);
-  for (auto [x, y] : {std::pair{a.force_B.x, b.force_B.x}, {a.force_B.y, b.force_B.y},
-                      {a.force_B.z, b.force_B.z}, {a.moment_B.x, b.moment_B.x},
-                      {a.moment_B.y, b.moment_B.y}, {a.moment_B.z, b.moment_B.z}}) {
+  for (auto [x, y] : {std::pair{a.force_B.x, b.force_B.x},
+                      {a.force_B.y, b.force_B.y},
+                      {a.force_B.z, b.force_B.z},
+                      {a.moment_B.x, b.moment_B.x},
+                      {a.moment_B.y, b.moment_B.y},
+                      {a.moment_B.z, b.moment_B.z}}) {
     EXPECT_NEAR(x, y, 1e-12);
   }
   // The headwind makes lift: the wing sees 10 m/s although the vehicle stands still.
@@ -259,12 +260,12 @@ TEST(AeroWrench, SideslipDerivativesMatchHandValues) {
   // Air from the right (FRD v > 0 is FLU v < 0): positive sideslip.
   const Wrench<double> w =
       AeroWrench<double>(p, V * std::cos(beta), -V * std::sin(beta), 0.0, 0, 0, 0);
-  EXPECT_NEAR(w.force_B.y, -(30.625 * -0.2 * 0.1), 1e-12);      // +0.6125 N: pushed left
-  EXPECT_NEAR(w.moment_B.x, 30.625 * 1.6 * -0.06 * 0.1, 1e-12);  // -0.294 N m: rolls left
+  EXPECT_NEAR(w.force_B.y, -(30.625 * -0.2 * 0.1), 1e-12);         // +0.6125 N: pushed left
+  EXPECT_NEAR(w.moment_B.x, 30.625 * 1.6 * -0.06 * 0.1, 1e-12);    // -0.294 N m: rolls left
   EXPECT_NEAR(w.moment_B.z, -(30.625 * 1.6 * 0.03 * 0.1), 1e-12);  // -0.147 N m FLU: nose right
   // Yaw rate alone, at beta = 0: FLU r = 1 rad/s (nose left) is FRD r = -1.
   const Wrench<double> r = AeroWrench<double>(p, V, 0.0, 0.0, 0, 0, 1.0);
-  const double damp = 0.25 * 1.225 * 0.5 * V;  // Q S / (2 V) = 1.53125
+  const double damp = 0.25 * 1.225 * 0.5 * V;                            // Q S / (2 V) = 1.53125
   EXPECT_NEAR(r.moment_B.z, -(damp * 1.6 * 1.6 * -0.06 * -1.0), 1e-12);  // -0.2352: opposes r
   EXPECT_NEAR(r.force_B.y, 0.0, 1e-12);
   EXPECT_NEAR(r.moment_B.x, 0.0, 1e-12);
@@ -326,8 +327,8 @@ TEST(Euler, RotationMatchesTheZyxConventionWrittenOut) {
     return RotationFromQuaternion(q[0], q[1], q[2], q[3]);
   };
   auto expect = [](const Rotation<double>& R, const std::array<double, 9>& m, const char* what) {
-    const std::array<double, 9> got = {R.r00, R.r01, R.r02, R.r10, R.r11, R.r12,
-                                       R.r20, R.r21, R.r22};
+    const std::array<double, 9> got = {R.r00, R.r01, R.r02, R.r10, R.r11,
+                                       R.r12, R.r20, R.r21, R.r22};
     for (int i = 0; i < 9; ++i) EXPECT_NEAR(got[i], m[i], 1e-12) << what << " entry " << i;
   };
   const double h = std::numbers::pi / 2;
@@ -343,9 +344,8 @@ TEST(Euler, RotationMatchesTheZyxConventionWrittenOut) {
   const double cf = std::cos(phi), sf = std::sin(phi), ct = std::cos(theta), st = std::sin(theta),
                cp = std::cos(psi), sp = std::sin(psi);
   expect(R_of(phi, theta, psi),
-         {cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf,
-          sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf,
-          -st, ct * sf, ct * cf},
+         {cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf, sp * ct, sp * st * sf + cp * cf,
+          sp * st * cf - cp * sf, -st, ct * sf, ct * cf},
          "roll 0.5, pitch 0.35, yaw 0.7");
   // And the angles read back from that rotation's quaternion.
   const auto q = QuaternionFromEuler(phi, theta, psi);

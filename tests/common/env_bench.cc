@@ -1,7 +1,6 @@
 // Batched environment step: simulation (RK4 with the configured substeps), reward and
 // observation, no policy. Reported as environment steps per second (items_per_second).
 #include <benchmark/benchmark.h>
-
 #include <google/protobuf/text_format.h>
 
 #include <cmath>
@@ -25,7 +24,7 @@ void BM_BatchEnvStep(benchmark::State& state) {
   config::SimConfig sim = config.value().sim();
   if (substeps > 0) sim.mutable_integration()->set_substeps(substeps);
   if (disturbed && !google::protobuf::TextFormat::MergeFromString(
-                        std::string("disturbances { ") + testing::kAllDisturbances + " }", &sim)) {
+                       std::string("disturbances { ") + testing::kAllDisturbances + " }", &sim)) {
     state.SkipWithError("the disturbances text does not parse");
     return;
   }
@@ -50,9 +49,16 @@ void BM_BatchEnvStep(benchmark::State& state) {
   state.counters["disturbed"] = disturbed;
 }
 // (instances, substeps (0 = the config's default), every disturbance on)
-BENCHMARK(BM_BatchEnvStep)->Args({256, 0, 0})->Args({64, 0, 0})->Args({1024, 0, 0})
-    ->Args({256, 1, 0})->Args({256, 2, 0})->Args({256, 4, 0})->Args({256, 0, 1})
-    ->Args({1024, 0, 1})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BatchEnvStep)
+    ->Args({256, 0, 0})
+    ->Args({64, 0, 0})
+    ->Args({1024, 0, 0})
+    ->Args({256, 1, 0})
+    ->Args({256, 2, 0})
+    ->Args({256, 4, 0})
+    ->Args({256, 0, 1})
+    ->Args({1024, 0, 1})
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace truav::sim

@@ -13,8 +13,8 @@ namespace {
 RewardInput<double> HandState() {
   RewardInput<double> in;
   in.y = 0.5;
-  in.z = 4.0;              // dz = -1
-  in.vx_W = 12.0;          // above v_max = 10: clamped
+  in.z = 4.0;      // dz = -1
+  in.vx_W = 12.0;  // above v_max = 10: clamped
   in.vy_W = 1.0;
   in.vz_W = -2.0;
   in.euler = {0.1, -0.2, 0.3};
@@ -78,8 +78,8 @@ config::Reward TruavReward() {
 }
 
 TEST(Reward, TruavHoldTermsMatchHandComputation) {
-  const auto t = RewardTerms(TruavReward(), testing::PaperConfig().sim().episode().target(), Success(),
-                             HandState());
+  const auto t = RewardTerms(TruavReward(), testing::PaperConfig().sim().episode().target(),
+                             Success(), HandState());
   // ||(0.5, -1)||^2 = 1.25 over 0.5^2; (12 - 10)^2 over 2^2; 0.01 + 0.04 + 0.09 over 0.2^2.
   EXPECT_DOUBLE_EQ(t[kRewardPositionHold], 0.05 * std::exp(-5.0));
   EXPECT_DOUBLE_EQ(t[kRewardSpeedHold], 0.03 * std::exp(-1.0));
@@ -143,8 +143,8 @@ TEST(Reward, TruavSurvivingStepIsAlwaysWorthMoreThanTheHoldTermsAlone) {
     in.vx_W = 10 + far;
     in.euler = {far, far, far};
     const auto t = RewardTerms(TruavReward(), target, Success(), in);
-    for (int k : {kRewardPositionHold, kRewardSpeedHold, kRewardAttitudeHold,
-                  kRewardTransitionSuccess}) {
+    for (int k :
+         {kRewardPositionHold, kRewardSpeedHold, kRewardAttitudeHold, kRewardTransitionSuccess}) {
       EXPECT_GE(t[k], 0.0) << RewardTermName(k) << " at " << far;
     }
   }
@@ -153,7 +153,8 @@ TEST(Reward, TruavSurvivingStepIsAlwaysWorthMoreThanTheHoldTermsAlone) {
 TEST(Reward, StandardVariantDropsTiltCoefficientAndJitterCost) {
   config::Reward r = testing::PaperConfig().sim().reward();
   r.set_variant(config::REWARD_STANDARD);
-  const auto t = RewardTerms(r, testing::PaperConfig().sim().episode().target(), testing::PaperConfig().sim().success(), HandState());
+  const auto t = RewardTerms(r, testing::PaperConfig().sim().episode().target(),
+                             testing::PaperConfig().sim().success(), HandState());
   EXPECT_DOUBLE_EQ(t[kRewardAttitude], -0.067 * (0.01 + 0.04 + 0.09));
   EXPECT_DOUBLE_EQ(t[kRewardActionChange], 0.0);
   EXPECT_DOUBLE_EQ(t[kRewardAction], -0.0002 * 1.875);
@@ -163,11 +164,13 @@ TEST(Reward, ForwardTermRewardsSpeedBelowTheCap) {
   const config::SimConfig& sim = testing::PaperConfig().sim();
   RewardInput<double> in = HandState();
   in.vx_W = 4.0;
-  EXPECT_DOUBLE_EQ(RewardTerms(sim.reward(), sim.episode().target(), sim.success(), in)[kRewardForward],
-                   0.0009 * 4.0);
+  EXPECT_DOUBLE_EQ(
+      RewardTerms(sim.reward(), sim.episode().target(), sim.success(), in)[kRewardForward],
+      0.0009 * 4.0);
   in.vx_W = -3.0;  // flying backwards is penalised
-  EXPECT_DOUBLE_EQ(RewardTerms(sim.reward(), sim.episode().target(), sim.success(), in)[kRewardForward],
-                   0.0009 * -3.0);
+  EXPECT_DOUBLE_EQ(
+      RewardTerms(sim.reward(), sim.episode().target(), sim.success(), in)[kRewardForward],
+      0.0009 * -3.0);
 }
 
 }  // namespace

@@ -41,7 +41,8 @@ StatusOr<int> UseMoveOnly(bool ok) {
 }
 
 TEST(Status, CodesAndFormattedMessages) {
-  const Status s = Status::InvalidArgument("{}: learn.gamma must be in (0, 1] (got {})", "c.pbtxt", 1.5);
+  const Status s =
+      Status::InvalidArgument("{}: learn.gamma must be in (0, 1] (got {})", "c.pbtxt", 1.5);
   EXPECT_FALSE(s.ok());
   EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(s.message(), "c.pbtxt: learn.gamma must be in (0, 1] (got 1.5)");

@@ -52,7 +52,8 @@ class SupervisorTest : public ::testing::Test {
 
 TEST_F(SupervisorTest, ChildOutputGoesToItsLogAndExitCodeIsReported) {
   Supervisor s;
-  ASSERT_TRUE(s.Start({"a", {"/bin/sh", "-c", "echo hello; echo oops >&2; exit 3"}, Log("a")}).ok());
+  ASSERT_TRUE(
+      s.Start({"a", {"/bin/sh", "-c", "echo hello; echo oops >&2; exit 3"}, Log("a")}).ok());
   const auto events = WaitEvents(s, 1);
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0].name, "a");
@@ -107,11 +108,12 @@ TEST_F(SupervisorTest, RestartsStopAtTheLimit) {
 TEST_F(SupervisorTest, StopSendsTheSignalAndDoesNotRestart) {
   Supervisor s;
   // Traps TERM and exits 7, as a learner writing its final checkpoint would exit cleanly.
-  ASSERT_TRUE(s.Start({"l",
-                       {"/bin/sh", "-c",
-                        "trap 'exit 7' TERM; echo ready; while true; do sleep 0.05; done"},
-                       Log("l"), true})
-                  .ok());
+  ASSERT_TRUE(
+      s.Start({"l",
+               {"/bin/sh", "-c", "trap 'exit 7' TERM; echo ready; while true; do sleep 0.05; done"},
+               Log("l"),
+               true})
+          .ok());
   ASSERT_TRUE(WaitForLog(Log("l"), "ready"));  // the trap is installed
   const auto events = s.Stop({"l"}, SIGTERM, 5s);
   ASSERT_EQ(events.size(), 1u);

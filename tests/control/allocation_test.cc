@@ -93,7 +93,7 @@ TEST(AllocationTest, PitchBeforeRollAndYaw) {
   EXPECT_FALSE(a.pitch_limited);
   EXPECT_TRUE(a.roll_yaw_limited);
   EXPECT_NEAR(a.my_nm, req.my_nm, 1e-9);
-  EXPECT_GT(a.mx_nm, 0.1);      // as much roll as is left, same sign
+  EXPECT_GT(a.mx_nm, 0.1);  // as much roll as is left, same sign
   EXPECT_LT(a.mx_nm, req.mx_nm);
   for (double t : a.thrust_n) {
     EXPECT_GE(t, -1e-12);

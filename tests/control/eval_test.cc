@@ -159,13 +159,13 @@ TEST(IsSuccessTest, EachBoundOfTheCriterion) {
   const auto& t = p.episode.target();
   sim::Snapshot ok = SnapshotWith(200, {}, {0.08, -0.08, 0.08});
   EXPECT_TRUE(IsSuccess(c, t, 200, false, ok));
-  EXPECT_FALSE(IsSuccess(c, t, 200, true, ok));   // terminated
+  EXPECT_FALSE(IsSuccess(c, t, 200, true, ok));  // terminated
   sim::Snapshot s = ok;
   s.step = 199;
-  EXPECT_FALSE(IsSuccess(c, t, 200, false, s));   // did not survive 200 steps
+  EXPECT_FALSE(IsSuccess(c, t, 200, false, s));  // did not survive 200 steps
   s = ok;
   s.euler_rad.y() = 0.09;
-  EXPECT_FALSE(IsSuccess(c, t, 200, false, s));   // pitch beyond 5 deg
+  EXPECT_FALSE(IsSuccess(c, t, 200, false, s));  // pitch beyond 5 deg
   s = ok;
   s.position_W.z() = 3.9;
   EXPECT_FALSE(IsSuccess(c, t, 200, false, s));
@@ -248,7 +248,11 @@ TEST(ValidateEvalArgsTest, NamesTheBadFlag) {
       {[](EvalArgs& a) { a.batch = 0; }, "--batch"},
       {[](EvalArgs& a) { a.log_level = "loud"; }, "--log-level"},
       {[](EvalArgs& a) { a.out_dir = ""; }, "--out"},
-      {[](EvalArgs& a) { a.plot = true; a.plot_script = "/nonexistent/plot.py"; }, "--plot-script"},
+      {[](EvalArgs& a) {
+         a.plot = true;
+         a.plot_script = "/nonexistent/plot.py";
+       },
+       "--plot-script"},
   };
   for (const Case& c : cases) {
     EvalArgs a = good;
@@ -281,8 +285,9 @@ TEST(EvalCliTest, ParsesFlagsAndRejectsBadTypes) {
     CLI::App app;
     EvalArgs a;
     AddEvalFlags(app, &a);
-    std::vector<std::string> argv = {"--out", "x", "--episodes", "12", "--mass-scale", "1.3",
-                                     "--tilt-schedule", "sine", "--initial", "level"};
+    std::vector<std::string> argv = {"--out",        "x",    "--episodes",      "12",
+                                     "--mass-scale", "1.3",  "--tilt-schedule", "sine",
+                                     "--initial",    "level"};
     std::reverse(argv.begin(), argv.end());  // CLI11 parses a reversed vector
     ASSERT_NO_THROW(app.parse(argv));
     EXPECT_EQ(a.episodes, 12);

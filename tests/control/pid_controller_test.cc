@@ -80,8 +80,8 @@ TEST(PidControllerTest, WithSensorNoiseItActsOnTheObservation) {
   s->set_rate_bias_rad_s(0);
   s->set_delay_steps(0);
   const sim::SimParams p = sim::MakeParams(sim);
-  sim::BatchEnv env(p, {.num_envs = 1, .seed = 4, .auto_reset = false,
-                        .initial = sim::InitialMode::kLevel});
+  sim::BatchEnv env(
+      p, {.num_envs = 1, .seed = 4, .auto_reset = false, .initial = sim::InitialMode::kLevel});
   const double roll_bias = env.draw(0).obs_bias[5];
   ASSERT_GT(std::abs(roll_bias), 0.01);
   PidController pid(p, PidGains{}, 1), reference(p, PidGains{}, 1);

@@ -18,8 +18,8 @@
 #include "child_process.h"
 #include "common/dds/config.h"
 #include "common/dds/pubsub.h"
-#include "uniform_segment.h"
 #include "tests/common/bench_time.h"
+#include "uniform_segment.h"
 
 using truav::testing::BenchMinTime;
 
@@ -44,7 +44,6 @@ std::shared_ptr<Participant> MakeParticipant(uint32_t domain, const std::string&
   }
   return p.value();
 }
-
 
 double SegmentBytes(uint32_t T) { return T * (kObsDim + kActDim + 2) * 8.0 + T + 200; }
 

@@ -31,7 +31,6 @@ bool StdinClosed(int timeout_ms) {
   return read(STDIN_FILENO, buf, sizeof buf) <= 0;
 }
 
-
 int Fail(const std::string& m) {
   std::fprintf(stderr, "peer: %s\n", m.c_str());
   return 1;

@@ -1,6 +1,8 @@
 // Real DDS in one process (loopback-only configuration): typed round trips, QoS behaviour,
 // rejection of malformed samples, isolation of runs and domains, timeouts.
 // Each test uses its own domain id and a unique run tag.
+#include "common/dds/pubsub.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 #include <thread>
 
 #include "common/dds/config.h"
-#include "common/dds/pubsub.h"
 #include "test_util.h"
 
 namespace truav::dds {
@@ -29,8 +30,9 @@ std::vector<Msg> TakeN(Subscriber<Msg>& sub, size_t n, Duration timeout = 5s) {
   std::vector<Msg> out;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (out.size() < n && std::chrono::steady_clock::now() < deadline) {
-    auto r = sub.Take(&out, n - out.size(),
-                      std::chrono::duration_cast<Duration>(deadline - std::chrono::steady_clock::now()));
+    auto r =
+        sub.Take(&out, n - out.size(),
+                 std::chrono::duration_cast<Duration>(deadline - std::chrono::steady_clock::now()));
     EXPECT_TRUE(r.ok()) << r.message();
     if (!r.ok()) break;
   }
@@ -248,7 +250,8 @@ TEST(DdsPubSubTest, MalformedSegmentsAreRejectedAndCounted) {
   ASSERT_TRUE(p);
   auto sub = Must(SegmentSubscriber::Create(p));
   ASSERT_TRUE(sub);
-  const dds_entity_t w = RawWriter<truav_msg_Segment>(*p, TopicKind::kSegments, &truav_msg_Segment_desc);
+  const dds_entity_t w =
+      RawWriter<truav_msg_Segment>(*p, TopicKind::kSegments, &truav_msg_Segment_desc);
 
   const Segment good = MakeSegment(20, 0);
   Segment nan = good;
@@ -293,8 +296,8 @@ TEST(DdsPubSubTest, MalformedWeightsStatusMetricsAreRejected) {
   auto msub = Must(MetricsSubscriber::Create(p));
   ASSERT_TRUE(wsub && ssub && msub);
 
-  const dds_entity_t ww = RawWriter<truav_msg_PolicyWeights>(*p, TopicKind::kWeights,
-                                                             &truav_msg_PolicyWeights_desc);
+  const dds_entity_t ww =
+      RawWriter<truav_msg_PolicyWeights>(*p, TopicKind::kWeights, &truav_msg_PolicyWeights_desc);
   PolicyWeights w = MakeWeights(1, 5000);
   truav_msg_PolicyWeights cw;
   Wire<PolicyWeights>::ToWire(w, tag, 1, &cw);
@@ -436,8 +439,8 @@ TEST(DdsPubSubTest, AFloodOfInvalidWeightsDoesNotPushOutTheRealSample) {
   auto wpub = Must(WeightsPublisher::Create(p));
   ASSERT_TRUE(wsub && wpub);
   ASSERT_TRUE(wpub->WaitForSubscribers(1, 5s).ok());
-  const dds_entity_t raw = RawWriter<truav_msg_PolicyWeights>(*p, TopicKind::kWeights,
-                                                              &truav_msg_PolicyWeights_desc);
+  const dds_entity_t raw =
+      RawWriter<truav_msg_PolicyWeights>(*p, TopicKind::kWeights, &truav_msg_PolicyWeights_desc);
   ASSERT_TRUE(wpub->Publish(MakeWeights(7, 5000)).ok());
   ASSERT_TRUE(wpub->WaitForAcknowledgements(5s).ok());
   PolicyWeights bad = MakeWeights(8, 5000);
@@ -459,8 +462,9 @@ TEST(DdsParticipantTest, ErrorsAreValues) {
   auto p = Participant::Create(o);
   EXPECT_FALSE(p.ok());
   o.run_tag = UniqueTag("cfg");
-  o.config = "<CycloneDDS><Domain><General><NoSuchElement>1</NoSuchElement></General></Domain>"
-             "</CycloneDDS>";
+  o.config =
+      "<CycloneDDS><Domain><General><NoSuchElement>1</NoSuchElement></General></Domain>"
+      "</CycloneDDS>";
   p = Participant::Create(o);
   ASSERT_FALSE(p.ok());
   EXPECT_NE(p.message().find("Error (-1)"), std::string::npos) << p.message();  // dds_strretcode
@@ -484,7 +488,8 @@ TEST(DdsParticipantTest, DeployConfigsAreAcceptedByCyclone) {
   ASSERT_TRUE(mh.ok()) << mh.message();
   std::string xml = mh.value();
   for (const char* ip : {"192.168.1.10", "192.168.1.11", "192.168.1.12"})
-    for (size_t at; (at = xml.find(ip)) != std::string::npos;) xml.replace(at, strlen(ip), "127.0.0.1");
+    for (size_t at; (at = xml.find(ip)) != std::string::npos;)
+      xml.replace(at, strlen(ip), "127.0.0.1");
   o.domain_id = 35;
   o.config = xml;
   auto p = Participant::Create(o);
@@ -503,7 +508,10 @@ TEST(DdsConfigTest, UseDefaultConfigIfUnset) {
   EXPECT_EQ(UseDefaultConfigIfUnset().value(), "file:///somewhere/else.xml");  // user's wins
   unsetenv("CYCLONEDDS_URI");
   EXPECT_FALSE(UseDefaultConfigIfUnset("/nonexistent/cyclonedds.xml").ok());
-  if (!saved.empty()) setenv("CYCLONEDDS_URI", saved.c_str(), 1); else unsetenv("CYCLONEDDS_URI");
+  if (!saved.empty())
+    setenv("CYCLONEDDS_URI", saved.c_str(), 1);
+  else
+    unsetenv("CYCLONEDDS_URI");
 }
 
 TEST(DdsConfigTest, BaseConfigIsTheUsersWhenSet) {
@@ -527,8 +535,9 @@ TEST(DdsParticipantTest, ADomainKeepsItsConfigurationInAProcess) {
   ASSERT_TRUE(first.ok()) << first.message();
   auto same = Participant::Create(o);
   EXPECT_TRUE(same.ok()) << same.message();
-  o.config = "<CycloneDDS><Domain><General><AllowMulticast>false</AllowMulticast></General>"
-             "</Domain></CycloneDDS>";
+  o.config =
+      "<CycloneDDS><Domain><General><AllowMulticast>false</AllowMulticast></General>"
+      "</Domain></CycloneDDS>";
   auto other = Participant::Create(o);
   ASSERT_FALSE(other.ok());
   EXPECT_NE(other.message().find("DDS domain 38 already exists in this process with another "

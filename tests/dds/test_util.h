@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
+#include "child_process.h"
 #include "common/dds/config.h"
 #include "common/dds/participant.h"
 #include "common/dds/pubsub.h"
-#include "child_process.h"
 
 namespace truav::dds::testing {
 

@@ -1,4 +1,6 @@
 // The validator and conversions of common/dds/wire.h, without DDS traffic.
+#include "common/dds/wire.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 #include <set>
 #include <thread>
 
-#include "common/dds/wire.h"
 #include "test_util.h"
 
 namespace truav::dds {
@@ -196,10 +197,12 @@ TEST(WireTest, SequenceWithoutBufferAndZeroLengthEpisodeAreRefused) {
 }
 
 TEST(WireTest, EveryRejectReasonAndTopicHasItsName) {
-  const std::set<std::string> reasons = {
-      RejectReasonName(RejectReason::kSchemaVersion), RejectReasonName(RejectReason::kSizes),
-      RejectReasonName(RejectReason::kNonFinite), RejectReasonName(RejectReason::kRunTag),
-      RejectReasonName(RejectReason::kChecksum), RejectReasonName(RejectReason::kInvalidValue)};
+  const std::set<std::string> reasons = {RejectReasonName(RejectReason::kSchemaVersion),
+                                         RejectReasonName(RejectReason::kSizes),
+                                         RejectReasonName(RejectReason::kNonFinite),
+                                         RejectReasonName(RejectReason::kRunTag),
+                                         RejectReasonName(RejectReason::kChecksum),
+                                         RejectReasonName(RejectReason::kInvalidValue)};
   EXPECT_EQ(reasons.size(), static_cast<size_t>(kNumRejectReasons));
   EXPECT_EQ(reasons.count("unknown"), 0u);
   EXPECT_EQ(TopicName("r", TopicKind::kActorStatus), "truav/r/actor_status");

@@ -95,13 +95,13 @@ inline bool WaitFor(const std::function<bool()>& pred, std::chrono::milliseconds
 // The programs under test.
 inline std::vector<std::string> Learner(const std::string& config, const std::string& run_dir,
                                         int domain, const std::string& tag) {
-  return {TRUAV_LEARNER_BIN, "--config", config, "--run-dir", run_dir, "--domain",
-          std::to_string(domain), "--tag", tag, "--record-segments"};
+  return {TRUAV_LEARNER_BIN,      "--config", config, "--run-dir",        run_dir, "--domain",
+          std::to_string(domain), "--tag",    tag,    "--record-segments"};
 }
 inline std::vector<std::string> Actor(const std::string& config, int id, int domain,
                                       const std::string& tag) {
-  return {TRUAV_ACTOR_BIN, "--config", config, "--actor-id", std::to_string(id), "--domain",
-          std::to_string(domain), "--tag", tag};
+  return {TRUAV_ACTOR_BIN,        "--config", config, "--actor-id", std::to_string(id), "--domain",
+          std::to_string(domain), "--tag",    tag};
 }
 
 // Waits for the named child to exit by itself; its exit code, or -1 after timeout.

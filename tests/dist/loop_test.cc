@@ -9,13 +9,13 @@
 
 #include "actor/actor.h"
 #include "common/config/load.h"
+#include "common/policy/policy_file.h"
+#include "common/proc/process.h"
 #include "common/sim/params.h"
 #include "dist_test_util.h"
-#include "common/policy/policy_file.h"
 #include "learner/checkpoint.h"
 #include "learner/dds_experience_source.h"
 #include "learner/learner_process.h"
-#include "common/proc/process.h"
 #include "learner/metrics_csv.h"
 
 namespace truav::learner {
@@ -32,8 +32,7 @@ config::RunConfig SmallConfig() {
   return c.value();
 }
 
-dds::PolicyWeights WeightsOf(const policy::Policy& policy, uint64_t version,
-                             uint64_t session = 1) {
+dds::PolicyWeights WeightsOf(const policy::Policy& policy, uint64_t version, uint64_t session = 1) {
   learn::PolicyState p = policy.ToProto();
   p.set_version(version);
   StatusOr<policy::Policy> v = policy::Policy::FromProto(p);
@@ -264,10 +263,10 @@ TEST(GatherTest, DropsStaleAheadDuplicateJumpMismatchAndWrongLengthKeepsExtras) 
   ASSERT_TRUE(ch.Publish(seg(4, 10, 1, 2)).ok());  // duplicate
   dds::Segment shorter = seg(5, 0, 2, 0);
   shorter.num_steps = 5;
-  ASSERT_TRUE(ch.Publish(shorter).ok());           // wrong length
+  ASSERT_TRUE(ch.Publish(shorter).ok());                              // wrong length
   ASSERT_TRUE(ch.Publish(seg(5, 11 + dds::kMaxSeqStep, 1, 2)).ok());  // seq jump
   dds::Segment lie = seg(5, 0, 3, 0);
-  lie.log_probs[2] += 0.5;                          // not what policy 5 gives
+  lie.log_probs[2] += 0.5;  // not what policy 5 gives
   ASSERT_TRUE(ch.Publish(lie).ok());
   ASSERT_TRUE(ch.Publish(seg(5, 11, 1, 2)).ok());  // ok: the jump did not move the mark
   ASSERT_TRUE(ch.Publish(seg(4, 1, 2, 1)).ok());   // ok (lag 1)
@@ -369,10 +368,10 @@ TEST(LearnerProcessTest, TrainsCheckpointsAndResumesWithoutUsingASegmentTwice) {
     // Every reject counter is on the topic, and segments_dropped is their sum.
     EXPECT_EQ(m[i].segments_invalid, 5u);
     EXPECT_EQ(m[i].status_invalid, 2u);
-    EXPECT_EQ(m[i].segments_dropped,
-              m[i].segments_invalid + m[i].segments_stale + m[i].segments_ahead +
-                  m[i].segments_duplicate + m[i].segments_seq_jump + m[i].segments_wrong_shape +
-                  m[i].segments_logprob_mismatch);
+    EXPECT_EQ(m[i].segments_dropped, m[i].segments_invalid + m[i].segments_stale +
+                                         m[i].segments_ahead + m[i].segments_duplicate +
+                                         m[i].segments_seq_jump + m[i].segments_wrong_shape +
+                                         m[i].segments_logprob_mismatch);
     EXPECT_EQ(m[i].segments_logprob_mismatch, 0u);  // the actor samples what it says
   }
   // The final checkpoint holds exactly the learner's state.
@@ -403,12 +402,14 @@ TEST(LearnerProcessTest, TrainsCheckpointsAndResumesWithoutUsingASegmentTwice) {
 
   const auto rows = testing::ReadCsv(dir / "metrics.csv");
   ASSERT_EQ(rows.size(), 5u);  // header once, rows 1..5
-  for (size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(rows[i].at("iteration"), std::to_string(i + 1));
+  for (size_t i = 0; i < rows.size(); ++i)
+    EXPECT_EQ(rows[i].at("iteration"), std::to_string(i + 1));
   const auto used = testing::ReadAudit(dir / "segments.csv");
   ASSERT_EQ(used.size(), 5u * 4u);
   std::set<std::tuple<unsigned, unsigned, unsigned long long, unsigned long long>> keys;
   for (const auto& u : used) {
-    EXPECT_TRUE(keys.insert({u.actor_id, u.env_instance, u.incarnation, u.seq}).second) << "used twice";
+    EXPECT_TRUE(keys.insert({u.actor_id, u.env_instance, u.incarnation, u.seq}).second)
+        << "used twice";
     EXPECT_EQ(u.policy_version, static_cast<unsigned long long>(u.iteration - 1));  // lag 0
   }
 }
@@ -512,7 +513,8 @@ TEST(LearnerProcessTest, KeepsThePolicyOfEveryKthIteration) {
   for (int it = 1; it <= 5; ++it) {
     EXPECT_EQ(std::filesystem::exists(PolicySnapshotPath(dir.path(), it)), it % 2 == 0) << it;
   }
-  EXPECT_EQ(PolicySnapshotPath(dir.path(), 4), (std::filesystem::path(dir.path()) / "policies" / "policy-0000004.bin").string());
+  EXPECT_EQ(PolicySnapshotPath(dir.path(), 4),
+            (std::filesystem::path(dir.path()) / "policies" / "policy-0000004.bin").string());
   StatusOr<policy::Policy> p2 = policy::LoadPolicy(PolicySnapshotPath(dir.path(), 2));
   StatusOr<policy::Policy> p4 = policy::LoadPolicy(PolicySnapshotPath(dir.path(), 4));
   ASSERT_TRUE(p2.ok()) << p2.message();
@@ -617,7 +619,8 @@ TEST(DistConfigTest, RulesRefuseBadValues) {
   EXPECT_FALSE(r.ok());
   r = load("dist { keep_policy_every_iterations: -1 }");
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.message().find("dist.keep_policy_every_iterations"), std::string::npos) << r.message();
+  EXPECT_NE(r.message().find("dist.keep_policy_every_iterations"), std::string::npos)
+      << r.message();
   // The criterion's validation set must not be truav-eval's default test set.
   r = load("dist { stop_at_criterion { seed: 0 } }");
   ASSERT_FALSE(r.ok());

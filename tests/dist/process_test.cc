@@ -2,6 +2,8 @@
 // truav-learner, truav-actor, truav-launch and truav-monitor as built. Each test uses its own
 // domain id (60-70) and run tag, a small fast config (tests/dist/small.pbtxt), and kills its
 // processes on exit (proc::Supervisor's destructor).
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -10,25 +12,22 @@
 #include <set>
 #include <thread>
 
-#include <google/protobuf/struct.pb.h>
-#include <google/protobuf/util/json_util.h>
-
 #include "common/config/load.h"
 #include "common/dds/dds.h"
-#include "dist_test_util.h"
-#include "tests/common/process_util.h"
 #include "common/policy/policy_file.h"
+#include "dist_test_util.h"
 #include "learner/checkpoint.h"
+#include "tests/common/process_util.h"
 
 namespace truav::learner {
 namespace {
 
 using namespace std::chrono_literals;
-using truav::testing::ProcessAlive;
 using testing::ReadAudit;
 using testing::ReadCsv;
 using testing::TempDir;
 using testing::WaitFor;
+using truav::testing::ProcessAlive;
 
 std::shared_ptr<dds::Participant> Join(uint32_t domain, const std::string& tag) {
   dds::ParticipantOptions o;
@@ -73,7 +72,8 @@ google::protobuf::Struct MonitorOnce(int domain, const std::string& tag, const T
   EXPECT_TRUE(sup.Start({"monitor",
                          {TRUAV_MONITOR_BIN, "--domain", std::to_string(domain), "--tag", tag,
                           "--once", "--wait-s", "8"},
-                         out, false})
+                         out,
+                         false})
                   .ok());
   EXPECT_EQ(testing::WaitExit(sup, "monitor", 20s), 0);
   google::protobuf::Struct s;
@@ -97,10 +97,12 @@ TEST(DistProcessTest, TrainsOverDdsAndMonitorSeesBothParticipants) {
   const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
   proc::Supervisor sup;
   ASSERT_TRUE(sup.Start({"learner", testing::Learner(config, dir.path(), domain, tag),
-                         dir / "learner.log", false}).ok());
-  ASSERT_TRUE(sup.Start({"actor", testing::Actor(config, 0, domain, tag), dir / "actor.log",
-                         false}).ok());
-  ASSERT_TRUE(WaitFor([&] { return Rows(dir) >= 3; }, 30s)) << testing::ReadText(dir / "learner.log");
+                         dir / "learner.log", false})
+                  .ok());
+  ASSERT_TRUE(
+      sup.Start({"actor", testing::Actor(config, 0, domain, tag), dir / "actor.log", false}).ok());
+  ASSERT_TRUE(WaitFor([&] { return Rows(dir) >= 3; }, 30s))
+      << testing::ReadText(dir / "learner.log");
 
   const google::protobuf::Struct snap = MonitorOnce(domain, tag, dir);
   EXPECT_EQ(CountRole(snap, "learner"), 1);
@@ -108,15 +110,21 @@ TEST(DistProcessTest, TrainsOverDdsAndMonitorSeesBothParticipants) {
   ASSERT_TRUE(snap.fields().at("learner").has_struct_value()) << "no metrics seen";
   EXPECT_GE(snap.fields().at("learner").struct_value().fields().at("iteration").number_value(), 1);
   ASSERT_EQ(snap.fields().at("actors").list_value().values_size(), 1);
-  EXPECT_TRUE(snap.fields().at("actors").list_value().values(0).struct_value().fields()
-                  .at("alive").bool_value());
+  EXPECT_TRUE(snap.fields()
+                  .at("actors")
+                  .list_value()
+                  .values(0)
+                  .struct_value()
+                  .fields()
+                  .at("alive")
+                  .bool_value());
 
   EXPECT_EQ(testing::Terminate(sup, "learner"), 0);  // SIGTERM: final checkpoint, exit 0
   EXPECT_EQ(testing::Terminate(sup, "actor"), 0);
   const auto rows = ReadCsv(dir / "metrics.csv");
   ASSERT_GE(rows.size(), 3u);
   for (size_t i = 0; i < rows.size(); ++i) {
-    EXPECT_EQ(std::stoul(rows[i].at("iteration")), i + 1);       // the version advances by one
+    EXPECT_EQ(std::stoul(rows[i].at("iteration")), i + 1);  // the version advances by one
     EXPECT_EQ(std::stoul(rows[i].at("policy_version")), i + 1);
     EXPECT_EQ(std::stoul(rows[i].at("env_steps")), (i + 1) * 200);
   }
@@ -133,9 +141,10 @@ TEST(DistProcessTest, LateActorReceivesTheCurrentWeightsAtOnce) {
   const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
   proc::Supervisor sup;
   ASSERT_TRUE(sup.Start({"learner", testing::Learner(config, dir.path(), domain, tag),
-                         dir / "learner.log", false}).ok());
-  ASSERT_TRUE(sup.Start({"actor-0", testing::Actor(config, 0, domain, tag), dir / "a0.log",
-                         false}).ok());
+                         dir / "learner.log", false})
+                  .ok());
+  ASSERT_TRUE(
+      sup.Start({"actor-0", testing::Actor(config, 0, domain, tag), dir / "a0.log", false}).ok());
   ASSERT_TRUE(WaitFor([&] { return Rows(dir) >= 3; }, 30s));
   EXPECT_EQ(testing::Terminate(sup, "actor-0"), 0);
   // The learner may still finish an iteration from segments already received; V is the version
@@ -151,8 +160,8 @@ TEST(DistProcessTest, LateActorReceivesTheCurrentWeightsAtOnce) {
   ASSERT_TRUE(p);
   auto status = dds::ActorStatusSubscriber::Create(p);
   ASSERT_TRUE(status.ok());
-  ASSERT_TRUE(sup.Start({"actor-1", testing::Actor(config, 1, domain, tag), dir / "a1.log",
-                         false}).ok());
+  ASSERT_TRUE(
+      sup.Start({"actor-1", testing::Actor(config, 1, domain, tag), dir / "a1.log", false}).ok());
   uint64_t seen = 0;
   const bool got = WaitFor(
       [&] {
@@ -178,8 +187,8 @@ TEST(DistProcessTest, LateActorReceivesTheCurrentWeightsAtOnce) {
 // truav-launch with one actor on (domain, tag) for `config` into `run`.
 std::vector<std::string> LaunchArgs(const std::string& config, const std::string& run, int domain,
                                     const std::string& tag) {
-  return {TRUAV_LAUNCH_BIN, "--config", config, "--run-dir", run, "--actors", "1",
-          "--domain", std::to_string(domain), "--tag", tag};
+  return {TRUAV_LAUNCH_BIN,       "--config", config, "--run-dir", run, "--actors", "1", "--domain",
+          std::to_string(domain), "--tag",    tag};
 }
 
 // The pid of the first actor whose status arrives with a pid other than `other` (0: any), or 0
@@ -241,8 +250,8 @@ TEST(DistProcessTest, KilledLauncherTakesItsLearnerAndActorsAlong) {
   const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
   const std::string run = dir / "run";
   proc::Supervisor sup;
-  ASSERT_TRUE(sup.Start({"launch", LaunchArgs(config, run, domain, tag), dir / "launch.log",
-                         false}).ok());
+  ASSERT_TRUE(
+      sup.Start({"launch", LaunchArgs(config, run, domain, tag), dir / "launch.log", false}).ok());
   auto p = Join(domain, tag);
   ASSERT_TRUE(p);
   auto status = dds::ActorStatusSubscriber::Create(p);
@@ -271,9 +280,11 @@ TEST(DistProcessTest, LaunchDerivesARunTagOfItsOwn) {
   const std::string run = dir / "my-run";
   proc::Supervisor sup;
   ASSERT_TRUE(sup.Start({"launch",
-                         {TRUAV_LAUNCH_BIN, "--config", config, "--run-dir", run, "--actors",
-                          "1", "--domain", "68"},
-                         dir / "launch.log", false}).ok());
+                         {TRUAV_LAUNCH_BIN, "--config", config, "--run-dir", run, "--actors", "1",
+                          "--domain", "68"},
+                         dir / "launch.log",
+                         false})
+                  .ok());
   EXPECT_EQ(testing::WaitExit(sup, "launch", 60s), 0) << testing::ReadText(dir / "launch.log");
   StatusOr<config::RunConfig> kept = config::LoadRunConfig(run + "/config.pbtxt", {"dist"});
   ASSERT_TRUE(kept.ok()) << kept.message();
@@ -319,13 +330,15 @@ TEST(DistProcessTest, LaunchRefusesBadArgumentsAndExitsWithTheLearnersCode) {
   resume.push_back("--resume");
   EXPECT_EQ(run_launch("resume", resume), 1);
   EXPECT_NE(testing::ReadText(dir / "resume.log").find("--resume given but there is no checkpoint"),
-            std::string::npos) << testing::ReadText(dir / "resume.log");
+            std::string::npos)
+      << testing::ReadText(dir / "resume.log");
   EXPECT_FALSE(std::filesystem::exists(dir / "fresh/config.pbtxt"));
   std::vector<std::string> negative = LaunchArgs(config, dir / "neg", 68, tag);
   negative[6] = "-2";
   EXPECT_NE(run_launch("negative", negative), 0);
   EXPECT_NE(testing::ReadText(dir / "negative.log").find("--actors: Value -2 not in range 1 to"),
-            std::string::npos) << testing::ReadText(dir / "negative.log");
+            std::string::npos)
+      << testing::ReadText(dir / "negative.log");
   EXPECT_FALSE(std::filesystem::exists(dir / "neg"));
   std::vector<std::string> words = LaunchArgs(config, dir / "words", 68, tag);
   words[6] = "two";
@@ -336,13 +349,14 @@ TEST(DistProcessTest, LaunchRefusesBadArgumentsAndExitsWithTheLearnersCode) {
   std::vector<std::string> empty_dir = LaunchArgs(config, "", 68, tag);
   EXPECT_EQ(run_launch("empty", empty_dir), 1);
   EXPECT_NE(testing::ReadText(dir / "empty.log").find("--run-dir: must not be empty"),
-            std::string::npos) << testing::ReadText(dir / "empty.log");
+            std::string::npos)
+      << testing::ReadText(dir / "empty.log");
 
   // A learner killed under the launcher: the launcher's exit code is 128 + SIGKILL.
   const std::string run = dir / "run";
   proc::Supervisor sup;
-  ASSERT_TRUE(sup.Start({"launch", LaunchArgs(config, run, 68, tag), dir / "launch.log",
-                         false}).ok());
+  ASSERT_TRUE(
+      sup.Start({"launch", LaunchArgs(config, run, 68, tag), dir / "launch.log", false}).ok());
   ASSERT_TRUE(WaitFor([&] { return ReadCsv(run + "/metrics.csv").size() >= 1; }, 30s))
       << testing::ReadText(dir / "launch.log");
   const pid_t learner = std::stoi(testing::ReadText(run + "/learner.lock"));
@@ -379,9 +393,10 @@ TEST(DistProcessTest, KilledLearnerResumesFromCheckpointAndActorFollowsWithoutRe
   const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
   proc::Supervisor sup;
   ASSERT_TRUE(sup.Start({"learner", testing::Learner(config, dir.path(), domain, tag),
-                         dir / "learner.log", false}).ok());
-  ASSERT_TRUE(sup.Start({"actor", testing::Actor(config, 0, domain, tag), dir / "actor.log",
-                         false}).ok());
+                         dir / "learner.log", false})
+                  .ok());
+  ASSERT_TRUE(
+      sup.Start({"actor", testing::Actor(config, 0, domain, tag), dir / "actor.log", false}).ok());
   ASSERT_TRUE(WaitFor([&] { return Rows(dir) >= 5; }, 30s));
   const pid_t actor_pid = sup.pid("actor");
   ASSERT_TRUE(sup.Signal("learner", SIGKILL));
@@ -407,8 +422,9 @@ TEST(DistProcessTest, KilledLearnerResumesFromCheckpointAndActorFollowsWithoutRe
   for (size_t i = 0; i < rows.size(); ++i) {
     EXPECT_EQ(std::stoll(rows[i].at("iteration")), static_cast<long long>(i + 1)) << i;
   }
-  EXPECT_NE(testing::ReadText(dir / "learner2.log").find("learner at iteration " + std::to_string(c)),
-            std::string::npos);
+  EXPECT_NE(
+      testing::ReadText(dir / "learner2.log").find("learner at iteration " + std::to_string(c)),
+      std::string::npos);
 }
 
 // Writes raw samples on the segments topic, bypassing the Publisher's own validation.
@@ -460,7 +476,8 @@ TEST(DistProcessTest, MalformedAndMismatchedSegmentsAreRejectedCountedAndSurvive
   const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
   proc::Supervisor sup;
   ASSERT_TRUE(sup.Start({"learner", testing::Learner(config, dir.path(), domain, tag),
-                         dir / "learner.log", false}).ok());
+                         dir / "learner.log", false})
+                  .ok());
   auto p = Join(domain, tag);
   ASSERT_TRUE(p);
   RawSegmentWriter raw(p);
@@ -501,8 +518,10 @@ TEST(DistProcessTest, MalformedAndMismatchedSegmentsAreRejectedCountedAndSurvive
   EXPECT_EQ(testing::Terminate(sup, "learner"), 0);
   const std::string log = testing::ReadText(dir / "learner.log");
   EXPECT_NE(log.find("3 rejected by validation (schema_version 1, sizes 1, non_finite 1)"),
-            std::string::npos) << log;
-  EXPECT_NE(log.find("1 ahead, 0 duplicate, 0 seq jumps, 1 wrong length"), std::string::npos) << log;
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("1 ahead, 0 duplicate, 0 seq jumps, 1 wrong length"), std::string::npos)
+      << log;
   EXPECT_EQ(Rows(dir), 0u);
 }
 
@@ -514,16 +533,19 @@ TEST(DistProcessTest, ASecondLearnerOnTheSameTagIsRefused) {
   TempDir a("second_a"), b("second_b");
   const std::string config = testing::WriteConfig(a, "dist { max_iterations: 100000 }");
   proc::Supervisor sup;
-  ASSERT_TRUE(sup.Start({"first", testing::Learner(config, a.path(), domain, tag), a / "l.log",
-                         false}).ok());
-  ASSERT_TRUE(sup.Start({"actor", testing::Actor(config, 0, domain, tag), a / "a.log", false}).ok());
+  ASSERT_TRUE(
+      sup.Start({"first", testing::Learner(config, a.path(), domain, tag), a / "l.log", false})
+          .ok());
+  ASSERT_TRUE(
+      sup.Start({"actor", testing::Actor(config, 0, domain, tag), a / "a.log", false}).ok());
   ASSERT_TRUE(WaitFor([&] { return Rows(a) >= 2; }, 30s)) << testing::ReadText(a / "l.log");
-  ASSERT_TRUE(sup.Start({"second", testing::Learner(config, b.path(), domain, tag), b / "l.log",
-                         false}).ok());
+  ASSERT_TRUE(
+      sup.Start({"second", testing::Learner(config, b.path(), domain, tag), b / "l.log", false})
+          .ok());
   EXPECT_EQ(testing::WaitExit(sup, "second", 20s), 1);
   const std::string log = testing::ReadText(b / "l.log");
-  EXPECT_NE(log.find("another learner (pid " + std::to_string(sup.pid("first"))),
-            std::string::npos) << log;
+  EXPECT_NE(log.find("another learner (pid " + std::to_string(sup.pid("first"))), std::string::npos)
+      << log;
   EXPECT_FALSE(std::filesystem::exists(b / "metrics.csv"));
   const size_t before = Rows(a);
   EXPECT_TRUE(WaitFor([&] { return Rows(a) >= before + 2; }, 30s));
@@ -540,17 +562,21 @@ TEST(DistProcessTest, AStalledSegmentsReaderDoesNotStallTheRun) {
   const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
   proc::Supervisor sup;
   ASSERT_TRUE(sup.Start({"learner", testing::Learner(config, dir.path(), domain, tag),
-                         dir / "learner.log", false}).ok());
-  ASSERT_TRUE(sup.Start({"actor", testing::Actor(config, 0, domain, tag), dir / "actor.log",
-                         false}).ok());
+                         dir / "learner.log", false})
+                  .ok());
+  ASSERT_TRUE(
+      sup.Start({"actor", testing::Actor(config, 0, domain, tag), dir / "actor.log", false}).ok());
   ASSERT_TRUE(WaitFor([&] { return Rows(dir) >= 2; }, 30s));
   // The stalled reader is a process of its own (a third-party tool), with a cache of 2 samples.
   ASSERT_TRUE(sup.Start({"stalled",
                          {TRUAV_DDS_TEST_PEER, "stall-segments", std::to_string(domain), tag, "2"},
-                         dir / "stalled.log", false}).ok());
-  ASSERT_TRUE(WaitFor([&] {
-    return testing::ReadText(dir / "stalled.log").find("matched") != std::string::npos;
-  }, 20s)) << testing::ReadText(dir / "stalled.log");
+                         dir / "stalled.log",
+                         false})
+                  .ok());
+  ASSERT_TRUE(WaitFor(
+      [&] { return testing::ReadText(dir / "stalled.log").find("matched") != std::string::npos; },
+      20s))
+      << testing::ReadText(dir / "stalled.log");
   const size_t before = Rows(dir);
   // A write blocked on the stalled reader would time out after 1 s and drop its rollout, so
   // the learner would get (almost) nothing.
@@ -576,14 +602,18 @@ TEST(DistProcessTest, LagBoundHoldsOverDds) {
         dir, "dist { max_iterations: 100000 max_policy_lag: " + std::to_string(lag) + " }");
     proc::Supervisor sup;
     ASSERT_TRUE(sup.Start({"learner", testing::Learner(config, dir.path(), domain, tag),
-                           dir / "learner.log", false}).ok());
+                           dir / "learner.log", false})
+                    .ok());
     for (int a = 0; a < 2; ++a) {
       const std::string name = "actor-" + std::to_string(a);
-      ASSERT_TRUE(sup.Start({name, testing::Actor(config, a, domain, tag),
-                             dir / (name + ".log"), false}).ok());
+      ASSERT_TRUE(
+          sup.Start({name, testing::Actor(config, a, domain, tag), dir / (name + ".log"), false})
+              .ok());
     }
-    ASSERT_TRUE(WaitFor([&] { return Rows(dir) >= 8; }, 60s)) << testing::ReadText(dir / "learner.log");
-    for (const char* p : {"learner", "actor-0", "actor-1"}) EXPECT_EQ(testing::Terminate(sup, p), 0);
+    ASSERT_TRUE(WaitFor([&] { return Rows(dir) >= 8; }, 60s))
+        << testing::ReadText(dir / "learner.log");
+    for (const char* p : {"learner", "actor-0", "actor-1"})
+      EXPECT_EQ(testing::Terminate(sup, p), 0);
     const long long max_seen = ExpectAuditClean(dir / "segments.csv", 4, lag);
     EXPECT_GE(max_seen, 1) << "lag " << lag << ": no segment lagged at all";
   }
@@ -596,10 +626,13 @@ TEST(DistProcessTest, MonitorOnceFailsWhenNoRunAnswers) {
   ASSERT_TRUE(sup.Start({"monitor",
                          {TRUAV_MONITOR_BIN, "--domain", "56", "--tag",
                           "nobody_" + std::to_string(getpid()), "--once", "--wait-s", "1"},
-                         dir / "monitor.log", false}).ok());
+                         dir / "monitor.log",
+                         false})
+                  .ok());
   EXPECT_EQ(testing::WaitExit(sup, "monitor", 20s), 1);
   EXPECT_NE(testing::ReadText(dir / "monitor.log").find("no run found on domain 56"),
-            std::string::npos) << testing::ReadText(dir / "monitor.log");
+            std::string::npos)
+      << testing::ReadText(dir / "monitor.log");
 }
 
 TEST(DistProcessTest, RunsWithDifferentDomainsOrTagsDoNotSeeEachOther) {
@@ -608,12 +641,13 @@ TEST(DistProcessTest, RunsWithDifferentDomainsOrTagsDoNotSeeEachOther) {
   const std::string config = testing::WriteConfig(a, "dist { max_iterations: 100000 }");
   proc::Supervisor sup;
   // Run A: learner + actor on (65, tag). B: same domain, other tag. C: other domain, same tag.
-  ASSERT_TRUE(sup.Start({"la", testing::Learner(config, a.path(), 65, tag), a / "l.log",
-                         false}).ok());
-  ASSERT_TRUE(sup.Start({"lb", testing::Learner(config, b.path(), 65, tag + "_b"), b / "l.log",
-                         false}).ok());
-  ASSERT_TRUE(sup.Start({"lc", testing::Learner(config, c.path(), 66, tag), c / "l.log",
-                         false}).ok());
+  ASSERT_TRUE(
+      sup.Start({"la", testing::Learner(config, a.path(), 65, tag), a / "l.log", false}).ok());
+  ASSERT_TRUE(
+      sup.Start({"lb", testing::Learner(config, b.path(), 65, tag + "_b"), b / "l.log", false})
+          .ok());
+  ASSERT_TRUE(
+      sup.Start({"lc", testing::Learner(config, c.path(), 66, tag), c / "l.log", false}).ok());
   ASSERT_TRUE(sup.Start({"actor", testing::Actor(config, 0, 65, tag), a / "a.log", false}).ok());
   ASSERT_TRUE(WaitFor([&] { return Rows(a) >= 5; }, 30s));
   const google::protobuf::Struct snap_c = MonitorOnce(66, tag, c);

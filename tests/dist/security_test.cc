@@ -11,8 +11,8 @@
 #include <set>
 
 #include "common/dds/dds.h"
-#include "dist_test_util.h"
 #include "common/policy/policy_file.h"
+#include "dist_test_util.h"
 #include "learner/checkpoint.h"
 
 namespace truav::learner {

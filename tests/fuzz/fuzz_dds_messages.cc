@@ -111,8 +111,8 @@ void FuzzWeights(fuzz::FuzzInput& in) {
   std::vector<uint8_t> policy;
   FillSeq(in, in.Length(4096), &policy, &c.policy);
   if (in.Take<uint8_t>() & 1) {
-    c.checksum = Checksum64(std::string_view(reinterpret_cast<const char*>(policy.data()),
-                                             policy.size()));
+    c.checksum =
+        Checksum64(std::string_view(reinterpret_cast<const char*>(policy.data()), policy.size()));
   }
   if (Wire<PolicyWeights>::Validate(c, kTag)) return;
   PolicyWeights m, back;
@@ -147,10 +147,18 @@ void FuzzFlat(fuzz::FuzzInput& in) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   truav::fuzz::FuzzInput in(data, size);
   switch (in.Take<uint8_t>() % 4) {
-    case 0: truav::dds::FuzzSegment(in); break;
-    case 1: truav::dds::FuzzWeights(in); break;
-    case 2: truav::dds::FuzzFlat<truav::dds::ActorStatus>(in); break;
-    default: truav::dds::FuzzFlat<truav::dds::LearnerMetrics>(in); break;
+    case 0:
+      truav::dds::FuzzSegment(in);
+      break;
+    case 1:
+      truav::dds::FuzzWeights(in);
+      break;
+    case 2:
+      truav::dds::FuzzFlat<truav::dds::ActorStatus>(in);
+      break;
+    default:
+      truav::dds::FuzzFlat<truav::dds::LearnerMetrics>(in);
+      break;
   }
   return 0;
 }

@@ -40,13 +40,20 @@ class FuzzInput {
   // A double that is often special: 0, +-1, a huge value, NaN, infinity, or raw bits.
   double Double() {
     switch (Take<uint8_t>() % 8) {
-      case 0: return 0.0;
-      case 1: return 1.0;
-      case 2: return -1.0;
-      case 3: return 1e300;
-      case 4: return std::numeric_limits<double>::quiet_NaN();
-      case 5: return std::numeric_limits<double>::infinity();
-      default: return Take<double>();
+      case 0:
+        return 0.0;
+      case 1:
+        return 1.0;
+      case 2:
+        return -1.0;
+      case 3:
+        return 1e300;
+      case 4:
+        return std::numeric_limits<double>::quiet_NaN();
+      case 5:
+        return std::numeric_limits<double>::infinity();
+      default:
+        return Take<double>();
     }
   }
   std::string Rest() {

@@ -1,9 +1,9 @@
 // Adam against its closed form, and global gradient-norm clipping at its boundary.
+#include "learner/adam.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "learner/adam.h"
 
 namespace truav::learner {
 namespace {

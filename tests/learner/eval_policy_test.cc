@@ -1,18 +1,18 @@
 // truav-eval with --policy: policy files and learner checkpoints are evaluated; anything else is
 // refused with a message naming the file.
-#include <gtest/gtest.h>
 #include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "common/config/load.h"
+#include "common/eval/eval_factory.h"
 #include "common/policy/policy_file.h"
 #include "learner/checkpoint.h"
-#include "common/eval/eval_factory.h"
-#include "truav/eval.pb.h"
 #include "tests/common/temp_dir.h"
+#include "truav/eval.pb.h"
 
 namespace truav::learner {
 namespace {

@@ -1,7 +1,7 @@
 // GAE against hand-computed values, with a crash and a time limit inside one segment.
-#include <gtest/gtest.h>
-
 #include "learner/gae.h"
+
+#include <gtest/gtest.h>
 
 namespace truav::learner {
 namespace {
@@ -31,15 +31,15 @@ TEST(Gae, TerminationAndTruncationInOneSegment) {
   const double tv[5] = {-100, -100, -100, 10, -100};  // only tv[3] may be read
   double a[5], ret[5];
   Gae(5, gamma, lambda, r, v, term, trunc, tv, 6.0, a, ret);
-  const double d4 = 5 + 0.9 * 6 - 4.5;      // 5.9
-  const double d3 = 4 + 0.9 * 10 - 3.5;     // 9.5, bootstrap from the final observation
-  const double d2 = 3 + 0.9 * 3.5 - 2.5;    // 3.65
-  const double d1 = 2 + 0.0 - 1.5;          // 0.5, a crash has no future
-  const double d0 = 1 + 0.9 * 1.5 - 0.5;    // 1.85
+  const double d4 = 5 + 0.9 * 6 - 4.5;    // 5.9
+  const double d3 = 4 + 0.9 * 10 - 3.5;   // 9.5, bootstrap from the final observation
+  const double d2 = 3 + 0.9 * 3.5 - 2.5;  // 3.65
+  const double d1 = 2 + 0.0 - 1.5;        // 0.5, a crash has no future
+  const double d0 = 1 + 0.9 * 1.5 - 0.5;  // 1.85
   EXPECT_NEAR(a[4], d4, 1e-12);
-  EXPECT_NEAR(a[3], d3, 1e-12);                       // no carry from episode C
+  EXPECT_NEAR(a[3], d3, 1e-12);  // no carry from episode C
   EXPECT_NEAR(a[2], d2 + gamma * lambda * d3, 1e-12);
-  EXPECT_NEAR(a[1], d1, 1e-12);                       // no carry from episode B
+  EXPECT_NEAR(a[1], d1, 1e-12);  // no carry from episode B
   EXPECT_NEAR(a[0], d0 + gamma * lambda * d1, 1e-12);
   for (int t = 0; t < 5; ++t) EXPECT_NEAR(ret[t], a[t] + v[t], 1e-12);
 }

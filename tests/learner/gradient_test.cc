@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "learner/loss.h"
 #include "common/random/rng.h"
+#include "learner/loss.h"
 
 namespace truav::learner {
 namespace {
@@ -23,7 +23,8 @@ struct Problem {
 // that some samples are clipped and some not; none lie within `margin` of a clip boundary.
 Problem MakeProblem(const LossOptions& o, uint64_t seed) {
   Problem p;
-  p.layout = ActorCriticLayout(policy::MlpShape({policy::kObsDim, 32, 24, policy::kActDim}), policy::MlpShape({policy::kObsDim, 20, 28, 1}));
+  p.layout = ActorCriticLayout(policy::MlpShape({policy::kObsDim, 32, 24, policy::kActDim}),
+                               policy::MlpShape({policy::kObsDim, 20, 28, 1}));
   random::Rng rng(seed);
   p.params.resize(p.layout.num_params);
   rng.FillNormal(p.params.data(), p.layout.num_params);

@@ -48,9 +48,8 @@ void BM_PpoUpdate(benchmark::State& state) {
     auto stats = learner.Update(b);
     benchmark::DoNotOptimize(stats);
   }
-  state.counters["sample_epochs/s"] =
-      benchmark::Counter(static_cast<double>(b.rows()) * c.epochs() * state.iterations(),
-                         benchmark::Counter::kIsRate);
+  state.counters["sample_epochs/s"] = benchmark::Counter(
+      static_cast<double>(b.rows()) * c.epochs() * state.iterations(), benchmark::Counter::kIsRate);
 }
 // Arg: learn.update_threads. Wall time (UseRealTime) so that the threads' speed-up shows.
 BENCHMARK(BM_PpoUpdate)
@@ -71,8 +70,8 @@ void BM_PolicyAct(benchmark::State& state) {
     policy.Act(obs.data(), n, rng, actions.data(), log_prob.data());
     benchmark::DoNotOptimize(actions.data());
   }
-  state.counters["samples/s"] = benchmark::Counter(static_cast<double>(n) * state.iterations(),
-                                                   benchmark::Counter::kIsRate);
+  state.counters["samples/s"] =
+      benchmark::Counter(static_cast<double>(n) * state.iterations(), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PolicyAct)->MinTime(BenchMinTime(2.0));
 
@@ -87,8 +86,8 @@ void BM_PolicyMean(benchmark::State& state) {
     policy.Mean(obs.data(), n, actions.data());
     benchmark::DoNotOptimize(actions.data());
   }
-  state.counters["samples/s"] = benchmark::Counter(static_cast<double>(n) * state.iterations(),
-                                                   benchmark::Counter::kIsRate);
+  state.counters["samples/s"] =
+      benchmark::Counter(static_cast<double>(n) * state.iterations(), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PolicyMean)->MinTime(BenchMinTime(2.0));
 

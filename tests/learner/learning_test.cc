@@ -50,11 +50,12 @@ TEST(Learning, PpoImprovesEpisodeLengthAndReturn) {
   Status s = Train(source, learner, kIterations, [&](const IterationReport& r) {
     reports.push_back(r);
     if (r.iteration % 25 == 0 || r.iteration == 1) {
-      std::printf("iteration %3ld: %3d episodes, length %6.1f, return %7.3f, approx KL %.4f, "
-                  "clip fraction %.3f, explained variance %.3f, grad norm %.3f\n",
-                  static_cast<long>(r.iteration), r.episodes, r.mean_episode_length,
-                  r.mean_episode_return, r.update.loss.approx_kl, r.update.loss.clip_fraction,
-                  r.update.explained_variance, r.update.grad_norm);
+      std::printf(
+          "iteration %3ld: %3d episodes, length %6.1f, return %7.3f, approx KL %.4f, "
+          "clip fraction %.3f, explained variance %.3f, grad norm %.3f\n",
+          static_cast<long>(r.iteration), r.episodes, r.mean_episode_length, r.mean_episode_return,
+          r.update.loss.approx_kl, r.update.loss.clip_fraction, r.update.explained_variance,
+          r.update.grad_norm);
     }
   });
   ASSERT_TRUE(s.ok()) << s.message();

@@ -1,9 +1,9 @@
 // The PPO clip of Eq. 9 at and around its boundary, and the loss values on a hand-made case.
+#include "learner/loss.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "learner/loss.h"
 
 namespace truav::learner {
 namespace {
@@ -11,7 +11,8 @@ namespace {
 // One sample; log-std 0 so log pi = -0.5 |a - mu|^2 - 2 log(2 pi). Networks 12-2-4 / 12-2-1 with
 // zero weights: mu = 0 and V = the output bias.
 struct OneSample {
-  ActorCriticLayout layout{policy::MlpShape({policy::kObsDim, 2, policy::kActDim}), policy::MlpShape({policy::kObsDim, 2, 1})};
+  ActorCriticLayout layout{policy::MlpShape({policy::kObsDim, 2, policy::kActDim}),
+                           policy::MlpShape({policy::kObsDim, 2, 1})};
   std::vector<double> params = std::vector<double>(layout.num_params, 0.0);
   LossBatch<double> b;
   LossWorkspace<double> ws;
@@ -86,8 +87,7 @@ TEST(Mlp, HandSetWeightsGiveTheHandComputedOutput) {
   // W0 = [[1, -1], [2, 0.5]] column-major, b0 = (0.5, -3), W1 = [0.25, -1], b1 = 0.1.
   const std::vector<double> p = {1, 2, -1, 0.5, 0.5, -3, 0.25, -1, 0.1};
   policy::Mat<double> x(2, 2);
-  x << 3, 2,
-       1, -2;  // samples (3, 1) and (2, -2) as columns
+  x << 3, 2, 1, -2;  // samples (3, 1) and (2, -2) as columns
   policy::MlpWorkspace<double> ws;
   ws.Resize(shape, 2);
   policy::MlpForward(shape, p.data(), x, &ws);

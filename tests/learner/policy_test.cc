@@ -62,7 +62,8 @@ TEST(ObsNormalizer, RunningStatisticsEqualThoseOfAllData) {
   random::Rng rng(9);
   std::vector<double> x(300 * policy::kObsDim);
   rng.FillNormal(x.data(), static_cast<int>(x.size()));
-  for (size_t i = 0; i < x.size(); ++i) x[i] = 3.0 * x[i] + static_cast<double>(i % policy::kObsDim);
+  for (size_t i = 0; i < x.size(); ++i)
+    x[i] = 3.0 * x[i] + static_cast<double>(i % policy::kObsDim);
   policy::ObsNormalizer n(policy::kObsDim, true, 10.0);
   n.Update(x.data(), 100);
   n.Update(x.data() + 100 * policy::kObsDim, 200);
@@ -99,7 +100,8 @@ TEST(Policy, LogProbIsTheGaussianDensityOfTheUnclippedSample) {
   policy::Policy policy = learner.policy();
   const int n = 64;
   random::Rng rng(2);
-  std::vector<double> obs(n * policy::kObsDim), a(n * policy::kActDim), lp(n), mean(n * policy::kActDim);
+  std::vector<double> obs(n * policy::kObsDim), a(n * policy::kActDim), lp(n),
+      mean(n * policy::kActDim);
   rng.FillNormal(obs.data(), static_cast<int>(obs.size()));
   policy.Act(obs.data(), n, rng, a.data(), lp.data());
   policy.Mean(obs.data(), n, mean.data());
@@ -107,7 +109,8 @@ TEST(Policy, LogProbIsTheGaussianDensityOfTheUnclippedSample) {
   for (int i = 0; i < n; ++i) {
     double expected = 0;
     for (int j = 0; j < policy::kActDim; ++j) {
-      const double mu = mean[i * policy::kActDim + j], x = a[i * policy::kActDim + j], s = std::exp(0.3);
+      const double mu = mean[i * policy::kActDim + j], x = a[i * policy::kActDim + j],
+                   s = std::exp(0.3);
       outside += std::abs(x) > 1;
       expected += -0.5 * ((x - mu) / s) * ((x - mu) / s) - 0.3 - 0.91893853320467274178;
     }
@@ -130,7 +133,8 @@ TEST(Policy, LogProbIsTheGaussianDensityOfTheUnclippedSample) {
 TEST(Policy, MeanIsDeterministicAndClipped) {
   Learner learner(PaperLearn());
   policy::Policy policy = learner.policy();
-  std::vector<double> obs(3 * policy::kObsDim, 100.0), a1(3 * policy::kActDim), a2(3 * policy::kActDim);
+  std::vector<double> obs(3 * policy::kObsDim, 100.0), a1(3 * policy::kActDim),
+      a2(3 * policy::kActDim);
   policy.Mean(obs.data(), 3, a1.data());
   policy.Mean(obs.data(), 3, a2.data());
   EXPECT_EQ(a1, a2);
@@ -208,15 +212,18 @@ TEST(Learner, ThreadedUpdateMatchesOneThreadUpToRounding) {
     StatusOr<UpdateStats> u = many.Update(b);
     ASSERT_TRUE(u.ok()) << u.message();
     EXPECT_EQ(u.value().gradient_steps, u1.value().gradient_steps);
-    EXPECT_NEAR(u.value().loss.loss, u1.value().loss.loss, 1e-5 * (1 + std::abs(u1.value().loss.loss)));
+    EXPECT_NEAR(u.value().loss.loss, u1.value().loss.loss,
+                1e-5 * (1 + std::abs(u1.value().loss.loss)));
     EXPECT_NEAR(u.value().loss.approx_kl, u1.value().loss.approx_kl, 1e-6);
     EXPECT_NEAR(u.value().loss.clip_fraction, u1.value().loss.clip_fraction, 1e-9);
     EXPECT_NEAR(u.value().grad_norm, u1.value().grad_norm, 1e-4 * u1.value().grad_norm);
     double max_diff = 0, max_step = 0;
     Learner fresh(c);  // the parameters before the update (same seed)
     for (size_t i = 0; i < one.params().size(); ++i) {
-      max_diff = std::max(max_diff, static_cast<double>(std::abs(many.params()[i] - one.params()[i])));
-      max_step = std::max(max_step, static_cast<double>(std::abs(one.params()[i] - fresh.params()[i])));
+      max_diff =
+          std::max(max_diff, static_cast<double>(std::abs(many.params()[i] - one.params()[i])));
+      max_step =
+          std::max(max_step, static_cast<double>(std::abs(one.params()[i] - fresh.params()[i])));
     }
     EXPECT_GT(max_step, 1e-4) << "the update must move the parameters";
     EXPECT_LT(max_diff, 1e-3 * max_step) << threads << " threads";

@@ -16,9 +16,9 @@
 #include "common/config/load.h"
 #include "common/control/controller.h"
 #include "common/eval/evaluate.h"
-#include "common/sim/params.h"
-#include "common/policy/policy_file.h"
 #include "common/policy/policy_controller.h"
+#include "common/policy/policy_file.h"
+#include "common/sim/params.h"
 #include "tests/common/temp_dir.h"
 // Generated at build time by truav-export from tests/data/policy.bin.
 #include "truav_test_policy.h"
@@ -89,18 +89,20 @@ int Shell(const std::string& command, const std::string& log) {
 
 TEST(Export, StrictlyCompiledHeaderGivesThePolicysThrottlesOn10000Observations) {
   Policy policy = VariedPolicy(64);
-  StatusOr<std::string> header = ExportHeader(policy, {.name_space = "varied", .source = "test", .max_thrust_n = 0});
+  StatusOr<std::string> header =
+      ExportHeader(policy, {.name_space = "varied", .source = "test", .max_thrust_n = 0});
   ASSERT_TRUE(header.ok()) << header.message();
   const truav::testing::TempDir tmp("export");
   std::ofstream(tmp / "varied.h") << header.value();
   // The header alone: no standard header of C or C++ at all, freestanding.
-  std::ofstream(tmp / "alone.cc") << "#include \"varied.h\"\n"
-                                     "static_assert(varied::kObsDim == 12 && varied::kMotors == 4);\n";
+  std::ofstream(tmp / "alone.cc")
+      << "#include \"varied.h\"\n"
+         "static_assert(varied::kObsDim == 12 && varied::kMotors == 4);\n";
   const std::string strict = std::string(TRUAV_C_COMPILER) +
                              " -x c++ -std=c++17 -fno-exceptions -fno-rtti -nostdinc++"
                              " -Wall -Wextra -Wconversion -Wdouble-promotion -Wshadow -Werror";
   ASSERT_EQ(Shell(strict + " -ffreestanding -nostdinc -fsyntax-only " + Q(tmp / "alone.cc"),
-                tmp / "alone.log"),
+                  tmp / "alone.log"),
             0)
       << ReadText(tmp / "alone.log");
   // A driver linked by the C compiler driver, so without the C++ library: floats in, floats out.
@@ -119,7 +121,7 @@ TEST(Export, StrictlyCompiledHeaderGivesThePolicysThrottlesOn10000Observations) 
          "  return fclose(in) != 0 || fclose(out) != 0;\n"
          "}\n";
   ASSERT_EQ(Shell(strict + " -O2 " + Q(tmp / "driver.cc") + " -o " + Q(tmp / "driver"),
-                tmp / "build.log"),
+                  tmp / "build.log"),
             0)
       << ReadText(tmp / "build.log");
 
@@ -132,7 +134,7 @@ TEST(Export, StrictlyCompiledHeaderGivesThePolicysThrottlesOn10000Observations) 
             static_cast<std::streamsize>(obs_f.size() * sizeof(float)));
   }
   ASSERT_EQ(Shell(Q(tmp / "driver") + " " + Q(tmp / "obs.bin") + " " + Q(tmp / "throttle.bin"),
-                tmp / "run.log"),
+                  tmp / "run.log"),
             0)
       << ReadText(tmp / "run.log");
   std::vector<float> throttle(static_cast<size_t>(n) * kActDim);
@@ -157,11 +159,13 @@ TEST(Export, StrictlyCompiledHeaderGivesThePolicysThrottlesOn10000Observations) 
 
 TEST(Export, ANamespaceThatIsNotAnIdentifierIsRefused) {
   for (const char* bad : {"", "9lives", "a-b", "a b", "a::b"}) {
-    StatusOr<std::string> h = ExportHeader(VariedPolicy(4), {.name_space = bad, .source = "", .max_thrust_n = 0});
+    StatusOr<std::string> h =
+        ExportHeader(VariedPolicy(4), {.name_space = bad, .source = "", .max_thrust_n = 0});
     ASSERT_FALSE(h.ok()) << bad;
     EXPECT_NE(h.message().find("--namespace"), std::string::npos) << h.message();
   }
-  EXPECT_TRUE(ExportHeader(VariedPolicy(4), {.name_space = "_p2", .source = "", .max_thrust_n = 0}).ok());
+  EXPECT_TRUE(
+      ExportHeader(VariedPolicy(4), {.name_space = "_p2", .source = "", .max_thrust_n = 0}).ok());
 }
 
 // The exported header, compiled into this test, as a controller of the batched environment.
@@ -202,8 +206,10 @@ TEST(Export, TheExportedControllerFliesLikeThePolicyItCameFrom) {
     for (int k = 0; k < 3; ++k)
       worst = std::max(worst, std::abs(a[i].final_euler_rad[k] - b[i].final_euler_rad[k]));
   }
-  std::printf("policy: %d of 1000 successes; exported: same outcome and length in %d; largest "
-              "final-angle difference %.3g rad\n", successes, same, worst);
+  std::printf(
+      "policy: %d of 1000 successes; exported: same outcome and length in %d; largest "
+      "final-angle difference %.3g rad\n",
+      successes, same, worst);
   EXPECT_GT(successes, 500) << "the committed policy is a trained one";
   EXPECT_EQ(same, 1000);
   EXPECT_LT(worst, 1e-4);
