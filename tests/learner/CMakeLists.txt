@@ -9,6 +9,9 @@ if(TRUAV_BUILD_TESTS)
     policy_test.cc
     eval_policy_test.cc
   )
+  # The writer of tests/data/compat/v<N>/ (see its header and tests/data/compat/README.md).
+  add_executable(truav-compat-data compat_data_main.cc)
+  target_link_libraries(truav-compat-data PRIVATE truav_learner CLI11::CLI11 truav_warnings)
 endif()
 if(TRUAV_BUILD_BENCHMARKS)
   truav_bench(truav_learner_bench LIBS truav_learner SOURCES learner_bench.cc)
