@@ -1,7 +1,15 @@
 // Learner checkpoints: a LearnerState (config, networks, Adam moments, RNG, reward scaler) in the
 // envelope of common/policy/policy_file.h (kind "truav.learner"). Loading refuses what that
-// unit refuses, and contents that do not fit (wrong sizes, a network that does not match its
-// config), with a message that starts with the path.
+// unit refuses (a format version newer than policy::kLearnerFormatVersion among it), and
+// contents that do not fit (wrong sizes, a network that does not match its config, a config
+// field missing that has no default), with a message that starts with the path.
+//
+// Every older version is read and upgraded in memory. Version 1 differs from 2 only in its
+// config, which lacks the fields of config format 2: Learner::FromProto fills them with their
+// schema defaults (config::UpgradeRunConfig), so a version 1 checkpoint resumes exactly as the
+// build that wrote it would have resumed it. Saving writes the current version. A later version
+// that changes more than adding fields with defaults adds its upgrade step to DecodeLearner, by
+// the envelope's format_version (policy::Unwrap).
 #pragma once
 
 #include <string>

@@ -39,7 +39,10 @@ double Learner::CurrentLearningRate() const {
   const double lr = config_.learning_rate();
   if (!config_.anneal_learning_rate()) return lr;
   const double frac = static_cast<double>(iteration_) / config_.total_iterations();
-  return lr * std::max(0.0, 1.0 - frac);
+  // lr at iteration 0 and f * lr from total_iterations on, exactly; with f = 0 (the default) this
+  // is lr * max(0, 1 - frac) bit for bit, the schedule before final_learning_rate_fraction.
+  const double f = config_.final_learning_rate_fraction();
+  return lr * (f + (1.0 - f) * std::max(0.0, 1.0 - frac));
 }
 
 void Learner::Values(const double* obs, int n, double* values) {
@@ -270,11 +273,13 @@ learn::LearnerState Learner::ToProto() const {
 }
 
 StatusOr<Learner> Learner::FromProto(const learn::LearnerState& p) {
+  // The stored config of any checkpoint version read, in this build's format: a field added
+  // since the checkpoint was written gets its schema default (config::UpgradeRunConfig).
   config::RunConfig run;
   *run.mutable_learn() = p.config();
-  Status s = config::ValidateRunConfig(run, {"learn"}, "learner.config");
-  if (!s.ok()) return s;
-  Learner l(p.config());
+  ASSIGN_OR_RETURN(const config::RunConfig upgraded,
+                   config::UpgradeRunConfig(std::move(run), {"learn"}, "learner.config"));
+  Learner l(upgraded.learn());
   StatusOr<policy::Policy> policy = policy::Policy::FromProto(p.policy());
   if (!policy.ok()) return policy.status().WithPrefix("learner");
   if (!(policy.value().shape() == l.layout_.policy)) {
@@ -306,8 +311,7 @@ StatusOr<Learner> Learner::FromProto(const learn::LearnerState& p) {
                                   p.rng_state(3)) == 0) {
     return Status::InvalidArgument("learner.rng_state: must be 4 words, not all zero");
   }
-  s = l.reward_scaler_.FromProto(p.reward_scaler());
-  if (!s.ok()) return s;
+  if (Status s = l.reward_scaler_.FromProto(p.reward_scaler()); !s.ok()) return s;
   const policy::Policy& pol = policy.value();
   std::copy(pol.params().begin(), pol.params().end(), l.params_.begin());
   std::copy(pol.log_std().begin(), pol.log_std().end(), l.params_.begin() + l.layout_.log_std_offset);

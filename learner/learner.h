@@ -61,8 +61,8 @@ class Learner {
   const Adam& adam() const { return adam_; }
   const random::Rng& rng() const { return rng_; }
   const policy::ObsNormalizer& normalizer() const { return normalizer_; }
-  // The learning rate the next Update uses (annealed linearly to 0 at total_iterations when
-  // anneal_learning_rate).
+  // The learning rate the next Update uses (with anneal_learning_rate: annealed linearly to
+  // final_learning_rate_fraction of it at total_iterations, and kept there).
   double CurrentLearningRate() const;
   // V(s) for n observations (row-major n x kObsDim) with the current normaliser.
   void Values(const double* obs, int n, double* values);

@@ -33,6 +33,7 @@ RuleSet LearnRules() {
   r.InRange("learn.num_envs", G(l.num_envs()), 1, 1e6);
   r.InRange("learn.update_threads", G(l.update_threads()), 1, 256);
   r.InRange("learn.steps_per_rollout", G(l.steps_per_rollout()), 1, 1e6);
+  r.InRange("learn.final_learning_rate_fraction", G(l.final_learning_rate_fraction()), 0, 1);
   r.Add("learn.num_minibatches", G(l.num_minibatches()),
         [](const RunConfig& c) {
           const LearnConfig& l = c.learn();

@@ -3,10 +3,12 @@
 #include "common/config/rules.h"
 
 #include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 #include <google/protobuf/text_format.h>
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -46,35 +48,40 @@ std::string PathName(const FieldPath& path) {
   return s;
 }
 
+// Whether `file` sets the field at `path`; if so, *where = "file:line:col" (or the file's name
+// when its position is not known).
+bool LocateIn(const ParsedFile& file, const FieldPath& path, std::string* where) {
+  const pb::Message* m = &file.message;
+  const pb::TextFormat::ParseInfoTree* tree = file.locations.get();
+  for (size_t i = 0; i < path.size(); ++i) {
+    const pb::Reflection* r = m->GetReflection();
+    if (!r->HasField(*m, path[i])) return false;
+    if (i + 1 < path.size()) {
+      m = &r->GetMessage(*m, path[i]);
+      tree = tree ? tree->GetTreeForNested(path[i], -1) : nullptr;
+    } else if (tree) {
+      pb::TextFormat::ParseLocation loc = tree->GetLocation(path[i], -1);
+      if (loc.line >= 0) {
+        *where = file.name + ":" + std::to_string(loc.line + 1) + ":" +
+                 std::to_string(loc.column + 1);
+        return true;
+      }
+    }
+  }
+  *where = file.name;
+  return true;
+}
+
 // "file:line:col" of the field at `path` in the last file of the chain that sets it, or the
-// top-level file's name if no file sets it.
+// top-level file's name if no file sets it (a field filled with its default, say).
 class Locator {
  public:
   explicit Locator(const std::vector<ParsedFile>* chain) : chain_(chain) {}
 
   std::string Where(const FieldPath& path) const {
+    std::string where;
     for (auto it = chain_->rbegin(); it != chain_->rend(); ++it) {
-      const pb::Message* m = &it->message;
-      const pb::TextFormat::ParseInfoTree* tree = it->locations.get();
-      bool set = true;
-      for (size_t i = 0; i < path.size() && set; ++i) {
-        const pb::Reflection* r = m->GetReflection();
-        if (!r->HasField(*m, path[i])) {
-          set = false;
-          break;
-        }
-        if (i + 1 < path.size()) {
-          m = &r->GetMessage(*m, path[i]);
-          tree = tree ? tree->GetTreeForNested(path[i], -1) : nullptr;
-        } else if (tree) {
-          pb::TextFormat::ParseLocation loc = tree->GetLocation(path[i], -1);
-          if (loc.line >= 0) {
-            return it->name + ":" + std::to_string(loc.line + 1) + ":" +
-                   std::to_string(loc.column + 1);
-          }
-        }
-      }
-      if (set) return it->name;
+      if (LocateIn(*it, path, &where)) return where;
     }
     return chain_->back().name;
   }
@@ -123,7 +130,140 @@ std::string UnbalancedBrace(const std::string& text) {
   return std::to_string(open.back()) + ": this '{' is never closed (a '}' is missing)";
 }
 
+// The format_version a config text declares at its top level, found by its tokens alone (so
+// that a file of a newer version, with fields or values this build does not know, is refused by
+// its version and not by the first unknown name): 0 when it declares none or not as a number.
+struct DeclaredVersion {
+  uint64_t version = 0;
+  int line = 0;  // 1-based
+  int column = 0;
+};
+DeclaredVersion ScanDeclaredVersion(const std::string& text) {
+  class Quiet : public pb::io::ErrorCollector {
+   public:
+    void AddError(int, pb::io::ColumnNumber, const std::string&) override {}
+  } quiet;
+  pb::io::ArrayInputStream input(text.data(), static_cast<int>(text.size()));
+  pb::io::Tokenizer tokens(&input, &quiet);
+  tokens.set_comment_style(pb::io::Tokenizer::SH_COMMENT_STYLE);
+  int depth = 0;
+  DeclaredVersion found;
+  while (tokens.Next()) {
+    const pb::io::Tokenizer::Token& t = tokens.current();
+    if (t.type == pb::io::Tokenizer::TYPE_SYMBOL) {
+      if (t.text == "{" || t.text == "<") ++depth;
+      if ((t.text == "}" || t.text == ">") && depth > 0) --depth;
+      continue;
+    }
+    if (depth != 0 || t.type != pb::io::Tokenizer::TYPE_IDENTIFIER || t.text != "format_version")
+      continue;
+    const int line = t.line, column = t.column;
+    if (!tokens.Next() || tokens.current().text != ":" || !tokens.Next()) break;
+    uint64_t v = 0;
+    if (tokens.current().type == pb::io::Tokenizer::TYPE_INTEGER &&
+        pb::io::Tokenizer::ParseInteger(tokens.current().text, UINT64_MAX, &v)) {
+      found = {v, line + 1, column + 1};
+    }
+    break;
+  }
+  return found;
+}
+
+std::string VersionTooNew(uint64_t version) {
+  return fmt::format(
+      "config format version {} is newer than this build reads (1 to {}): the file was written "
+      "for a newer truav; load it with that build",
+      version, kConfigFormatVersion);
+}
+
+// The version a parsed file declares (absent: 1); refuses 0 and versions newer than this
+// build's.
+StatusOr<uint32_t> FileVersion(const ParsedFile& file) {
+  if (!file.message.has_format_version()) return uint32_t{1};
+  std::string where;
+  LocateIn(file, {RunConfig::descriptor()->FindFieldByName("format_version")}, &where);
+  const uint32_t v = file.message.format_version();
+  if (v == 0) {
+    return Status::InvalidArgument("{}: format_version: must be >= 1 (got 0; a file without "
+                                   "format_version is version 1)", where);
+  }
+  if (v > kConfigFormatVersion) return Status::InvalidArgument("{}: {}", where, VersionTooNew(v));
+  return v;
+}
+
+// Every field `file` sets must exist in the version it declares: a field added in version N
+// (since_version) needs format_version >= N, so that a build older than N refuses the file by
+// its version instead of by an unknown field.
+Status CheckSinceVersions(const ParsedFile& file, uint32_t version, const pb::Message& m,
+                          FieldPath& path) {
+  std::vector<const pb::FieldDescriptor*> set;
+  m.GetReflection()->ListFields(m, &set);
+  for (const pb::FieldDescriptor* f : set) {
+    if (f->containing_type() == RunConfig::descriptor() && f->name() == "format_version") continue;
+    path.push_back(f);
+    const uint32_t since = f->options().GetExtension(since_version);
+    if (since > version) {
+      std::string where;
+      LocateIn(file, path, &where);
+      return Status::InvalidArgument(
+          "{}: {}: added in config format version {}, but this file is of version {}{}: declare "
+          "format_version: {} (or later) at its top",
+          where, PathName(path), since, version,
+          file.message.has_format_version() ? "" : " (it has no format_version)", since);
+    }
+    if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE && !f->is_repeated()) {
+      RETURN_IF_ERROR(CheckSinceVersions(file, version, m.GetReflection()->GetMessage(m, f), path));
+    }
+    path.pop_back();
+  }
+  return Status::Ok();
+}
+
+// Fills every missing field of `m` (recursively, into the messages present) whose schema
+// declares a default_value; a message left out stays out unless it has a default itself.
+Status FillDefaults(pb::Message* m, FieldPath& path) {
+  const pb::Descriptor* d = m->GetDescriptor();
+  const pb::Reflection* r = m->GetReflection();
+  for (int i = 0; i < d->field_count(); ++i) {
+    const pb::FieldDescriptor* f = d->field(i);
+    if (f->is_repeated()) continue;
+    path.push_back(f);
+    if (!r->HasField(*m, f) && f->options().HasExtension(default_value)) {
+      const std::string& text = f->options().GetExtension(default_value);
+      if (!pb::TextFormat::ParseFieldValueFromString(text, f, m) || !r->HasField(*m, f)) {
+        return Status::Internal("{}: the schema's default_value '{}' does not parse as this field's "
+                                "value (common/proto/truav)", PathName(path), text);
+      }
+    }
+    if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE && r->HasField(*m, f)) {
+      RETURN_IF_ERROR(FillDefaults(r->MutableMessage(m, f), path));
+    }
+    path.pop_back();
+  }
+  return Status::Ok();
+}
+
+// A config of any version read, in this build's format: the defaults of the present sections
+// filled, format_version set to this build's.
+Status Upgrade(RunConfig* config) {
+  const pb::Descriptor* d = RunConfig::descriptor();
+  const pb::Reflection* r = config->GetReflection();
+  for (int i = 0; i < d->field_count(); ++i) {
+    const pb::FieldDescriptor* f = d->field(i);
+    if (f->cpp_type() != pb::FieldDescriptor::CPPTYPE_MESSAGE || !r->HasField(*config, f)) continue;
+    FieldPath path{f};
+    RETURN_IF_ERROR(FillDefaults(r->MutableMessage(config, f), path));
+  }
+  config->set_format_version(kConfigFormatVersion);
+  return Status::Ok();
+}
+
+// Parses one file and checks its version: refused when newer than this build's, and when it
+// sets a field of a later version than it declares.
 Status ParseOne(const std::string& text, ParsedFile& out) {
+  if (const DeclaredVersion v = ScanDeclaredVersion(text); v.version > kConfigFormatVersion) {
+    return Status::InvalidArgument("{}:{}:{}: {}", out.name, v.line, v.column, VersionTooNew(v.version));
+  }
   pb::TextFormat::Parser parser;
   FirstErrorCollector errors;
   out.locations = std::make_unique<pb::TextFormat::ParseInfoTree>();
@@ -155,12 +295,14 @@ Status ParseOne(const std::string& text, ParsedFile& out) {
     }
     return Status::InvalidArgument("{}", message);
   }
-  return Status::Ok();
+  ASSIGN_OR_RETURN(const uint32_t version, FileVersion(out));
+  FieldPath path;
+  return CheckSinceVersions(out, version, out.message, path);
 }
 
 // Every singular field with presence must be set, recursively, except a section marked
-// may_be_absent that is left out; enums must be known and not 0;
-// every double finite.
+// may_be_absent that is left out (the loader has filled the fields that have a default by now);
+// enums must be known and not 0; every double finite.
 Status CheckComplete(const pb::Message& m, FieldPath& path, const Locator& where) {
   const pb::Descriptor* d = m.GetDescriptor();
   const pb::Reflection* r = m.GetReflection();
@@ -171,7 +313,10 @@ Status CheckComplete(const pb::Message& m, FieldPath& path, const Locator& where
     if (!r->HasField(m, f) && f->options().GetExtension(may_be_absent)) continue;
     path.push_back(f);
     if (!r->HasField(m, f)) {
-      return Status::InvalidArgument("{}: {}: missing (every field must be given; see common/proto/truav/config.proto)", where.Where(path), PathName(path));
+      if (f->options().HasExtension(default_value)) {
+        return Status::InvalidArgument("{}: {}: missing (its default {} is filled by the loader and by UpgradeRunConfig, not by ValidateRunConfig)", where.Where(path), PathName(path), f->options().GetExtension(default_value));
+      }
+      return Status::InvalidArgument("{}: {}: missing (this field has no default: it must be given; see common/proto/truav/config.proto)", where.Where(path), PathName(path));
     }
     if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE) {
       Status s = CheckComplete(r->GetMessage(m, f), path, where);
@@ -240,6 +385,10 @@ Status ValidateWith(const RunConfig& config, const std::vector<std::string>& req
                     const Locator& where) {
   const pb::Descriptor* d = RunConfig::descriptor();
   const pb::Reflection* r = config.GetReflection();
+  if (config.has_format_version() &&
+      (config.format_version() == 0 || config.format_version() > kConfigFormatVersion)) {
+    return Status::InvalidArgument("{}: format_version {}: this build reads 1 to {}", where.Where({}), config.format_version(), kConfigFormatVersion);
+  }
   for (const std::string& name : required) {
     const pb::FieldDescriptor* f = d->FindFieldByName(name);
     if (f == nullptr || !r->HasField(config, f)) {
@@ -278,6 +427,20 @@ Status ValidateRunConfig(const RunConfig& config, const std::vector<std::string>
   return ValidateWith(config, required, Locator(&chain));
 }
 
+StatusOr<RunConfig> UpgradeRunConfig(RunConfig config, const std::vector<std::string>& required,
+                                     const std::string& where) {
+  std::vector<ParsedFile> chain(1);
+  chain[0].name = where;
+  chain[0].message = std::move(config);
+  RunConfig& c = chain[0].message;
+  if (c.has_format_version() && c.format_version() > kConfigFormatVersion) {
+    return Status::InvalidArgument("{}: {}", where, VersionTooNew(c.format_version()));
+  }
+  RETURN_IF_ERROR(Upgrade(&c));
+  RETURN_IF_ERROR(ValidateWith(c, required, Locator(&chain)));
+  return std::move(c);
+}
+
 StatusOr<RunConfig> ParseRunConfig(const std::string& text, const std::string& name,
                                    const std::vector<std::string>& required) {
   std::vector<ParsedFile> chain(1);
@@ -287,6 +450,7 @@ StatusOr<RunConfig> ParseRunConfig(const std::string& text, const std::string& n
   if (chain[0].message.has_base()) {
     return Status::InvalidArgument("{}: base: not allowed in a config given as text", name);
   }
+  RETURN_IF_ERROR(Upgrade(&chain[0].message));
   s = ValidateWith(chain[0].message, required, Locator(&chain));
   if (!s.ok()) return s;
   return chain[0].message;
@@ -323,15 +487,19 @@ StatusOr<RunConfig> LoadRunConfig(const std::string& path,
   RunConfig merged;
   for (const ParsedFile& f : chain) merged.MergeFrom(f.message);
   merged.clear_base();
+  // Defaults after the merge: a field any file of the chain gives keeps that value.
+  RETURN_IF_ERROR(Upgrade(&merged));
   Status s = ValidateWith(merged, required, Locator(&chain));
   if (!s.ok()) return s;
   return merged;
 }
 
 std::string ToText(const RunConfig& config) {
+  RunConfig rest = config;
+  rest.clear_format_version();
   std::string out;
-  pb::TextFormat::PrintToString(config, &out);
-  return out;
+  pb::TextFormat::PrintToString(rest, &out);
+  return fmt::format("format_version: {}\n", kConfigFormatVersion) + out;
 }
 
 }  // namespace truav::config

@@ -17,10 +17,24 @@ uint64_t Fnv1a64(const std::string& bytes) {
   return h;
 }
 
+uint32_t FormatVersion(const std::string& kind) {
+  if (kind == kPolicyKind) return kPolicyFormatVersion;
+  if (kind == kLearnerKind) return kLearnerFormatVersion;
+  return 0;
+}
+
+namespace {
+
+const char* KindName(const std::string& kind) {
+  return kind == kPolicyKind ? "a policy file" : "a learner checkpoint";
+}
+
+}  // namespace
+
 std::string WrapPayload(const std::string& kind, const std::string& payload) {
   learn::Envelope e;
   e.set_kind(kind);
-  e.set_format_version(kCheckpointFormatVersion);
+  e.set_format_version(FormatVersion(kind));
   e.set_payload(payload);
   e.set_checksum(Fnv1a64(payload));
   return e.SerializeAsString();
@@ -32,14 +46,22 @@ StatusOr<Unwrapped> Unwrap(const std::string& bytes, const std::string& name) {
     return Status::Corruption("{}: not a truav checkpoint (cannot parse; truncated or corrupt?)",
                               name);
   }
-  if (e.format_version() != kCheckpointFormatVersion) {
-    return Status::InvalidArgument("{}: format version {}, this build reads {}", name,
-                                   e.format_version(), kCheckpointFormatVersion);
+  // The version before the checksum: a later version may guard its payload differently.
+  if (const uint32_t newest = FormatVersion(e.kind()); newest != 0) {
+    if (e.format_version() == 0) {
+      return Status::Corruption("{}: {} without a format version (damaged, or not written by "
+                                "truav)", name, KindName(e.kind()));
+    }
+    if (e.format_version() > newest) {
+      return Status::InvalidArgument("{}: {} of format version {}, newer than this build reads "
+                                     "(versions 1 to {}): it was written by a newer truav",
+                                     name, KindName(e.kind()), e.format_version(), newest);
+    }
   }
   if (Fnv1a64(e.payload()) != e.checksum()) {
     return Status::Corruption("{}: checksum mismatch (file corrupt)", name);
   }
-  return Unwrapped{e.kind(), std::move(*e.mutable_payload())};
+  return Unwrapped{e.kind(), e.format_version(), std::move(*e.mutable_payload())};
 }
 
 StatusOr<std::string> UnwrapKind(const std::string& bytes, const std::string& kind,

@@ -2,9 +2,15 @@
 // around a serialised payload. A policy file (kind "truav.policy") holds a PolicyState; a learner
 // checkpoint (kind "truav.learner", written by the learner) holds a LearnerState, whose policy
 // this unit can read too. Loading refuses unreadable, truncated or corrupted files, the wrong
-// kind, an unknown version and contents that do not fit, with a message that starts with the
-// file's name: kNotFound for a file that cannot be opened, kCorruption for damaged bytes,
-// kInvalidArgument for a valid file of the wrong kind or contents that do not fit.
+// kind, a format version newer than this build's and contents that do not fit, with a message
+// that starts with the file's name: kNotFound for a file that cannot be opened, kCorruption for
+// damaged bytes (a missing version among them), kInvalidArgument for a valid file of the wrong
+// kind, of a newer version, or with contents that do not fit.
+//
+// Format versions are counted per kind (the rules: common/proto/truav/checkpoint.proto). A file
+// of any version from 1 to this build's is read, an older payload upgraded in memory by its
+// reader (Learner::FromProto fills the defaults of config fields added since); a newer one is
+// refused, naming both versions. Writing always writes this build's version.
 #pragma once
 
 #include <cstdint>
@@ -15,18 +21,29 @@
 
 namespace truav::policy {
 
-inline constexpr uint32_t kCheckpointFormatVersion = 1;
-
 inline constexpr char kPolicyKind[] = "truav.policy";
 inline constexpr char kLearnerKind[] = "truav.learner";
 
-// A file's bytes: `payload` in the envelope of `kind`, with this build's format version and the
-// payload's checksum.
+// PolicyState: 1 (unchanged since formats were versioned; also the weights on the wire).
+inline constexpr uint32_t kPolicyFormatVersion = 1;
+// LearnerState: 2. 1: the state before config fields had defaults; 2: its config may hold fields
+// of config format 2 (learn.final_learning_rate_fraction).
+inline constexpr uint32_t kLearnerFormatVersion = 2;
+
+// The format version this build writes (and the newest it reads) for `kind`; 0 for a kind it
+// does not know.
+uint32_t FormatVersion(const std::string& kind);
+
+// A file's bytes: `payload` in the envelope of `kind`, with this build's format version of that
+// kind and the payload's checksum.
 std::string WrapPayload(const std::string& kind, const std::string& payload);
 
-// An envelope's kind and payload, after its checksum and version were checked.
+// An envelope's kind, format version and payload, after its version (for a kind this build
+// knows: from 1 to FormatVersion(kind)) and its checksum were checked. The caller refuses a kind
+// it does not expect.
 struct Unwrapped {
   std::string kind;
+  uint32_t format_version = 0;
   std::string payload;
 };
 StatusOr<Unwrapped> Unwrap(const std::string& bytes, const std::string& name);

@@ -234,6 +234,8 @@ const std::vector<Row>& Rows() {
       {"learn.update_threads", "257", "256"},
       {"learn.steps_per_rollout", "0", "1"},
       {"learn.steps_per_rollout", "1000001", "1000000"},
+      {"learn.final_learning_rate_fraction", "-0.01", "0"},
+      {"learn.final_learning_rate_fraction", "1.01", "1"},
       // dist
       {"dist.envs_per_actor", "0", "1"},
       {"dist.envs_per_actor", "65537", "65536"},

@@ -1,12 +1,18 @@
 // Loading and validating config files: every error names the file, the line and the field.
+// Versions and defaults: a kept run config of version 1 loads, a newer version is refused, and
+// the schema keeps its rule that every field added since version 1 has a default.
 #include "common/config/load.h"
 
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/text_format.h>
 #include <gtest/gtest.h>
 
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
+#include <set>
 #include "tests/common/temp_dir.h"
 
 namespace truav::config {
@@ -279,6 +285,252 @@ TEST_F(ConfigFiles, ParsedTextRoundTripsThroughToText) {
   auto d = ParseRunConfig(ToText(c.value()), "roundtrip");
   ASSERT_TRUE(d.ok()) << d.message();
   EXPECT_EQ(d.value().SerializeAsString(), c.value().SerializeAsString());
+}
+
+// ---- Versions and defaults (common/proto/truav/config.proto's header) ----
+
+const char kV1RunConfig[] = "tests/data/compat/v1/run/config.pbtxt";
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// A run config as truav-launch wrote it before configs had versions and defaults
+// (tests/data/compat/v1/README.md) loads with today's loader: what it gives is kept, the fields
+// added since get their defaults, and written again it is of today's version.
+TEST_F(ConfigFiles, AKeptVersion1RunConfigLoadsWithTheDefaultsOfLaterFields) {
+  const std::string text = ReadText(kV1RunConfig);
+  ASSERT_NE(text.find("written by truav-launch"), std::string::npos) << kV1RunConfig;
+  ASSERT_EQ(text.find("format_version"), std::string::npos) << "the kept file is of version 1";
+  ASSERT_EQ(text.find("final_learning_rate_fraction"), std::string::npos);
+  auto c = LoadRunConfig(kV1RunConfig, {"sim", "learn", "dist"});
+  ASSERT_TRUE(c.ok()) << c.message();
+  EXPECT_EQ(c.value().format_version(), kConfigFormatVersion);
+  EXPECT_TRUE(c.value().learn().has_final_learning_rate_fraction());
+  EXPECT_EQ(c.value().learn().final_learning_rate_fraction(), 0.0);
+  // Everything else is the file's: the file parsed as it stands, plus the default and version.
+  RunConfig as_written;
+  ASSERT_TRUE(google::protobuf::TextFormat::ParseFromString(text, &as_written));
+  as_written.mutable_learn()->set_final_learning_rate_fraction(0);
+  as_written.set_format_version(kConfigFormatVersion);
+  EXPECT_EQ(c.value().SerializeAsString(), as_written.SerializeAsString());
+  EXPECT_EQ(c.value().dist().run_tag(), "run_b82eb94426a7");
+  EXPECT_EQ(c.value().learn().policy_net().hidden_width(), 32);
+  // Written again, as truav-launch writes a run's config now: the version first, then all of it.
+  const std::string again = ToText(c.value());
+  EXPECT_EQ(again.rfind("format_version: " + std::to_string(kConfigFormatVersion) + "\n", 0), 0u)
+      << again.substr(0, 80);
+  EXPECT_NE(again.find("final_learning_rate_fraction: 0"), std::string::npos);
+  auto d = ParseRunConfig(again, "again.pbtxt", {"sim", "learn", "dist"});
+  ASSERT_TRUE(d.ok()) << d.message();
+  EXPECT_EQ(d.value().SerializeAsString(), c.value().SerializeAsString());
+}
+
+// A file of a version this build does not know yet is refused by its version, naming both
+// versions and where the file says it, even when it holds a field this build does not know.
+TEST_F(ConfigFiles, ANewerFormatVersionIsRefusedNamingBothVersions) {
+  const std::string newer = std::to_string(kConfigFormatVersion + 1);
+  const std::string path = Write(
+      "future.pbtxt", "# from a newer truav\nformat_version: " + newer + "\n" +
+                          PaperWith("mass_kg: 2.0", "mass_kg: 2.0\n    rotor_count: 6"));
+  auto c = LoadRunConfig(path);
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.code(), StatusCode::kInvalidArgument);
+  const std::string expected = path + ":2:1: config format version " + newer +
+                               " is newer than this build reads (1 to " +
+                               std::to_string(kConfigFormatVersion) + ")";
+  EXPECT_EQ(c.message().rfind(expected, 0), 0u) << c.message();
+  EXPECT_EQ(c.message().find("rotor_count"), std::string::npos) << c.message();
+  // In a base of the chain: the base is named.
+  const std::string child = Write("child.pbtxt", "base: \"future.pbtxt\"\n");
+  auto b = LoadRunConfig(child);
+  ASSERT_FALSE(b.ok());
+  EXPECT_EQ(b.message().rfind(path + ":2:1: config format version " + newer, 0), 0u)
+      << b.message();
+  // Given as text, and as a config stored elsewhere (UpgradeRunConfig).
+  auto t = ParseRunConfig("format_version: " + newer + "\n" + ReadPaper(), "given.pbtxt");
+  ASSERT_FALSE(t.ok());
+  EXPECT_NE(t.message().find("given.pbtxt:1:1: config format version " + newer), std::string::npos)
+      << t.message();
+  RunConfig stored = LoadRunConfig("configs/paper.pbtxt").value();
+  stored.set_format_version(kConfigFormatVersion + 1);
+  auto u = UpgradeRunConfig(stored, {"sim"}, "stored");
+  ASSERT_FALSE(u.ok());
+  EXPECT_EQ(u.message().rfind("stored: config format version " + newer + " is newer", 0), 0u)
+      << u.message();
+  // Today's version and version 1 are read; 0 is no version.
+  EXPECT_TRUE(ParseRunConfig("format_version: 1\n" + ReadPaper(), "v1").ok());
+  EXPECT_TRUE(
+      ParseRunConfig("format_version: " + std::to_string(kConfigFormatVersion) + "\n" + ReadPaper(),
+                     "now")
+          .ok());
+  auto zero = ParseRunConfig("format_version: 0\n" + ReadPaper(), "zero.pbtxt");
+  ASSERT_FALSE(zero.ok());
+  EXPECT_NE(zero.message().find("zero.pbtxt:1:1: format_version: must be >= 1"), std::string::npos)
+      << zero.message();
+}
+
+// A field with a default may be left out; one that is given keeps its value, also from a base;
+// a field without a default is still refused when missing, in every section.
+TEST_F(ConfigFiles, OnlyAFieldWithADefaultMayBeLeftOut) {
+  const std::string declared = "format_version: 2\n";
+  auto given = ParseRunConfig(
+      declared + PaperWith("  update_threads: 1\n",
+                           "  update_threads: 1\n  final_learning_rate_fraction: 0.25\n"),
+      "given.pbtxt", {"learn"});
+  ASSERT_TRUE(given.ok()) << given.message();
+  EXPECT_EQ(given.value().learn().final_learning_rate_fraction(), 0.25);
+  Write("base.pbtxt", declared + PaperWith("  update_threads: 1\n",
+                                           "  update_threads: 1\n  final_learning_rate_fraction: 0.5\n"));
+  auto inherited = LoadRunConfig(Write("child.pbtxt", "base: \"base.pbtxt\"\n"), {"learn"});
+  ASSERT_TRUE(inherited.ok()) << inherited.message();
+  EXPECT_EQ(inherited.value().learn().final_learning_rate_fraction(), 0.5);
+
+  for (const auto& [line, field] : std::vector<std::pair<std::string, std::string>>{
+           {"  gamma: 0.92\n", "learn.gamma"},
+           {"  envs_per_actor: 64\n", "dist.envs_per_actor"},
+           {"    k_m: 0.016\n", "sim.airframe.k_m"}}) {
+    const std::string path = Write("missing.pbtxt", PaperWith(line, ""));
+    auto c = LoadRunConfig(path, {"sim", "learn", "dist"});
+    ASSERT_FALSE(c.ok()) << field;
+    EXPECT_EQ(c.code(), StatusCode::kInvalidArgument);
+    EXPECT_EQ(c.message(), path + ": " + field +
+                               ": missing (this field has no default: it must be given; see "
+                               "common/proto/truav/config.proto)");
+  }
+  // A config built in code is checked as it stands: ValidateRunConfig fills nothing, while
+  // UpgradeRunConfig fills the default and refuses what has none.
+  RunConfig built = given.value();
+  built.mutable_learn()->clear_final_learning_rate_fraction();
+  const Status v = ValidateRunConfig(built, {"learn"}, "built");
+  ASSERT_FALSE(v.ok());
+  EXPECT_NE(v.message().find("built: learn.final_learning_rate_fraction: missing (its default 0"),
+            std::string::npos)
+      << v.message();
+  auto up = UpgradeRunConfig(built, {"learn"}, "built");
+  ASSERT_TRUE(up.ok()) << up.message();
+  EXPECT_TRUE(up.value().learn().has_final_learning_rate_fraction());
+  EXPECT_EQ(up.value().learn().final_learning_rate_fraction(), 0.0);
+  built.mutable_learn()->clear_seed();
+  auto no_default = UpgradeRunConfig(built, {"learn"}, "built");
+  ASSERT_FALSE(no_default.ok());
+  EXPECT_NE(no_default.message().find("built: learn.seed: missing (this field has no default"),
+            std::string::npos)
+      << no_default.message();
+}
+
+// A file that sets a field of a later version than it declares is refused where it sets it, so
+// that every file an older build cannot read says so by its version.
+TEST_F(ConfigFiles, AFieldOfALaterVersionNeedsTheFileToDeclareThatVersion) {
+  const std::string text = PaperWith("  update_threads: 1\n",
+                                     "  update_threads: 1\n  final_learning_rate_fraction: 0.1\n");
+  const std::string path = Write("undeclared.pbtxt", text);
+  auto c = LoadRunConfig(path, {"learn"});
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.message(),
+            path + ":" + std::to_string(LineOf(text, "final_learning_rate_fraction")) +
+                ":3: learn.final_learning_rate_fraction: added in config format version 2, but "
+                "this file is of version 1 (it has no format_version): declare format_version: "
+                "2 (or later) at its top");
+  auto one = ParseRunConfig("format_version: 1\n" + text, "one.pbtxt", {"learn"});
+  ASSERT_FALSE(one.ok());
+  EXPECT_NE(one.message().find("this file is of version 1: declare"), std::string::npos)
+      << one.message();
+  auto declared = LoadRunConfig(Write("declared.pbtxt", "format_version: 2\n" + text), {"learn"});
+  ASSERT_TRUE(declared.ok()) << declared.message();
+  EXPECT_EQ(declared.value().learn().final_learning_rate_fraction(), 0.1);
+  // Each file of a chain declares its own version: a version 2 child over a version 1 base.
+  Write("paper_v1.pbtxt", ReadPaper());
+  auto chain = LoadRunConfig(
+      Write("child.pbtxt", "format_version: 2\nbase: \"paper_v1.pbtxt\"\n"
+                           "learn { final_learning_rate_fraction: 0.2 }\n"),
+      {"learn"});
+  ASSERT_TRUE(chain.ok()) << chain.message();
+  EXPECT_EQ(chain.value().learn().final_learning_rate_fraction(), 0.2);
+}
+
+using google::protobuf::Descriptor;
+using google::protobuf::FieldDescriptor;
+
+void SchemaFields(const Descriptor* d, const std::string& prefix,
+                  std::map<std::string, const FieldDescriptor*>* out) {
+  for (int i = 0; i < d->field_count(); ++i) {
+    const FieldDescriptor* f = d->field(i);
+    const std::string path = prefix.empty() ? f->name() : prefix + "." + f->name();
+    (*out)[path] = f;
+    if (f->message_type() != nullptr) SchemaFields(f->message_type(), path, out);
+  }
+}
+
+// config.proto's rule, on the schema itself against the fields of version 1
+// (tests/data/compat/v1/config_fields.txt): those are all still there and have no version;
+// every other field has the version that added it (2 to kConfigFormatVersion) and a default, or
+// is a section that may be absent.
+TEST(ConfigSchema, EveryFieldAddedSinceVersion1HasItsVersionAndADefault) {
+  std::set<std::string> v1;
+  std::ifstream in("tests/data/compat/v1/config_fields.txt");
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty()) v1.insert(line);
+  }
+  ASSERT_GE(v1.size(), 150u);
+  std::map<std::string, const FieldDescriptor*> now;
+  SchemaFields(RunConfig::descriptor(), "", &now);
+  for (const std::string& path : v1) {
+    ASSERT_TRUE(now.count(path)) << path << ": a field of version 1 is gone; files of version 1 "
+                                            "that give it would no longer load";
+    EXPECT_EQ(now[path]->options().GetExtension(since_version), 0u) << path;
+  }
+  std::set<std::string> added;
+  for (const auto& [path, f] : now) {
+    if (v1.count(path)) continue;
+    added.insert(path);
+    const uint32_t since = f->options().GetExtension(since_version);
+    EXPECT_GE(since, 2u) << path << ": a field added since version 1 needs (since_version)";
+    EXPECT_LE(since, kConfigFormatVersion) << path;
+    const bool has_default = f->options().HasExtension(default_value);
+    const bool absent_ok = f->options().GetExtension(may_be_absent);
+    EXPECT_TRUE(has_default != absent_ok)
+        << path << ": a field added since version 1 needs a (default_value), or (for a section) "
+                   "(may_be_absent), not both";
+    EXPECT_TRUE(!absent_ok || f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE) << path;
+  }
+  EXPECT_TRUE(added.count("format_version"));
+  EXPECT_TRUE(added.count("learn.final_learning_rate_fraction"));
+}
+
+// Clears every field that has a default, recursively; returns how many were set.
+int ClearDefaulted(google::protobuf::Message* m) {
+  int n = 0;
+  const Descriptor* d = m->GetDescriptor();
+  const google::protobuf::Reflection* r = m->GetReflection();
+  for (int i = 0; i < d->field_count(); ++i) {
+    const FieldDescriptor* f = d->field(i);
+    if (f->is_repeated() || !r->HasField(*m, f)) continue;
+    if (f->options().HasExtension(default_value) && f->name() != "format_version") {
+      r->ClearField(m, f);
+      ++n;
+    } else if (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE) {
+      n += ClearDefaulted(r->MutableMessage(m, f));
+    }
+  }
+  return n;
+}
+
+// Every default parses and passes the rules: the config of every section and every disturbance
+// part (configs/robust.pbtxt), each defaulted field left out, upgrades to a valid config whose
+// fields hold the schema's defaults (no shipped config sets them).
+TEST(ConfigSchema, EveryDefaultParsesAndPassesTheRules) {
+  auto full = LoadRunConfig("configs/robust.pbtxt", {"sim", "learn", "dist"});
+  ASSERT_TRUE(full.ok()) << full.message();
+  ASSERT_TRUE(full.value().sim().disturbances().has_randomisation());
+  RunConfig cleared = full.value();
+  ASSERT_GE(ClearDefaulted(&cleared), 1);
+  EXPECT_FALSE(ValidateRunConfig(cleared, {"sim", "learn", "dist"}, "cleared").ok());
+  auto up = UpgradeRunConfig(cleared, {"sim", "learn", "dist"}, "cleared");
+  ASSERT_TRUE(up.ok()) << up.message();
+  EXPECT_EQ(up.value().SerializeAsString(), full.value().SerializeAsString());
+  EXPECT_EQ(up.value().learn().final_learning_rate_fraction(), 0.0);
 }
 
 }  // namespace

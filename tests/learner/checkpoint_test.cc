@@ -259,16 +259,26 @@ TEST(Checkpoint, EveryKindOfDamagedStateIsRefusedNamingTheField) {
   }
 }
 
-TEST(Checkpoint, AnotherFormatVersionIsRefusedNamingBoth) {
+TEST(Checkpoint, ANewerFormatVersionIsRefusedNamingBoth) {
   learn::Envelope e;
   ASSERT_TRUE(e.ParseFromString(policy::EncodePolicy(Trained().policy())));
-  e.set_format_version(policy::kCheckpointFormatVersion + 1);
+  EXPECT_EQ(e.format_version(), policy::kPolicyFormatVersion);
+  e.set_format_version(policy::kPolicyFormatVersion + 1);
   StatusOr<policy::Policy> p = policy::DecodePolicy(e.SerializeAsString(), "future.pb");
   ASSERT_FALSE(p.ok());
-  EXPECT_NE(p.message().find("future.pb: format version " +
-                             std::to_string(policy::kCheckpointFormatVersion + 1) + ", this build reads " +
-                             std::to_string(policy::kCheckpointFormatVersion)),
+  EXPECT_EQ(p.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(p.message().find("future.pb: a policy file of format version " +
+                             std::to_string(policy::kPolicyFormatVersion + 1) +
+                             ", newer than this build reads (versions 1 to " +
+                             std::to_string(policy::kPolicyFormatVersion) + ")"),
             std::string::npos)
+      << p.message();
+  // No version at all is damage, not a version.
+  e.set_format_version(0);
+  p = policy::DecodePolicy(e.SerializeAsString(), "none.pb");
+  ASSERT_FALSE(p.ok());
+  EXPECT_EQ(p.code(), StatusCode::kCorruption);
+  EXPECT_NE(p.message().find("none.pb: a policy file without a format version"), std::string::npos)
       << p.message();
   // A payload that is not a policy, in a sound envelope.
   p = policy::DecodePolicy(policy::WrapPayload(policy::kPolicyKind, "\xff\xff\xff"), "garbled.pb");
