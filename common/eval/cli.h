@@ -17,7 +17,7 @@ namespace truav::eval {
 struct EvalArgs {
   std::string controller = "pid";          // "pid", or "policy" (set by --policy)
   std::string policy_path;                 // --policy: a policy file or a learner checkpoint
-  std::string config_path = "configs/paper.pbtxt";
+  std::string config_path = DataFilePath("configs/paper.pbtxt");  // a copy of configs/paper.pbtxt
   int episodes = 1000;
   uint64_t seed = 0;
   std::string initial = "random";          // "random" (Table 2) or "level"
@@ -56,7 +56,9 @@ StatusOr<std::unique_ptr<control::Controller>> MakeController(const EvalArgs& ar
                                                               int num_envs);
 
 // Validates, loads the config, runs the evaluation and writes summary.json, config.pbtxt,
-// steps.csv (and plot.png with --plot) into args.out_dir. Logs progress through spdlog.
+// finals.csv and steps_agg.csv (every episode, common/eval/tables.h), steps.csv (the first
+// --csv-episodes episodes) and plot.png (with --plot) into args.out_dir. Logs progress through
+// spdlog.
 Status RunEval(const EvalArgs& args, const ControllerFactory& factory = MakeController);
 
 }  // namespace truav::eval

@@ -26,8 +26,9 @@ inline constexpr char kLearnerKind[] = "truav.learner";
 
 // PolicyState: 1 (unchanged since formats were versioned; also the weights on the wire).
 inline constexpr uint32_t kPolicyFormatVersion = 1;
-// LearnerState: 2. 1: the state before config fields had defaults; 2: its config may hold fields
-// of config format 2 (learn.final_learning_rate_fraction).
+// LearnerState: 2. Version 1 is the state before formats had versions; version 2 adds
+// training_time_s (0 in a version 1 file) and a config of config format 2 (a version 1 file's
+// config lacks learn.final_learning_rate_fraction, which the reader fills with its default).
 inline constexpr uint32_t kLearnerFormatVersion = 2;
 
 // The format version this build writes (and the newest it reads) for `kind`; 0 for a kind it

@@ -60,6 +60,7 @@ TEST(CompatV1, TheKeptCheckpointIsOfVersion1AndLoadsWithTheDefaultsOfLaterFields
   StatusOr<Learner> l = LoadLearner(kV1Checkpoint);
   ASSERT_TRUE(l.ok()) << l.message();
   EXPECT_EQ(l.value().iteration(), 6);
+  EXPECT_EQ(l.value().training_time_s(), 0.0);  // not recorded in version 1
   EXPECT_TRUE(l.value().config().has_final_learning_rate_fraction());
   EXPECT_EQ(l.value().config().final_learning_rate_fraction(), 0.0);
   // Everything else is the file's, to the bit: the state written back is the stored one with the
