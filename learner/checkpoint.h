@@ -7,9 +7,9 @@
 // Every older version is read and upgraded in memory. Version 1 lacks what version 2 added:
 // training_time_s (read as 0: no time recorded) and the config fields of config format 2, which
 // Learner::FromProto fills with their schema defaults (config::UpgradeRunConfig), so a version 1
-// checkpoint resumes as the build that wrote it would have resumed it. Saving writes the current version. A later version
-// that changes more than adding fields with defaults adds its upgrade step to DecodeLearner, by
-// the envelope's format_version (policy::Unwrap).
+// checkpoint resumes as the build that wrote it would have resumed it. Saving writes the current
+// version. A later version that changes more than adding fields with defaults adds its upgrade
+// step to DecodeLearner, by the envelope's format_version (policy::Unwrap).
 #pragma once
 
 #include <string>

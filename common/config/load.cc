@@ -231,8 +231,10 @@ Status FillDefaults(pb::Message* m, FieldPath& path) {
     if (!r->HasField(*m, f) && f->options().HasExtension(default_value)) {
       const std::string& text = f->options().GetExtension(default_value);
       if (!pb::TextFormat::ParseFieldValueFromString(text, f, m) || !r->HasField(*m, f)) {
-        return Status::Internal("{}: the schema's default_value '{}' does not parse as this field's "
-                                "value (common/proto/truav)", PathName(path), text);
+        return Status::Internal(
+            "{}: the schema's default_value '{}' does not parse as this field's value "
+            "(common/proto/truav)",
+            PathName(path), text);
       }
     }
     if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE && r->HasField(*m, f)) {
@@ -262,7 +264,8 @@ Status Upgrade(RunConfig* config) {
 // sets a field of a later version than it declares.
 Status ParseOne(const std::string& text, ParsedFile& out) {
   if (const DeclaredVersion v = ScanDeclaredVersion(text); v.version > kConfigFormatVersion) {
-    return Status::InvalidArgument("{}:{}:{}: {}", out.name, v.line, v.column, VersionTooNew(v.version));
+    return Status::InvalidArgument("{}:{}:{}: {}", out.name, v.line, v.column,
+                                   VersionTooNew(v.version));
   }
   pb::TextFormat::Parser parser;
   FirstErrorCollector errors;
@@ -314,9 +317,15 @@ Status CheckComplete(const pb::Message& m, FieldPath& path, const Locator& where
     path.push_back(f);
     if (!r->HasField(m, f)) {
       if (f->options().HasExtension(default_value)) {
-        return Status::InvalidArgument("{}: {}: missing (its default {} is filled by the loader and by UpgradeRunConfig, not by ValidateRunConfig)", where.Where(path), PathName(path), f->options().GetExtension(default_value));
+        return Status::InvalidArgument(
+            "{}: {}: missing (its default {} is filled by the loader and by UpgradeRunConfig, "
+            "not by ValidateRunConfig)",
+            where.Where(path), PathName(path), f->options().GetExtension(default_value));
       }
-      return Status::InvalidArgument("{}: {}: missing (this field has no default: it must be given; see common/proto/truav/config.proto)", where.Where(path), PathName(path));
+      return Status::InvalidArgument(
+          "{}: {}: missing (this field has no default: it must be given; see "
+          "common/proto/truav/config.proto)",
+          where.Where(path), PathName(path));
     }
     if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE) {
       Status s = CheckComplete(r->GetMessage(m, f), path, where);
@@ -387,7 +396,9 @@ Status ValidateWith(const RunConfig& config, const std::vector<std::string>& req
   const pb::Reflection* r = config.GetReflection();
   if (config.has_format_version() &&
       (config.format_version() == 0 || config.format_version() > kConfigFormatVersion)) {
-    return Status::InvalidArgument("{}: format_version {}: this build reads 1 to {}", where.Where({}), config.format_version(), kConfigFormatVersion);
+    return Status::InvalidArgument("{}: format_version {}: this build reads 1 to {}",
+                                   where.Where({}), config.format_version(),
+                                   kConfigFormatVersion);
   }
   for (const std::string& name : required) {
     const pb::FieldDescriptor* f = d->FindFieldByName(name);

@@ -49,13 +49,15 @@ StatusOr<Unwrapped> Unwrap(const std::string& bytes, const std::string& name) {
   // The version before the checksum: a later version may guard its payload differently.
   if (const uint32_t newest = FormatVersion(e.kind()); newest != 0) {
     if (e.format_version() == 0) {
-      return Status::Corruption("{}: {} without a format version (damaged, or not written by "
-                                "truav)", name, KindName(e.kind()));
+      return Status::Corruption(
+          "{}: {} without a format version (damaged, or not written by truav)", name,
+          KindName(e.kind()));
     }
     if (e.format_version() > newest) {
-      return Status::InvalidArgument("{}: {} of format version {}, newer than this build reads "
-                                     "(versions 1 to {}): it was written by a newer truav",
-                                     name, KindName(e.kind()), e.format_version(), newest);
+      return Status::InvalidArgument(
+          "{}: {} of format version {}, newer than this build reads (versions 1 to {}): it was "
+          "written by a newer truav",
+          name, KindName(e.kind()), e.format_version(), newest);
     }
   }
   if (Fnv1a64(e.payload()) != e.checksum()) {

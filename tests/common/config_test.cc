@@ -381,8 +381,9 @@ TEST_F(ConfigFiles, OnlyAFieldWithADefaultMayBeLeftOut) {
       "given.pbtxt", {"learn"});
   ASSERT_TRUE(given.ok()) << given.message();
   EXPECT_EQ(given.value().learn().final_learning_rate_fraction(), 0.25);
-  Write("base.pbtxt", declared + PaperWith("  update_threads: 1\n",
-                                           "  update_threads: 1\n  final_learning_rate_fraction: 0.5\n"));
+  Write("base.pbtxt",
+        declared + PaperWith("  update_threads: 1\n",
+                             "  update_threads: 1\n  final_learning_rate_fraction: 0.5\n"));
   auto inherited = LoadRunConfig(Write("child.pbtxt", "base: \"base.pbtxt\"\n"), {"learn"});
   ASSERT_TRUE(inherited.ok()) << inherited.message();
   EXPECT_EQ(inherited.value().learn().final_learning_rate_fraction(), 0.5);

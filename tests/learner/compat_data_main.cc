@@ -10,15 +10,15 @@
 //   config_fields.txt: every field of this build's config schema (RunConfig), one dotted path a
 //     line.
 // tests/data/compat/README.md says how the run directory is made.
+#include <fmt/format.h>
+#include <google/protobuf/descriptor.h>
+
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
-#include <google/protobuf/descriptor.h>
 
 #include "common/random/rng.h"
 #include "learner/checkpoint.h"

@@ -241,7 +241,8 @@ TEST(FinalLearningRateFraction, AnnealsToItsFractionAndStaysThere) {
   EXPECT_DOUBLE_EQ(rate(0.1, total / 2), lr * (0.1 + 0.9 * (1.0 - (total / 2) / double(total))));
   EXPECT_EQ(rate(0.1, total), lr * 0.1);
   EXPECT_EQ(rate(0.1, 3 * total), lr * 0.1);
-  for (int64_t it : {int64_t{0}, int64_t{7}, int64_t{total / 3}, int64_t{total}, int64_t{2 * total}}) {
+  for (int64_t it :
+       {int64_t{0}, int64_t{7}, int64_t{total / 3}, int64_t{total}, int64_t{2 * total}}) {
     EXPECT_EQ(rate(0, it), lr * std::max(0.0, 1.0 - static_cast<double>(it) / total)) << it;
   }
   EXPECT_EQ(rate(1, total), lr);
