@@ -14,8 +14,11 @@
 namespace truav::learner {
 
 Learner::Learner(const config::LearnConfig& config)
-    : config_(config), algorithm_(MakeAlgorithm(config)), layout_(ActorCriticLayout::FromConfig(config)),
-      params_(layout_.num_params, 0.0f), grad_(layout_.num_params, 0.0f),
+    : config_(config),
+      algorithm_(MakeAlgorithm(config)),
+      layout_(ActorCriticLayout::FromConfig(config)),
+      params_(layout_.num_params, 0.0f),
+      grad_(layout_.num_params, 0.0f),
       adam_(layout_.num_params, config.adam_beta1(), config.adam_beta2(), config.adam_epsilon()),
       rng_(config.seed()),
       normalizer_(policy::kObsDim, config.normalize_observations(), config.observation_clip()),
@@ -32,7 +35,7 @@ void Learner::SyncPolicy() {
   std::vector<float> log_std(params_.begin() + layout_.log_std_offset,
                              params_.begin() + layout_.log_std_offset + policy::kActDim);
   policy_ = policy::Policy(layout_.policy, std::move(net), std::move(log_std), normalizer_,
-                   static_cast<uint64_t>(iteration_));
+                           static_cast<uint64_t>(iteration_));
 }
 
 double Learner::CurrentLearningRate() const {
@@ -68,7 +71,8 @@ void Learner::Prepare(const SegmentBatch& b, UpdateStats* stats) {
   boot_obs_.assign(b.last_obs.begin(), b.last_obs.end());
   for (int k = 0; k < N; ++k) {
     if (b.truncated[k] && !b.terminated[k]) {
-      boot_obs_.insert(boot_obs_.end(), b.final_obs.begin() + static_cast<size_t>(k) * policy::kObsDim,
+      boot_obs_.insert(boot_obs_.end(),
+                       b.final_obs.begin() + static_cast<size_t>(k) * policy::kObsDim,
                        b.final_obs.begin() + static_cast<size_t>(k + 1) * policy::kObsDim);
     }
   }
@@ -90,8 +94,8 @@ void Learner::Prepare(const SegmentBatch& b, UpdateStats* stats) {
   for (int s = 0; s < S; ++s) {
     const int o = s * T;
     Gae(T, config_.gamma(), config_.gae_lambda(), rewards_.data() + o, values_.data() + o,
-        b.terminated.data() + o, b.truncated.data() + o, boot_values_.data() + o,
-        ws.output()(0, s), adv_.data() + o, ret_.data() + o);
+        b.terminated.data() + o, b.truncated.data() + o, boot_values_.data() + o, ws.output()(0, s),
+        adv_.data() + o, ret_.data() + o);
   }
 
   // Explained variance of the values before the update.
@@ -171,7 +175,8 @@ bool Learner::Step(const SegmentBatch& b, const int* idx, int n, double lr, Upda
   for (int i = 0; i < n; ++i) {
     const int k = idx[i];
     for (int j = 0; j < policy::kActDim; ++j) {
-      mb_.actions(j, i) = static_cast<float>(b.actions[static_cast<size_t>(k) * policy::kActDim + j]);
+      mb_.actions(j, i) =
+          static_cast<float>(b.actions[static_cast<size_t>(k) * policy::kActDim + j]);
     }
     mb_.old_log_prob[i] = static_cast<float>(b.log_prob[k]);
     mb_.obs.col(i) = x_.col(k);
@@ -206,7 +211,8 @@ StatusOr<UpdateStats> Learner::Update(const SegmentBatch& b) {
   const int mbs = plan.minibatches;
   const int n = N / mbs;  // minibatch size; N % mbs rows (different each epoch) are left out
   if (n < 1) {
-    return Status::InvalidArgument("learner: batch of {} rows is smaller than learn.num_minibatches ({})", N, mbs);
+    return Status::InvalidArgument(
+        "learner: batch of {} rows is smaller than learn.num_minibatches ({})", N, mbs);
   }
   // The state before the update, restored if the update goes non-finite (a learning rate far too
   // high, say): the learner never holds, broadcasts or checkpoints non-finite parameters.
@@ -249,7 +255,10 @@ StatusOr<UpdateStats> Learner::Update(const SegmentBatch& b) {
     adam_ = adam_before;
     rng_ = rng_before;
     reward_scaler_ = scaler_before;
-    return Status::Internal("learner: the update of iteration {} gave a non-finite {} (learning rate {} too high?); the learner keeps the state of iteration {}", iteration_ + 1, bad, stats.learning_rate, iteration_);
+    return Status::Internal(
+        "learner: the update of iteration {} gave a non-finite {} (learning rate {} too high?); "
+        "the learner keeps the state of iteration {}",
+        iteration_ + 1, bad, stats.learning_rate, iteration_);
   }
   normalizer_.Update(b.obs.data(), N);
   ++iteration_;
@@ -283,18 +292,22 @@ StatusOr<Learner> Learner::FromProto(const learn::LearnerState& p) {
   StatusOr<policy::Policy> policy = policy::Policy::FromProto(p.policy());
   if (!policy.ok()) return policy.status().WithPrefix("learner");
   if (!(policy.value().shape() == l.layout_.policy)) {
-    return Status::InvalidArgument("learner.policy: network shape does not match learner.config.policy_net");
+    return Status::InvalidArgument(
+        "learner.policy: network shape does not match learner.config.policy_net");
   }
   policy::MlpShape value_shape;
-  StatusOr<std::vector<float>> value = policy::MlpFromProto(p.value_net(), policy::kObsDim, 1, "learner.value_net",
-                                                    &value_shape);
+  StatusOr<std::vector<float>> value =
+      policy::MlpFromProto(p.value_net(), policy::kObsDim, 1, "learner.value_net", &value_shape);
   if (!value.ok()) return value.status();
   if (!(value_shape == l.layout_.value)) {
-    return Status::InvalidArgument("learner.value_net: network shape does not match learner.config.value_net");
+    return Status::InvalidArgument(
+        "learner.value_net: network shape does not match learner.config.value_net");
   }
   const int np = l.layout_.num_params;
   if (p.adam_m_size() != np || p.adam_v_size() != np) {
-    return Status::InvalidArgument("learner.adam: {} and {} moments, expected {} (the parameter count)", p.adam_m_size(), p.adam_v_size(), np);
+    return Status::InvalidArgument(
+        "learner.adam: {} and {} moments, expected {} (the parameter count)", p.adam_m_size(),
+        p.adam_v_size(), np);
   }
   Eigen::VectorXf m(np), v(np);
   for (int i = 0; i < np; ++i) {
@@ -310,14 +323,15 @@ StatusOr<Learner> Learner::FromProto(const learn::LearnerState& p) {
   if (!std::isfinite(p.training_time_s()) || p.training_time_s() < 0) {
     return Status::InvalidArgument("learner.training_time_s: must be finite and >= 0");
   }
-  if (p.rng_state_size() != 4 || (p.rng_state(0) | p.rng_state(1) | p.rng_state(2) |
-                                  p.rng_state(3)) == 0) {
+  if (p.rng_state_size() != 4 ||
+      (p.rng_state(0) | p.rng_state(1) | p.rng_state(2) | p.rng_state(3)) == 0) {
     return Status::InvalidArgument("learner.rng_state: must be 4 words, not all zero");
   }
   if (Status s = l.reward_scaler_.FromProto(p.reward_scaler()); !s.ok()) return s;
   const policy::Policy& pol = policy.value();
   std::copy(pol.params().begin(), pol.params().end(), l.params_.begin());
-  std::copy(pol.log_std().begin(), pol.log_std().end(), l.params_.begin() + l.layout_.log_std_offset);
+  std::copy(pol.log_std().begin(), pol.log_std().end(),
+            l.params_.begin() + l.layout_.log_std_offset);
   std::copy(value.value().begin(), value.value().end(), l.params_.begin() + l.layout_.value_offset);
   l.normalizer_ = pol.normalizer();
   l.adam_.Set(p.adam_steps(), m, v);

@@ -66,7 +66,8 @@ StatusOr<std::string> Get(const truav::config::RunConfig& config, const std::str
     if (f->is_repeated()) return error(walked + " is a list; --get prints single values only");
     const pb::Reflection* r = m->GetReflection();
     if (!r->HasField(*m, f)) {
-      return error("not set: " + walked + " is absent from the config and its bases (a section "
+      return error("not set: " + walked +
+                   " is absent from the config and its bases (a section "
                    "the config may leave out)");
     }
     const bool last = i + 1 == parts.size();
@@ -82,18 +83,29 @@ StatusOr<std::string> Get(const truav::config::RunConfig& config, const std::str
       }
       continue;
     }
-    if (!last) return error(walked + " is a value, not a section: it has no field '" + parts[i + 1] + "'");
+    if (!last)
+      return error(walked + " is a value, not a section: it has no field '" + parts[i + 1] + "'");
     switch (f->cpp_type()) {
-      case pb::FieldDescriptor::CPPTYPE_INT32: return std::to_string(r->GetInt32(*m, f));
-      case pb::FieldDescriptor::CPPTYPE_INT64: return std::to_string(r->GetInt64(*m, f));
-      case pb::FieldDescriptor::CPPTYPE_UINT32: return std::to_string(r->GetUInt32(*m, f));
-      case pb::FieldDescriptor::CPPTYPE_UINT64: return std::to_string(r->GetUInt64(*m, f));
-      case pb::FieldDescriptor::CPPTYPE_DOUBLE: return Shortest(r->GetDouble(*m, f));
-      case pb::FieldDescriptor::CPPTYPE_FLOAT: return Shortest(r->GetFloat(*m, f));
-      case pb::FieldDescriptor::CPPTYPE_BOOL: return std::string(r->GetBool(*m, f) ? "true" : "false");
-      case pb::FieldDescriptor::CPPTYPE_ENUM: return r->GetEnum(*m, f)->name();
-      case pb::FieldDescriptor::CPPTYPE_STRING: return r->GetString(*m, f);
-      case pb::FieldDescriptor::CPPTYPE_MESSAGE: break;  // handled above
+      case pb::FieldDescriptor::CPPTYPE_INT32:
+        return std::to_string(r->GetInt32(*m, f));
+      case pb::FieldDescriptor::CPPTYPE_INT64:
+        return std::to_string(r->GetInt64(*m, f));
+      case pb::FieldDescriptor::CPPTYPE_UINT32:
+        return std::to_string(r->GetUInt32(*m, f));
+      case pb::FieldDescriptor::CPPTYPE_UINT64:
+        return std::to_string(r->GetUInt64(*m, f));
+      case pb::FieldDescriptor::CPPTYPE_DOUBLE:
+        return Shortest(r->GetDouble(*m, f));
+      case pb::FieldDescriptor::CPPTYPE_FLOAT:
+        return Shortest(r->GetFloat(*m, f));
+      case pb::FieldDescriptor::CPPTYPE_BOOL:
+        return std::string(r->GetBool(*m, f) ? "true" : "false");
+      case pb::FieldDescriptor::CPPTYPE_ENUM:
+        return r->GetEnum(*m, f)->name();
+      case pb::FieldDescriptor::CPPTYPE_STRING:
+        return r->GetString(*m, f);
+      case pb::FieldDescriptor::CPPTYPE_MESSAGE:
+        break;  // handled above
     }
     return error("unsupported field type");
   }
@@ -103,12 +115,14 @@ StatusOr<std::string> Get(const truav::config::RunConfig& config, const std::str
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Print fields of a truav run config, its base chain resolved and validated by the "
-               "loader: one value per --get, one per line"};
+  CLI::App app{
+      "Print fields of a truav run config, its base chain resolved and validated by the "
+      "loader: one value per --get, one per line"};
   std::vector<std::string> fields;
   std::string path;
-  app.add_option("--get", fields, "Dotted field path, e.g. learn.seed or sim.airframe.mass_kg; "
-                                  "repeat for several")
+  app.add_option("--get", fields,
+                 "Dotted field path, e.g. learn.seed or sim.airframe.mass_kg; "
+                 "repeat for several")
       ->required()
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);

@@ -4,7 +4,11 @@ namespace truav::config {
 
 RuleSet LearnRules() {
   RuleSet r;
-#define G(expr) [](const RunConfig& c) -> double { const LearnConfig& l = c.learn(); return (expr); }
+#define G(expr)                       \
+  [](const RunConfig& c) -> double {  \
+    const LearnConfig& l = c.learn(); \
+    return (expr);                    \
+  }
   r.InRange("learn.policy_net.hidden_width", G(l.policy_net().hidden_width()), 1, 4096);
   r.InRange("learn.policy_net.hidden_layers", G(l.policy_net().hidden_layers()), 1, 16);
   r.InRange("learn.value_net.hidden_width", G(l.value_net().hidden_width()), 1, 4096);
@@ -12,12 +16,14 @@ RuleSet LearnRules() {
   r.InRange("learn.initial_log_std", G(l.initial_log_std()), -5, 2);
   r.Positive("learn.learning_rate", G(l.learning_rate()));
   r.InRange("learn.total_iterations", G(l.total_iterations()), 1, 1e9);
-  r.Add("learn.adam_beta1", G(l.adam_beta1()),
-        [](const RunConfig& c) { return c.learn().adam_beta1() >= 0 && c.learn().adam_beta1() < 1; },
-        "must be in [0, 1)");
-  r.Add("learn.adam_beta2", G(l.adam_beta2()),
-        [](const RunConfig& c) { return c.learn().adam_beta2() >= 0 && c.learn().adam_beta2() < 1; },
-        "must be in [0, 1)");
+  r.Add(
+      "learn.adam_beta1", G(l.adam_beta1()),
+      [](const RunConfig& c) { return c.learn().adam_beta1() >= 0 && c.learn().adam_beta1() < 1; },
+      "must be in [0, 1)");
+  r.Add(
+      "learn.adam_beta2", G(l.adam_beta2()),
+      [](const RunConfig& c) { return c.learn().adam_beta2() >= 0 && c.learn().adam_beta2() < 1; },
+      "must be in [0, 1)");
   r.Positive("learn.adam_epsilon", G(l.adam_epsilon()));
   r.Positive("learn.max_grad_norm", G(l.max_grad_norm()));
   r.InRange("learn.gamma", G(l.gamma()), 0, 1);
@@ -34,12 +40,13 @@ RuleSet LearnRules() {
   r.InRange("learn.update_threads", G(l.update_threads()), 1, 256);
   r.InRange("learn.steps_per_rollout", G(l.steps_per_rollout()), 1, 1e6);
   r.InRange("learn.final_learning_rate_fraction", G(l.final_learning_rate_fraction()), 0, 1);
-  r.Add("learn.num_minibatches", G(l.num_minibatches()),
-        [](const RunConfig& c) {
-          const LearnConfig& l = c.learn();
-          return static_cast<double>(l.num_envs()) * l.steps_per_rollout() >= l.num_minibatches();
-        },
-        "must not exceed the batch size num_envs * steps_per_rollout");
+  r.Add(
+      "learn.num_minibatches", G(l.num_minibatches()),
+      [](const RunConfig& c) {
+        const LearnConfig& l = c.learn();
+        return static_cast<double>(l.num_envs()) * l.steps_per_rollout() >= l.num_minibatches();
+      },
+      "must not exceed the batch size num_envs * steps_per_rollout");
 #undef G
   return r;
 }

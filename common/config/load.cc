@@ -1,7 +1,5 @@
 #include "common/config/load.h"
 
-#include "common/config/rules.h"
-
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 #include <google/protobuf/text_format.h>
@@ -15,6 +13,8 @@
 #include <set>
 #include <sstream>
 #include <vector>
+
+#include "common/config/rules.h"
 
 namespace truav::config {
 namespace {
@@ -62,8 +62,8 @@ bool LocateIn(const ParsedFile& file, const FieldPath& path, std::string* where)
     } else if (tree) {
       pb::TextFormat::ParseLocation loc = tree->GetLocation(path[i], -1);
       if (loc.line >= 0) {
-        *where = file.name + ":" + std::to_string(loc.line + 1) + ":" +
-                 std::to_string(loc.column + 1);
+        *where =
+            file.name + ":" + std::to_string(loc.line + 1) + ":" + std::to_string(loc.column + 1);
         return true;
       }
     }
@@ -184,8 +184,10 @@ StatusOr<uint32_t> FileVersion(const ParsedFile& file) {
   LocateIn(file, {RunConfig::descriptor()->FindFieldByName("format_version")}, &where);
   const uint32_t v = file.message.format_version();
   if (v == 0) {
-    return Status::InvalidArgument("{}: format_version: must be >= 1 (got 0; a file without "
-                                   "format_version is version 1)", where);
+    return Status::InvalidArgument(
+        "{}: format_version: must be >= 1 (got 0; a file without "
+        "format_version is version 1)",
+        where);
   }
   if (v > kConfigFormatVersion) return Status::InvalidArgument("{}: {}", where, VersionTooNew(v));
   return v;
@@ -282,8 +284,9 @@ Status ParseOne(const std::string& text, ParsedFile& out) {
       for (int i = 0; i <= at && std::getline(lines, quoted); ++i) {
       }
       const size_t first = quoted.find_first_not_of(" \t");
-      return Status::InvalidArgument("{}:{}{}", out.name, brace, (first != std::string::npos ? "  [in: " + quoted.substr(first) + "]"
-                                                       : ""));
+      return Status::InvalidArgument(
+          "{}:{}{}", out.name, brace,
+          (first != std::string::npos ? "  [in: " + quoted.substr(first) + "]" : ""));
     }
     std::string message = out.name + ":" + (errors.error.empty() ? "parse error" : errors.error);
     // Quote the offending line, so the field is named even when the parser's message is
@@ -338,7 +341,8 @@ Status CheckComplete(const pb::Message& m, FieldPath& path, const Locator& where
     } else if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_ENUM) {
       int v = r->GetEnumValue(m, f);
       if (v == 0 || f->enum_type()->FindValueByNumber(v) == nullptr) {
-        return Status::InvalidArgument("{}: {}: unknown or unspecified value {}", where.Where(path), PathName(path), v);
+        return Status::InvalidArgument("{}: {}: unknown or unspecified value {}", where.Where(path),
+                                       PathName(path), v);
       }
     }
     path.pop_back();
@@ -385,7 +389,10 @@ Status CheckInertia(const RunConfig& c, const Locator& where) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(J);
   if (eig.eigenvalues().minCoeff() <= 0) {
     FieldPath p = Resolve("sim.airframe.ixx_kg_m2");
-    return Status::InvalidArgument("{}: sim.airframe.i*_kg_m2: inertia tensor must be positive definite (smallest eigenvalue {})", where.Where(p), Num(eig.eigenvalues().minCoeff()));
+    return Status::InvalidArgument(
+        "{}: sim.airframe.i*_kg_m2: inertia tensor must be positive definite (smallest eigenvalue "
+        "{})",
+        where.Where(p), Num(eig.eigenvalues().minCoeff()));
   }
   return Status::Ok();
 }
@@ -397,13 +404,14 @@ Status ValidateWith(const RunConfig& config, const std::vector<std::string>& req
   if (config.has_format_version() &&
       (config.format_version() == 0 || config.format_version() > kConfigFormatVersion)) {
     return Status::InvalidArgument("{}: format_version {}: this build reads 1 to {}",
-                                   where.Where({}), config.format_version(),
-                                   kConfigFormatVersion);
+                                   where.Where({}), config.format_version(), kConfigFormatVersion);
   }
   for (const std::string& name : required) {
     const pb::FieldDescriptor* f = d->FindFieldByName(name);
     if (f == nullptr || !r->HasField(config, f)) {
-      return Status::InvalidArgument("{}: missing section '{}' (this program needs it; see common/proto/truav/config.proto)", where.Where({}), name);
+      return Status::InvalidArgument(
+          "{}: missing section '{}' (this program needs it; see common/proto/truav/config.proto)",
+          where.Where({}), name);
     }
   }
   // Every field of a present section must be given.
@@ -420,7 +428,8 @@ Status ValidateWith(const RunConfig& config, const std::vector<std::string>& req
     for (const Rule& rule : rules.rules()) {
       if (!rule.ok(config)) {
         FieldPath p = Resolve(rule.field);
-        return Status::InvalidArgument("{}: {}: {} (got {})", where.Where(p), PathName(p), rule.requirement, Num(rule.value(config)));
+        return Status::InvalidArgument("{}: {}: {} (got {})", where.Where(p), PathName(p),
+                                       rule.requirement, Num(rule.value(config)));
       }
     }
   }
@@ -481,7 +490,8 @@ StatusOr<RunConfig> LoadRunConfig(const std::string& path,
     }
     StatusOr<std::string> text = ReadFile(current);
     if (!text.ok()) {
-      if (!chain.empty()) return Status::InvalidArgument("{}: base: {}", chain.back().name, text.message());
+      if (!chain.empty())
+        return Status::InvalidArgument("{}: base: {}", chain.back().name, text.message());
       return text.status();
     }
     ParsedFile file;

@@ -11,10 +11,10 @@
 namespace truav::config {
 
 struct Rule {
-  std::string field;                             // dotted path from RunConfig, e.g. "sim.airframe.mass_kg"
-  std::function<bool(const RunConfig&)> ok;      // true when the value is acceptable
-  std::string requirement;                       // e.g. "must be > 0"
-  std::function<double(const RunConfig&)> value; // the value, quoted in the error
+  std::string field;  // dotted path from RunConfig, e.g. "sim.airframe.mass_kg"
+  std::function<bool(const RunConfig&)> ok;       // true when the value is acceptable
+  std::string requirement;                        // e.g. "must be > 0"
+  std::function<double(const RunConfig&)> value;  // the value, quoted in the error
 };
 
 // Builds rule sets tersely: RuleSet r; r.Positive("sim.airframe.mass_kg", [](auto& c){...});
@@ -22,13 +22,16 @@ class RuleSet {
  public:
   using Getter = std::function<double(const RunConfig&)>;
   void Positive(std::string field, Getter get) {
-    Add(std::move(field), get, [get](const RunConfig& c) { return get(c) > 0; }, "must be > 0");
+    Add(
+        std::move(field), get, [get](const RunConfig& c) { return get(c) > 0; }, "must be > 0");
   }
   void NonNegative(std::string field, Getter get) {
-    Add(std::move(field), get, [get](const RunConfig& c) { return get(c) >= 0; }, "must be >= 0");
+    Add(
+        std::move(field), get, [get](const RunConfig& c) { return get(c) >= 0; }, "must be >= 0");
   }
   void InRange(std::string field, Getter get, double lo, double hi) {
-    Add(std::move(field), get,
+    Add(
+        std::move(field), get,
         [get, lo, hi](const RunConfig& c) { return get(c) >= lo && get(c) <= hi; },
         "must be in [" + Fmt(lo) + ", " + Fmt(hi) + "]");
   }
@@ -40,15 +43,17 @@ class RuleSet {
   // `given` says the section is there.
   using Given = std::function<bool(const RunConfig&)>;
   void InRangeWhen(Given given, std::string field, Getter get, double lo, double hi) {
-    Add(std::move(field), get,
+    Add(
+        std::move(field), get,
         [given, get, lo, hi](const RunConfig& c) {
           return !given(c) || (get(c) >= lo && get(c) <= hi);
         },
         "must be in [" + Fmt(lo) + ", " + Fmt(hi) + "]");
   }
-  void AddWhen(Given given, std::string field, Getter get,
-               std::function<bool(const RunConfig&)> ok, std::string requirement) {
-    Add(std::move(field), get, [given, ok](const RunConfig& c) { return !given(c) || ok(c); },
+  void AddWhen(Given given, std::string field, Getter get, std::function<bool(const RunConfig&)> ok,
+               std::string requirement) {
+    Add(
+        std::move(field), get, [given, ok](const RunConfig& c) { return !given(c) || ok(c); },
         std::move(requirement));
   }
   const std::vector<Rule>& rules() const { return rules_; }

@@ -262,14 +262,30 @@ void Wire<PolicyWeights>::FromWire(const C& c, PolicyWeights* m) {
 // ---------------------------------------------------------------------------------------------
 // ActorStatus
 
+// clang-format off (one field per line; clang-format does not settle on a layout of these)
 #define TRUAV_STATUS_DOUBLES(X) \
   X(env_steps_per_s)            \
-  X(return_mean) X(return_std) X(return_min) X(return_max) X(episode_length_mean) X(success_rate)
-#define TRUAV_STATUS_OTHERS(X)                                                                   \
-  X(actor_id)                                                                                    \
-  X(pid) X(num_envs) X(env_steps) X(episodes) X(segments_sent) X(policy_version) X(return_count) \
-      X(messages_rejected) X(weights_invalid) X(weights_undecodable) X(weights_not_newer)        \
-          X(segments_failed)
+  X(return_mean)                \
+  X(return_std)                 \
+  X(return_min)                 \
+  X(return_max)                 \
+  X(episode_length_mean)        \
+  X(success_rate)
+#define TRUAV_STATUS_OTHERS(X) \
+  X(actor_id)                  \
+  X(pid)                       \
+  X(num_envs)                  \
+  X(env_steps)                 \
+  X(episodes)                  \
+  X(segments_sent)             \
+  X(policy_version)            \
+  X(return_count)              \
+  X(messages_rejected)         \
+  X(weights_invalid)           \
+  X(weights_undecodable)       \
+  X(weights_not_newer)         \
+  X(segments_failed)
+// clang-format on
 
 void Wire<ActorStatus>::ToWire(const ActorStatus& m, std::string_view run_tag, int64_t now_ns,
                                C* c) {
@@ -311,18 +327,43 @@ void Wire<ActorStatus>::FromWire(const C& c, ActorStatus* m) {
 // ---------------------------------------------------------------------------------------------
 // LearnerMetrics
 
-#define TRUAV_METRICS_DOUBLES(X)                                                                  \
-  X(return_mean)                                                                                  \
-  X(return_std) X(return_min) X(return_max) X(episode_length_mean) X(success_rate) X(policy_loss) \
-      X(value_loss) X(entropy) X(approx_kl) X(clip_fraction) X(explained_variance)                \
-          X(learning_rate) X(env_steps_per_s) X(time_wait_s) X(time_update_s) X(time_dds_s)       \
-              X(wall_time_s)
-#define TRUAV_METRICS_OTHERS(X)                                                                   \
-  X(iteration)                                                                                    \
-  X(env_steps) X(policy_version) X(episodes) X(actors_alive) X(segments_used) X(segments_dropped) \
-      X(segments_invalid) X(segments_stale) X(segments_ahead) X(segments_duplicate)               \
-          X(segments_seq_jump) X(segments_wrong_shape) X(segments_logprob_mismatch)               \
-              X(status_invalid)
+// clang-format off (one field per line)
+#define TRUAV_METRICS_DOUBLES(X) \
+  X(return_mean)                 \
+  X(return_std)                  \
+  X(return_min)                  \
+  X(return_max)                  \
+  X(episode_length_mean)         \
+  X(success_rate)                \
+  X(policy_loss)                 \
+  X(value_loss)                  \
+  X(entropy)                     \
+  X(approx_kl)                   \
+  X(clip_fraction)               \
+  X(explained_variance)          \
+  X(learning_rate)               \
+  X(env_steps_per_s)             \
+  X(time_wait_s)                 \
+  X(time_update_s)               \
+  X(time_dds_s)                  \
+  X(wall_time_s)
+#define TRUAV_METRICS_OTHERS(X) \
+  X(iteration)                  \
+  X(env_steps)                  \
+  X(policy_version)             \
+  X(episodes)                   \
+  X(actors_alive)               \
+  X(segments_used)              \
+  X(segments_dropped)           \
+  X(segments_invalid)           \
+  X(segments_stale)             \
+  X(segments_ahead)             \
+  X(segments_duplicate)         \
+  X(segments_seq_jump)          \
+  X(segments_wrong_shape)       \
+  X(segments_logprob_mismatch)  \
+  X(status_invalid)
+// clang-format on
 
 void Wire<LearnerMetrics>::ToWire(const LearnerMetrics& m, std::string_view run_tag, int64_t now_ns,
                                   C* c) {

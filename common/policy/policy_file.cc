@@ -127,9 +127,10 @@ StatusOr<Policy> LoadAnyPolicy(const std::string& path) {
     if (!policy.ok()) return policy.status().WithPrefix(path + ": learner checkpoint's policy");
     return policy;
   }
-  return Status::InvalidArgument("{}: holds '{}', neither a policy ('{}') nor a learner checkpoint "
-                                 "('{}')",
-                                 path, u.kind, kPolicyKind, kLearnerKind);
+  return Status::InvalidArgument(
+      "{}: holds '{}', neither a policy ('{}') nor a learner checkpoint "
+      "('{}')",
+      path, u.kind, kPolicyKind, kLearnerKind);
 }
 
 }  // namespace truav::policy

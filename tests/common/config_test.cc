@@ -1,8 +1,6 @@
 // Loading and validating config files: every error names the file, the line and the field.
 // Versions and defaults: a kept run config of version 1 loads, a newer version is refused, and
 // the schema keeps its rule that every field added since version 1 has a default.
-#include "common/config/load.h"
-
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/text_format.h>
 #include <gtest/gtest.h>
@@ -13,6 +11,8 @@
 #include <map>
 #include <regex>
 #include <set>
+
+#include "common/config/load.h"
 #include "tests/common/temp_dir.h"
 
 namespace truav::config {
@@ -60,7 +60,8 @@ TEST_F(ConfigFiles, PaperConfigLoadsWithTable2And3Values) {
   EXPECT_EQ(s.episode().max_steps(), 200);
   EXPECT_EQ(s.integration().control_step_s(), 0.02);
   EXPECT_EQ(s.motors().max_thrust_fraction_of_weight(), 0.3);
-  EXPECT_NEAR(s.episode().initial().euler_max_abs_rad() * 180 / 3.14159265358979323846, 30.0, 1e-12);
+  EXPECT_NEAR(s.episode().initial().euler_max_abs_rad() * 180 / 3.14159265358979323846, 30.0,
+              1e-12);
 }
 
 // Every shipped config loads whole, and the paper's experiments keep Table 3's reward exactly.
@@ -117,8 +118,9 @@ TEST_F(ConfigFiles, UnknownFieldIsRefusedWithItsName) {
   auto c = LoadRunConfig(Write("bad.pbtxt", text));
   ASSERT_FALSE(c.ok());
   EXPECT_NE(c.message().find("wingspan_typo"), std::string::npos) << c.message();
-  EXPECT_NE(c.message().find(std::string(":") + std::to_string(LineOf(text, "wingspan_typo")) + ":"),
-            std::string::npos)
+  EXPECT_NE(
+      c.message().find(std::string(":") + std::to_string(LineOf(text, "wingspan_typo")) + ":"),
+      std::string::npos)
       << c.message();
 }
 
@@ -181,18 +183,19 @@ INSTANTIATE_TEST_SUITE_P(
         BadValue{"substeps: 3", "substeps: 0", "sim.integration.substeps: must be in [1, 1000]"},
         BadValue{"tilt_schedule: TILT_LINEAR", "tilt_schedule: TILT_SCHEDULE_UNSPECIFIED",
                  "sim.episode.tilt_schedule: unknown or unspecified"},
-        BadValue{"tilt_schedule: TILT_LINEAR", "tilt_schedule: 17",
-                 "sim.episode.tilt_schedule"},
+        BadValue{"tilt_schedule: TILT_LINEAR", "tilt_schedule: 17", "sim.episode.tilt_schedule"},
         BadValue{"variant: REWARD_PROPOSED", "variant: 0", "sim.reward.variant"},
         BadValue{"wing_area_m2: 0.50", "wing_area_m2: -0.5", "sim.aero.wing_area_m2: must be > 0"},
         BadValue{"z_max_m: 15", "z_max_m: -1", "sim.episode.bounds.z_max_m"},
         BadValue{"max_steps: 200", "max_steps: 0", "sim.episode.max_steps"},
         // Finite but absurd physics is refused too (it would only give NaN results).
-        BadValue{"mass_kg: 2.0", "mass_kg: 1e300", "sim.airframe.mass_kg: must be in [0.001, 10000]"},
+        BadValue{"mass_kg: 2.0", "mass_kg: 1e300",
+                 "sim.airframe.mass_kg: must be in [0.001, 10000]"},
         BadValue{"mass_kg: 2.0", "mass_kg: 1e-300", "sim.airframe.mass_kg: must be in"},
         BadValue{"control_step_s: 0.02", "control_step_s: 1e6",
                  "sim.integration.control_step_s: must be in"},
-        BadValue{"ixx_kg_m2: 0.13", "ixx_kg_m2: 1e5", "sim.airframe.ixx_kg_m2: must be at most 10000"},
+        BadValue{"ixx_kg_m2: 0.13", "ixx_kg_m2: 1e5",
+                 "sim.airframe.ixx_kg_m2: must be at most 10000"},
         BadValue{"wing_area_m2: 0.50", "wing_area_m2: 1e9", "sim.aero.wing_area_m2: must be in"},
         // The hold terms belong to REWARD_TRUAV: the paper's variants keep Table 3's reward.
         BadValue{"k_position: 0", "k_position: 0.1", "sim.reward.k_position: must be 0 unless"},
@@ -224,16 +227,16 @@ TEST_F(ConfigFiles, UnknownEnumNameIsASyntaxError) {
 
 TEST_F(ConfigFiles, BaseChainOverridesFieldsAndLocatesErrorsInTheRightFile) {
   const std::string base = Write("base.pbtxt", ReadPaper());
-  const std::string child =
-      Write("child.pbtxt", "base: \"base.pbtxt\"\nsim {\n  reward { variant: REWARD_STANDARD }\n}\n");
+  const std::string child = Write(
+      "child.pbtxt", "base: \"base.pbtxt\"\nsim {\n  reward { variant: REWARD_STANDARD }\n}\n");
   auto c = LoadRunConfig(child);
   ASSERT_TRUE(c.ok()) << c.message();
   EXPECT_EQ(c.value().sim().reward().variant(), REWARD_STANDARD);
   EXPECT_EQ(c.value().sim().reward().c_psi(), -0.067);  // inherited
   EXPECT_FALSE(c.value().has_base());
 
-  const std::string bad = Write("bad_child.pbtxt",
-                                "base: \"base.pbtxt\"\nsim {\n  airframe {\n    mass_kg: -3\n  }\n}\n");
+  const std::string bad = Write(
+      "bad_child.pbtxt", "base: \"base.pbtxt\"\nsim {\n  airframe {\n    mass_kg: -3\n  }\n}\n");
   auto d = LoadRunConfig(bad);
   ASSERT_FALSE(d.ok());
   EXPECT_EQ(d.message().rfind(bad + ":4:", 0), 0u) << d.message();
@@ -242,8 +245,9 @@ TEST_F(ConfigFiles, BaseChainOverridesFieldsAndLocatesErrorsInTheRightFile) {
 // A missing '}' is named where the unclosed block opens, not as the next block being an unknown
 // field of this one.
 TEST_F(ConfigFiles, MissingClosingBraceNamesTheUnclosedBlock) {
-  const std::string text = "# learn { is not code\nsim {\n  airframe {\n    mass_kg: 2.0\n"
-                           "    name: \"a { b\"\n  \nlearn {\n  seed: 1\n}\n";
+  const std::string text =
+      "# learn { is not code\nsim {\n  airframe {\n    mass_kg: 2.0\n"
+      "    name: \"a { b\"\n  \nlearn {\n  seed: 1\n}\n";
   const std::string path = Write("unclosed.pbtxt", text);
   auto c = LoadRunConfig(path);
   ASSERT_FALSE(c.ok());
@@ -331,9 +335,9 @@ TEST_F(ConfigFiles, AKeptVersion1RunConfigLoadsWithTheDefaultsOfLaterFields) {
 // versions and where the file says it, even when it holds a field this build does not know.
 TEST_F(ConfigFiles, ANewerFormatVersionIsRefusedNamingBothVersions) {
   const std::string newer = std::to_string(kConfigFormatVersion + 1);
-  const std::string path = Write(
-      "future.pbtxt", "# from a newer truav\nformat_version: " + newer + "\n" +
-                          PaperWith("mass_kg: 2.0", "mass_kg: 2.0\n    rotor_count: 6"));
+  const std::string path =
+      Write("future.pbtxt", "# from a newer truav\nformat_version: " + newer + "\n" +
+                                PaperWith("mass_kg: 2.0", "mass_kg: 2.0\n    rotor_count: 6"));
   auto c = LoadRunConfig(path);
   ASSERT_FALSE(c.ok());
   EXPECT_EQ(c.code(), StatusCode::kInvalidArgument);
@@ -346,8 +350,7 @@ TEST_F(ConfigFiles, ANewerFormatVersionIsRefusedNamingBothVersions) {
   const std::string child = Write("child.pbtxt", "base: \"future.pbtxt\"\n");
   auto b = LoadRunConfig(child);
   ASSERT_FALSE(b.ok());
-  EXPECT_EQ(b.message().rfind(path + ":2:1: config format version " + newer, 0), 0u)
-      << b.message();
+  EXPECT_EQ(b.message().rfind(path + ":2:1: config format version " + newer, 0), 0u) << b.message();
   // Given as text, and as a config stored elsewhere (UpgradeRunConfig).
   auto t = ParseRunConfig("format_version: " + newer + "\n" + ReadPaper(), "given.pbtxt");
   ASSERT_FALSE(t.ok());
@@ -443,10 +446,10 @@ TEST_F(ConfigFiles, AFieldOfALaterVersionNeedsTheFileToDeclareThatVersion) {
   EXPECT_EQ(declared.value().learn().final_learning_rate_fraction(), 0.1);
   // Each file of a chain declares its own version: a version 2 child over a version 1 base.
   Write("paper_v1.pbtxt", ReadPaper());
-  auto chain = LoadRunConfig(
-      Write("child.pbtxt", "format_version: 2\nbase: \"paper_v1.pbtxt\"\n"
-                           "learn { final_learning_rate_fraction: 0.2 }\n"),
-      {"learn"});
+  auto chain = LoadRunConfig(Write("child.pbtxt",
+                                   "format_version: 2\nbase: \"paper_v1.pbtxt\"\n"
+                                   "learn { final_learning_rate_fraction: 0.2 }\n"),
+                             {"learn"});
   ASSERT_TRUE(chain.ok()) << chain.message();
   EXPECT_EQ(chain.value().learn().final_learning_rate_fraction(), 0.2);
 }
@@ -478,8 +481,9 @@ TEST(ConfigSchema, EveryFieldAddedSinceVersion1HasItsVersionAndADefault) {
   std::map<std::string, const FieldDescriptor*> now;
   SchemaFields(RunConfig::descriptor(), "", &now);
   for (const std::string& path : v1) {
-    ASSERT_TRUE(now.count(path)) << path << ": a field of version 1 is gone; files of version 1 "
-                                            "that give it would no longer load";
+    ASSERT_TRUE(now.count(path)) << path
+                                 << ": a field of version 1 is gone; files of version 1 "
+                                    "that give it would no longer load";
     EXPECT_EQ(now[path]->options().GetExtension(since_version), 0u) << path;
   }
   std::set<std::string> added;
@@ -492,8 +496,9 @@ TEST(ConfigSchema, EveryFieldAddedSinceVersion1HasItsVersionAndADefault) {
     const bool has_default = f->options().HasExtension(default_value);
     const bool absent_ok = f->options().GetExtension(may_be_absent);
     EXPECT_TRUE(has_default != absent_ok)
-        << path << ": a field added since version 1 needs a (default_value), or (for a section) "
-                   "(may_be_absent), not both";
+        << path
+        << ": a field added since version 1 needs a (default_value), or (for a section) "
+           "(may_be_absent), not both";
     EXPECT_TRUE(!absent_ok || f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE) << path;
   }
   EXPECT_TRUE(added.count("format_version"));

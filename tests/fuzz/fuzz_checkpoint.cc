@@ -1,5 +1,5 @@
-// Fuzz target: loading policy files and learner checkpoints (common/policy/policy_file.h, learner/checkpoint.h). The first
-// byte chooses how the rest is read:
+// Fuzz target: loading policy files and learner checkpoints (common/policy/policy_file.h,
+// learner/checkpoint.h). The first byte chooses how the rest is read:
 //   even: as a whole file, envelope and all (what a corrupt or hostile file gives the loader);
 //   odd:  as the payload of a well-formed envelope with the right kind, version and checksum,
 //         so that the fuzzer reaches the checks of the policy and learner state themselves.
@@ -81,8 +81,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
   const std::string rest(reinterpret_cast<const char*>(data + 1), size - 1);
   const bool payload_only = (data[0] & 1) != 0;
-  const std::string policy_bytes = payload_only ? policy::WrapPayload(policy::kPolicyKind, rest) : rest;
-  const std::string learner_bytes = payload_only ? policy::WrapPayload(policy::kLearnerKind, rest) : rest;
+  const std::string policy_bytes =
+      payload_only ? policy::WrapPayload(policy::kPolicyKind, rest) : rest;
+  const std::string learner_bytes =
+      payload_only ? policy::WrapPayload(policy::kLearnerKind, rest) : rest;
   if (truav::StatusOr<policy::Policy> p = policy::DecodePolicy(policy_bytes, "fuzz"); p.ok()) {
     CheckPolicy(p.value());
   }

@@ -1,5 +1,7 @@
 // Policy and learner files: exact round trips, an exact resume, and refusal of damaged or
 // mismatched files.
+#include "learner/checkpoint.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,9 +11,8 @@
 
 #include "common/config/load.h"
 #include "common/policy/policy_file.h"
-#include "learner/checkpoint.h"
-#include "truav/checkpoint.pb.h"
 #include "tests/common/temp_dir.h"
+#include "truav/checkpoint.pb.h"
 
 namespace truav::learner {
 namespace {
@@ -102,14 +103,16 @@ TEST(Checkpoint, TrainingTimeIsKeptOldStatesReadZeroBadOnesAreRefused) {
   EXPECT_EQ(b.value().training_time_s(), 1234.5);
   learn::LearnerState old = a.ToProto();
   old.clear_training_time_s();  // what a learner without the field wrote
-  StatusOr<Learner> c = DecodeLearner(policy::WrapPayload(policy::kLearnerKind, old.SerializeAsString()), "old");
+  StatusOr<Learner> c =
+      DecodeLearner(policy::WrapPayload(policy::kLearnerKind, old.SerializeAsString()), "old");
   ASSERT_TRUE(c.ok()) << c.message();
   EXPECT_EQ(c.value().training_time_s(), 0.0);
   EXPECT_EQ(c.value().iteration(), a.iteration());
   for (double bad : {-1.0, std::numeric_limits<double>::infinity()}) {
     learn::LearnerState s = a.ToProto();
     s.set_training_time_s(bad);
-    StatusOr<Learner> d = DecodeLearner(policy::WrapPayload(policy::kLearnerKind, s.SerializeAsString()), "bad");
+    StatusOr<Learner> d =
+        DecodeLearner(policy::WrapPayload(policy::kLearnerKind, s.SerializeAsString()), "bad");
     ASSERT_FALSE(d.ok()) << bad;
     EXPECT_NE(d.message().find("learner.training_time_s"), std::string::npos) << d.message();
   }
@@ -233,7 +236,8 @@ TEST(Checkpoint, EveryKindOfDamagedStateIsRefusedNamingTheField) {
       {"policy shape not the config's",
        [](auto& s) { s.mutable_config()->mutable_policy_net()->set_hidden_width(17); },
        "does not match learner.config.policy_net"},
-      {"log_std count", [](auto& s) { s.mutable_policy()->add_log_std(0); }, "5 values, expected 4"},
+      {"log_std count", [](auto& s) { s.mutable_policy()->add_log_std(0); },
+       "5 values, expected 4"},
       {"log_std NaN", [nan](auto& s) { s.mutable_policy()->set_log_std(1, nan); },
        "log_std: non-finite"},
       {"normaliser size",
@@ -244,17 +248,18 @@ TEST(Checkpoint, EveryKindOfDamagedStateIsRefusedNamingTheField) {
       {"normaliser clip", [](auto& s) { s.mutable_policy()->mutable_normalizer()->set_clip(0); },
        "clip > 0"},
       {"normaliser variance",
-       [](auto& s) { s.mutable_policy()->mutable_normalizer()->set_var(2, -1); },
-       "component 2"},
+       [](auto& s) { s.mutable_policy()->mutable_normalizer()->set_var(2, -1); }, "component 2"},
       {"normaliser mean NaN",
        [dnan](auto& s) { s.mutable_policy()->mutable_normalizer()->set_mean(0, dnan); },
        "component 0"},
-      {"value net output", [](auto& s) {
+      {"value net output",
+       [](auto& s) {
          auto* n = s.mutable_value_net();
          n->set_sizes(n->sizes_size() - 1, 2);
-       }, "learner.value_net: network sizes"},
-      {"value net parameter NaN",
-       [nan](auto& s) { s.mutable_value_net()->set_params(0, nan); }, "non-finite parameter"},
+       },
+       "learner.value_net: network sizes"},
+      {"value net parameter NaN", [nan](auto& s) { s.mutable_value_net()->set_params(0, nan); },
+       "non-finite parameter"},
       {"adam second moment", [](auto& s) { s.set_adam_v(4, -1); }, "second moments >= 0"},
       {"adam moment NaN", [nan](auto& s) { s.set_adam_m(4, nan); }, "moments must be finite"},
       {"adam steps", [](auto& s) { s.set_adam_steps(-3); }, "must be >= 0"},
@@ -319,10 +324,12 @@ namespace {
 // value is finite but whose actions are not. They are refused at load, naming why.
 TEST(Checkpoint, APolicyThatCouldActNonFinitelyIsRefused) {
   auto policy = [](int width, int layers, float weight) {
-    const policy::MlpShape shape = policy::MlpShape::Make(policy::kObsDim, width, layers, policy::kActDim);
+    const policy::MlpShape shape =
+        policy::MlpShape::Make(policy::kObsDim, width, layers, policy::kActDim);
     policy::ObsNormalizer norm(policy::kObsDim, true, 10.0);
-    return policy::Policy(shape, std::vector<float>(static_cast<size_t>(shape.num_params()), weight),
-                  std::vector<float>(policy::kActDim, 0.0f), norm, 1);
+    return policy::Policy(shape,
+                          std::vector<float>(static_cast<size_t>(shape.num_params()), weight),
+                          std::vector<float>(policy::kActDim, 0.0f), norm, 1);
   };
   ASSERT_TRUE(policy::Policy::FromProto(policy(64, 4, 0.1f).ToProto()).ok());
   // Weights of 1e5 through four layers of 64 can overflow float from clipped inputs.
