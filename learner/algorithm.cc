@@ -3,8 +3,12 @@
 namespace truav::learner {
 namespace {
 
-LossOptions CommonLoss(const config::LearnConfig& c) {
+// The loss of `kind` with the config's coefficients (the loss ignores what its kind does not use).
+LossOptions LossOf(LossKind kind, const config::LearnConfig& c) {
   LossOptions o;
+  o.kind = kind;
+  o.clip_range = c.clip_range();
+  o.value_clip_range = c.value_clip_range();
   o.entropy_coef = c.entropy_coef();
   o.value_coef = c.value_coef();
   return o;
@@ -15,13 +19,7 @@ class Ppo final : public Algorithm {
   explicit Ppo(const config::LearnConfig& c) : config_(c) {}
   std::string_view name() const override { return "PPO"; }
   UpdatePlan Plan() const override { return {config_.epochs(), config_.num_minibatches(), true}; }
-  LossOptions Loss() const override {
-    LossOptions o = CommonLoss(config_);
-    o.kind = LossKind::kPpo;
-    o.clip_range = config_.clip_range();
-    o.value_clip_range = config_.value_clip_range();
-    return o;
-  }
+  LossOptions Loss() const override { return LossOf(LossKind::kPpo, config_); }
 
  private:
   config::LearnConfig config_;
@@ -32,13 +30,7 @@ class A2c final : public Algorithm {
   explicit A2c(const config::LearnConfig& c) : config_(c) {}
   std::string_view name() const override { return "A2C"; }
   UpdatePlan Plan() const override { return {1, 1, false}; }
-  LossOptions Loss() const override {
-    LossOptions o = CommonLoss(config_);
-    o.kind = LossKind::kA2c;
-    o.clip_range = config_.clip_range();
-    o.value_clip_range = config_.value_clip_range();
-    return o;
-  }
+  LossOptions Loss() const override { return LossOf(LossKind::kA2c, config_); }
 
  private:
   config::LearnConfig config_;

@@ -17,13 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 class AtomicFile : public ::testing::Test {
  protected:
   size_t Entries() const {
@@ -38,7 +31,8 @@ TEST_F(AtomicFile, ReplacesTheWholeFileAndLeavesNoTemporary) {
   const fs::path f = dir_ / "config.pbtxt";
   ASSERT_TRUE(WriteFileAtomically(f.string(), std::string(10000, 'a')).ok());
   ASSERT_TRUE(WriteFileAtomically(f.string(), "short").ok());
-  EXPECT_EQ(Read(f), "short");  // not "short" followed by the rest of the old bytes
+  EXPECT_EQ(testing::ReadFileText(f),
+            "short");  // not "short" followed by the rest of the old bytes
   EXPECT_EQ(Entries(), 1u);
 }
 
@@ -52,7 +46,7 @@ TEST_F(AtomicFile, AFailedWriteNamesThePathAndKeepsTheOldFile) {
   EXPECT_FALSE(s.ok());
   EXPECT_NE(s.message().find(d.string()), std::string::npos) << s.message();
   EXPECT_TRUE(fs::is_directory(d / "inside"));
-  EXPECT_EQ(Read(f), "old");
+  EXPECT_EQ(testing::ReadFileText(f), "old");
   EXPECT_EQ(Entries(), 2u);  // checkpoint.bin and taken/: no temporary left
   const Status missing = WriteFileAtomically((dir_ / "no/such/dir/file").string(), "x");
   EXPECT_FALSE(missing.ok());

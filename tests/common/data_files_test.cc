@@ -6,17 +6,12 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/common/temp_dir.h"
+
 namespace truav {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // The test program is in <build>/bin like every truav program, so it finds the run-time files
 // the build copied next to it, and they are the sources' files.
@@ -31,7 +26,9 @@ TEST(DataFiles, FoundRelativeToTheProgramAndEqualToTheSources) {
     StatusOr<std::string> path = DataFile(name);
     ASSERT_TRUE(path.ok()) << path.message();
     EXPECT_EQ(path.value(), (fs::path(dir).parent_path() / "share" / "truav" / name).string());
-    EXPECT_EQ(Read(path.value()), Read(fs::path(TRUAV_SOURCE_DIR) / source)) << name;
+    EXPECT_EQ(testing::ReadFileText(path.value()),
+              testing::ReadFileText(fs::path(TRUAV_SOURCE_DIR) / source))
+        << name;
   }
   // The identity script stays executable.
   const fs::perms p = fs::status(DataFile("security/make_identities.sh").value()).permissions();
