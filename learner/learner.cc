@@ -1,5 +1,7 @@
 #include "learner/learner.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -28,6 +30,29 @@ Learner::Learner(const config::LearnConfig& config)
               static_cast<float>(config.initial_log_std()));
   OrthogonalInit(layout_.value, std::sqrt(2.0), 1.0, rng_, params_.data() + layout_.value_offset);
   SyncPolicy();
+}
+
+StatusOr<Learner> Learner::WarmStart(const config::LearnConfig& config, const Learner& from) {
+  Learner l(config);
+  auto shape = [](const config::Network& n) {
+    return fmt::format("{}x{}", n.hidden_layers(), n.hidden_width());
+  };
+  if (!(l.layout_.policy == from.layout_.policy) || !(l.layout_.value == from.layout_.value)) {
+    return Status::InvalidArgument(
+        "warm start: networks of the checkpoint (policy {}, value {}) do not match the config's "
+        "(policy {}, value {}; layers x width)",
+        shape(from.config_.policy_net()), shape(from.config_.value_net()),
+        shape(config.policy_net()), shape(config.value_net()));
+  }
+  std::copy(from.params_.begin(), from.params_.end(), l.params_.begin());
+  l.normalizer_ = from.normalizer_;
+  if (config.scale_rewards() && from.config_.scale_rewards() &&
+      config.gamma() == from.config_.gamma()) {
+    l.reward_scaler_ = from.reward_scaler_;
+  }
+  l.training_time_s_ = from.training_time_s_;
+  l.SyncPolicy();
+  return l;
 }
 
 void Learner::SyncPolicy() {

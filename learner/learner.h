@@ -46,6 +46,14 @@ class Learner {
   // from config.seed().
   explicit Learner(const config::LearnConfig& config);
 
+  // A new learner of `config` that starts from `from`'s policy (network, log-std, observation
+  // normaliser) and value network: a warm start, e.g. fine-tuning a trained controller under
+  // disturbances. Iteration, Adam and the learning-rate schedule start afresh; the reward scaler
+  // is kept when both scale rewards with the same gamma; training_time_s carries `from`'s, so
+  // that the run reports the whole training time of its controller. Refuses networks of other
+  // shapes than config's, naming both.
+  static StatusOr<Learner> WarmStart(const config::LearnConfig& config, const Learner& from);
+
   // One update on experience gathered by policy() (or a recent version of it). The behaviour
   // log-probs in the batch are the ratio's denominator. After the gradient steps the normaliser
   // absorbs the batch's raw observations and the iteration count advances. Refuses a batch that

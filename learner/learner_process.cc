@@ -183,10 +183,15 @@ std::string PolicySnapshotPath(const std::string& run_dir, int64_t iteration) {
 }
 
 StatusOr<learner::Learner> OpenLearner(const config::RunConfig& config, const std::string& run_dir,
-                                       bool resume) {
+                                       bool resume, const std::string& init_from) {
   const std::string path = CheckpointPath(run_dir);
   std::error_code ec;
   const bool exists = std::filesystem::exists(path, ec);
+  if (resume && !init_from.empty()) {
+    return Status::InvalidArgument(
+        "--init-from starts a new run from a trained learner; a --resume continues the run's own "
+        "checkpoint: give one of them");
+  }
   if (resume) {
     if (!exists) return Status::NotFound("{}: --resume given but there is no checkpoint", path);
     StatusOr<learner::Learner> l = learner::LoadLearner(path, &config.learn());
@@ -198,6 +203,13 @@ StatusOr<learner::Learner> OpenLearner(const config::RunConfig& config, const st
         "{}: the run directory already has a checkpoint; pass --resume to continue it or use a new "
         "run directory",
         path);
+  }
+  if (!init_from.empty()) {
+    StatusOr<learner::Learner> from = learner::LoadLearner(init_from, nullptr);
+    if (!from.ok()) return from.status().WithPrefix("--init-from");
+    StatusOr<learner::Learner> l = learner::Learner::WarmStart(config.learn(), from.value());
+    if (!l.ok()) return l.status().WithPrefix(init_from);
+    return l;
   }
   return learner::Learner(config.learn());
 }

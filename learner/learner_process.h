@@ -82,9 +82,11 @@ std::string PolicySnapshotPath(const std::string& run_dir, int64_t iteration);
 
 // The learner a run starts with: with resume, the one in <run-dir>/checkpoint.bin (which must
 // exist, load without error and match config.learn's networks; it is never modified on error);
-// without, a new one from config.learn, refusing a run dir that already has a checkpoint.
+// without, a new one from config.learn, refusing a run dir that already has a checkpoint. With
+// `init_from` (a learner checkpoint; only without resume) the new learner is a warm start from
+// it (Learner::WarmStart).
 StatusOr<learner::Learner> OpenLearner(const config::RunConfig& config, const std::string& run_dir,
-                                       bool resume);
+                                       bool resume, const std::string& init_from = "");
 
 // Runs the loop with `learner` (publishing its current weights first) until a stop condition
 // (including the criterion, which also writes <run-dir>/criterion.json and policy.bin) or *stop,

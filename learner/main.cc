@@ -1,6 +1,7 @@
 // truav-learner: the learner process of a distributed run (see learner_process.h).
-//   truav-learner --config C --run-dir D [--domain N] [--tag T] [--resume] [--log-level L]
-//   truav-learner --check --config C --run-dir D [--resume]
+//   truav-learner --config C --run-dir D [--domain N] [--tag T] [--resume | --init-from CKPT]
+//                 [--log-level L]
+//   truav-learner --check --config C --run-dir D [--resume | --init-from CKPT]
 // Exit 0 at a stop condition or on SIGINT/SIGTERM (after the final checkpoint), 1 on errors,
 // CLI11's non-zero code for bad flags.
 #include <spdlog/spdlog.h>
@@ -20,7 +21,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "truav-learner: PPO learner of a distributed truav run (segments in over DDS, "
       "weights and metrics out)"};
-  std::string config_path, run_dir, log_level = "info";
+  std::string config_path, run_dir, init_from, log_level = "info";
   std::optional<int> domain;
   std::optional<std::string> tag;
   bool resume = false, record_segments = false, check = false;
@@ -30,6 +31,9 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id (overrides dist.domain_id)");
   app.add_option("--tag", tag, "run tag (overrides dist.run_tag)");
   app.add_flag("--resume", resume, "continue from <run-dir>/checkpoint.bin");
+  app.add_option("--init-from", init_from,
+                 "start a new run from this learner checkpoint's networks and normaliser (a warm "
+                 "start; the iteration, Adam and the learning-rate schedule start afresh)");
   app.add_flag("--record-segments", record_segments,
                "append the key of every segment used to <run-dir>/segments.csv (audit)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
@@ -54,7 +58,8 @@ int main(int argc, char** argv) {
                       "section (the task the policy is validated on)");
   }
   if (check) {
-    StatusOr<learner::Learner> learner = learner::OpenLearner(config.value(), run_dir, resume);
+    StatusOr<learner::Learner> learner =
+        learner::OpenLearner(config.value(), run_dir, resume, init_from);
     if (!learner.ok()) return proc::Fail(learner.message());
     return 0;
   }
@@ -66,7 +71,8 @@ int main(int argc, char** argv) {
 
   StatusOr<learner::RunDirLock> lock = learner::RunDirLock::Acquire(run_dir);
   if (!lock.ok()) return proc::Fail(lock.message());
-  StatusOr<learner::Learner> learner = learner::OpenLearner(config.value(), run_dir, resume);
+  StatusOr<learner::Learner> learner =
+      learner::OpenLearner(config.value(), run_dir, resume, init_from);
   if (!learner.ok()) return proc::Fail(learner.message());
 
   auto participant = proc::JoinRun(run.value(), proc::MakeUserData("learner", run.value()));

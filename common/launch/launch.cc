@@ -141,16 +141,27 @@ int RunLaunch(const LaunchOptions& o) {
                              "continue it or use a new run directory");
     return 1;
   }
-  if (o.resume) {
+  if (o.resume && !o.init_from.empty()) {
+    spdlog::error(
+        "--init-from starts a new run from a trained learner; --resume continues the run's own "
+        "checkpoint: give one of them");
+    return 1;
+  }
+  const std::string init_from =
+      o.init_from.empty() ? "" : fs::absolute(o.init_from, ec).lexically_normal().string();
+  if (o.resume || !init_from.empty()) {
     // Refuse a checkpoint the learner would refuse before anything in the run dir changes: the
     // learner program checks it (--check touches nothing).
     const std::string learner_bin =
         o.learner_bin.empty() ? DefaultExecutable("truav-learner") : o.learner_bin;
-    StatusOr<int> checked =
-        proc::RunToCompletion({learner_bin, "--check", "--resume", "--config", o.config_path,
-                               "--run-dir", o.run_dir, "--log-level", "error"});
+    std::vector<std::string> argv{learner_bin, "--check", "--config",    o.config_path,
+                                  "--run-dir", o.run_dir, "--log-level", "error"};
+    if (o.resume) argv.push_back("--resume");
+    if (!init_from.empty()) argv.insert(argv.end(), {"--init-from", init_from});
+    StatusOr<int> checked = proc::RunToCompletion(argv);
     if (!checked.ok() || checked.value() != 0) {
-      spdlog::error("{}: the learner refuses to resume this run{}", o.run_dir,
+      spdlog::error("{}: the learner refuses to {} this run{}", o.run_dir,
+                    o.resume ? "resume" : "warm-start",
                     checked.ok() ? " (see its message above)" : ": " + checked.message());
       return 1;
     }
@@ -159,8 +170,11 @@ int RunLaunch(const LaunchOptions& o) {
   // full disk or a crash leaves the previous copy whole.
   const std::string config_copy = (dir / "config.pbtxt").string();
   Status written = WriteFileAtomically(
-      config_copy, "# The merged config of this run (written by truav-launch from " +
-                       o.config_path + ").\n" + config::ToText(config.value()));
+      config_copy,
+      "# The merged config of this run (written by truav-launch from " + o.config_path + ").\n" +
+          (init_from.empty() ? ""
+                             : "# Its learner started from " + init_from + " (--init-from).\n") +
+          config::ToText(config.value()));
   if (!written.ok()) {
     spdlog::error("{}", written.message());
     return 1;
@@ -207,6 +221,7 @@ int RunLaunch(const LaunchOptions& o) {
       false,
       secure_env("learner")};
   if (o.resume) learner.argv.push_back("--resume");
+  if (!init_from.empty()) learner.argv.insert(learner.argv.end(), {"--init-from", init_from});
   if (o.record_segments) learner.argv.push_back("--record-segments");
   StatusOr<pid_t> pid = supervisor.Start(learner);
   if (!pid.ok()) {

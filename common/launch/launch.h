@@ -16,6 +16,9 @@ struct LaunchOptions {
   std::optional<int> domain;       // overrides dist.domain_id
   std::optional<std::string> tag;  // overrides dist.run_tag
   bool resume = false;
+  // A learner checkpoint the new run's learner starts from (truav-learner --init-from); not with
+  // resume.
+  std::string init_from;
   bool record_segments = false;  // passed to the learner (audit file, for tests)
   // DDS Security: identities in <run-dir>/security (made, or kept on resume) and a <Security>
   // block added to each child's CYCLONEDDS_URI (launch_security.h, docs/security.md).

@@ -1,5 +1,6 @@
 // truav-launch: starts the learner and N actors of a run (see launch.h).
-//   truav-launch --config C --run-dir D [--actors N] [--domain D] [--tag T] [--resume]
+//   truav-launch --config C --run-dir D [--actors N] [--domain D] [--tag T]
+//                [--resume | --init-from CKPT]
 //                [--secure] [--log-level L]
 // Exit: the learner's exit code; 1 when the run cannot start; CLI11's non-zero code for bad
 // flags.
@@ -23,6 +24,9 @@ int main(int argc, char** argv) {
   app.add_option("--domain", o.domain, "DDS domain id (overrides dist.domain_id)");
   app.add_option("--tag", o.tag, "run tag (overrides dist.run_tag)");
   app.add_flag("--resume", o.resume, "continue from <run-dir>/checkpoint.bin");
+  app.add_option(
+      "--init-from", o.init_from,
+      "start the learner from this learner checkpoint (a warm start; not with --resume)");
   app.add_flag("--record-segments", o.record_segments,
                "learner: record every segment used in <run-dir>/segments.csv");
   app.add_flag("--secure", o.secure,

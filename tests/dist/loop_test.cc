@@ -461,6 +461,44 @@ TEST(LearnerProcessTest, ResumedLearnerContinuesTheTrainingTime) {
   EXPECT_EQ(final_state.value().training_time_s(), resumed.value().training_time_s());
 }
 
+// --init-from: a new run's learner starts from a trained one's checkpoint (its policy, at
+// iteration 0); it cannot be combined with --resume, and a file that is not a learner checkpoint
+// is refused with its name.
+TEST(LearnerProcessTest, InitFromWarmStartsANewRunAndIsRefusedWithResume) {
+  const config::RunConfig c = SmallConfig();
+  TempDir first("warm_from"), second("warm_to");
+  {
+    LoopRig rig(c);
+    learner::Learner l(c.learn());
+    ASSERT_TRUE(rig.RunLearner(l, first.path(), 2).ok());
+  }
+  const std::string from = CheckpointPath(first.path());
+  StatusOr<learner::Learner> trained = learner::LoadLearner(from);
+  ASSERT_TRUE(trained.ok()) << trained.message();
+  StatusOr<learner::Learner> warm = OpenLearner(c, second.path(), false, from);
+  ASSERT_TRUE(warm.ok()) << warm.message();
+  EXPECT_EQ(warm.value().iteration(), 0);
+  EXPECT_EQ(warm.value().params(), trained.value().params());
+  EXPECT_EQ(warm.value().training_time_s(), trained.value().training_time_s());
+  {
+    LoopRig rig(c);
+    ASSERT_TRUE(rig.RunLearner(warm.value(), second.path(), 1).ok());
+  }
+  EXPECT_EQ(warm.value().iteration(), 1);
+  // With --resume, refused before anything is read.
+  StatusOr<learner::Learner> both = OpenLearner(c, second.path(), true, from);
+  ASSERT_FALSE(both.ok());
+  EXPECT_NE(both.message().find("--init-from"), std::string::npos) << both.message();
+  // Not a checkpoint: refused naming the file.
+  TempDir third("warm_bad");
+  const std::string bad = third / "not_a_checkpoint.bin";
+  std::ofstream(bad) << "not a checkpoint";
+  StatusOr<learner::Learner> refused = OpenLearner(c, third.path(), false, bad);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find(bad), std::string::npos) << refused.message();
+  EXPECT_NE(refused.message().find("--init-from"), std::string::npos) << refused.message();
+}
+
 // A metrics.csv written by a learner with other columns is refused, not appended to with rows of
 // another width, and left as it was.
 TEST(LearnerProcessTest, MetricsCsvWithAnotherHeaderIsRefusedAndLeftUntouched) {

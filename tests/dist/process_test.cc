@@ -386,6 +386,49 @@ TEST(DistProcessTest, RefusedResumeLeavesTheRunConfigUntouched) {
       << testing::ReadText(dir / "launch.log");
 }
 
+// --init-from: a new run whose learner starts from another run's checkpoint trains on from it and
+// says so in its config.pbtxt; a file the learner would refuse, or --init-from with --resume, is
+// refused before the run directory is written.
+TEST(DistProcessTest, LaunchWarmStartsFromACheckpointAndRefusesOneItCannotUse) {
+  TempDir dir("warm_start");
+  const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 2 }");
+  const std::string tag = "t215_" + std::to_string(getpid());
+  auto run_launch = [&](const std::string& name, std::vector<std::string> argv) {
+    proc::Supervisor sup;
+    EXPECT_TRUE(sup.Start({name, argv, dir / (name + ".log"), false}).ok());
+    return testing::WaitExit(sup, name, 60s);
+  };
+  const std::string first = dir / "first", second = dir / "second";
+  ASSERT_EQ(run_launch("first", LaunchArgs(config, first, 69, tag)), 0)
+      << testing::ReadText(dir / "first.log");
+  std::vector<std::string> warm = LaunchArgs(config, second, 69, tag);
+  warm.insert(warm.end(), {"--init-from", first + "/checkpoint.bin"});
+  ASSERT_EQ(run_launch("second", warm), 0) << testing::ReadText(dir / "second.log");
+  EXPECT_NE(testing::ReadText(second + "/config.pbtxt")
+                .find("started from " + first + "/checkpoint.bin (--init-from)"),
+            std::string::npos)
+      << testing::ReadText(second + "/config.pbtxt");
+  StatusOr<learner::Learner> a = learner::LoadLearner(first + "/checkpoint.bin");
+  StatusOr<learner::Learner> b = learner::LoadLearner(second + "/checkpoint.bin");
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(b.value().iteration(), 2);
+  EXPECT_NE(b.value().params(), a.value().params());                    // it trained on
+  EXPECT_GT(b.value().training_time_s(), a.value().training_time_s());  // and counts both runs
+
+  std::ofstream(dir / "bogus.bin") << "not a checkpoint";
+  std::vector<std::string> bad = LaunchArgs(config, dir / "third", 69, tag);
+  bad.insert(bad.end(), {"--init-from", dir / "bogus.bin"});
+  EXPECT_EQ(run_launch("bad", bad), 1);
+  EXPECT_NE(testing::ReadText(dir / "bad.log").find("refuses to warm-start"), std::string::npos)
+      << testing::ReadText(dir / "bad.log");
+  EXPECT_FALSE(std::filesystem::exists(dir / "third/config.pbtxt"));
+  std::vector<std::string> both = LaunchArgs(config, second, 69, tag);
+  both.insert(both.end(), {"--resume", "--init-from", first + "/checkpoint.bin"});
+  EXPECT_EQ(run_launch("both", both), 1);
+  EXPECT_NE(testing::ReadText(dir / "both.log").find("give one of them"), std::string::npos)
+      << testing::ReadText(dir / "both.log");
+}
+
 TEST(DistProcessTest, KilledLearnerResumesFromCheckpointAndActorFollowsWithoutRestart) {
   const int domain = 63;
   const std::string tag = "t203_" + std::to_string(getpid());

@@ -93,6 +93,55 @@ TEST(Checkpoint, ResumedLearnerContinuesExactly) {
   EXPECT_EQ(EncodeLearner(a), EncodeLearner(b.value()));
 }
 
+// A warm start takes the trained policy, normaliser, value network and reward scaler, and starts
+// the iteration, Adam and the schedule afresh; another config's learning rate and seed apply.
+TEST(Checkpoint, WarmStartKeepsTheNetworksAndStartsTheScheduleAfresh) {
+  Learner from = Trained();
+  from.set_training_time_s(321.5);
+  config::LearnConfig next = SmallLearn();
+  next.set_learning_rate(5e-4);
+  next.set_seed(99);
+  StatusOr<Learner> w = Learner::WarmStart(next, from);
+  ASSERT_TRUE(w.ok()) << w.message();
+  const Learner& l = w.value();
+  EXPECT_EQ(l.params(), from.params());
+  EXPECT_EQ(l.normalizer().mean(), from.normalizer().mean());
+  EXPECT_EQ(l.normalizer().count(), from.normalizer().count());
+  EXPECT_EQ(l.iteration(), 0);
+  EXPECT_EQ(l.adam().steps(), 0);
+  EXPECT_EQ(l.CurrentLearningRate(), 5e-4);
+  EXPECT_EQ(l.training_time_s(), 321.5);
+  EXPECT_EQ(l.ToProto().reward_scaler().SerializeAsString(),
+            from.ToProto().reward_scaler().SerializeAsString());
+  // The policy it broadcasts first acts as the trained one does.
+  std::vector<double> obs(policy::kObsDim, 0.3), a(policy::kActDim), b(policy::kActDim);
+  policy::Policy pa = from.policy(), pb = l.policy();
+  pa.Mean(obs.data(), 1, a.data());
+  pb.Mean(obs.data(), 1, b.data());
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(l.policy().version(), 0u);
+  // A fresh learner of the same config is not the warm start.
+  EXPECT_NE(Learner(next).params(), l.params());
+  // Without reward scaling in the new config the scaler starts afresh.
+  config::LearnConfig unscaled = next;
+  unscaled.set_scale_rewards(false);
+  StatusOr<Learner> u = Learner::WarmStart(unscaled, from);
+  ASSERT_TRUE(u.ok()) << u.message();
+  EXPECT_EQ(u.value().ToProto().reward_scaler().SerializeAsString(),
+            Learner(unscaled).ToProto().reward_scaler().SerializeAsString());
+}
+
+TEST(Checkpoint, WarmStartIntoOtherNetworksIsRefusedNamingBoth) {
+  const Learner from = Trained();
+  config::LearnConfig wider = SmallLearn();
+  wider.mutable_policy_net()->set_hidden_width(32);
+  StatusOr<Learner> w = Learner::WarmStart(wider, from);
+  ASSERT_FALSE(w.ok());
+  EXPECT_EQ(w.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(w.message().find("policy 2x16"), std::string::npos) << w.message();
+  EXPECT_NE(w.message().find("policy 2x32"), std::string::npos) << w.message();
+}
+
 // The run's training time travels with the learner; a state written before the field existed
 // reads as 0, and a negative or non-finite time is refused.
 TEST(Checkpoint, TrainingTimeIsKeptOldStatesReadZeroBadOnesAreRefused) {
