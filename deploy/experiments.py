@@ -124,6 +124,8 @@ class Runner:
         cmd = [self.launch, "--config", cfg, "--run-dir", d,
                "--domain", str(int(self.P.get("first_domain", 40)) + run.index),
                "--tag", f"exp_{run.name}", "--log-level", "warn"] + (["--resume"] if resume else [])
+        if run.init_from is not None and not resume:
+            cmd += ["--init-from", self.runs[run.init_from].checkpoint(self.out)]
         s0 = time.time()
         metrics = os.path.join(d, "metrics.csv")
         with open(os.path.join(d, "launch.log"), "a") as log:

@@ -8,9 +8,11 @@ n x keep_every), {"share": [p, q]} (iterations x p / q, rounded down to a kept p
 
 "stages" run in order; each has a "kind":
   train             "runs": trainings, each {"name", "config", "seed", "iterations",
-                    ["total_iterations"], ["dist": {field: value}]}, trained to dist.max_iterations
-                    = iterations (learn.total_iterations too when given) and kept as
-                    train/<name>/snapshots/iter_<iterations>.bin
+                    ["total_iterations"], ["dist": {field: value}], ["init_from": {"run"}]},
+                    trained to dist.max_iterations = iterations (learn.total_iterations too when
+                    given) and kept as train/<name>/snapshots/iter_<iterations>.bin; with
+                    init_from, its learner starts from that earlier training's final checkpoint
+                    (truav-launch --init-from: a warm start)
   criterion         deploy/criterion.py on "run" with "config" (every kept policy), "log"
   evaluate          "evals": truav-eval runs, each {"group", "out" (under eval/), "config",
                     "policy": {"run", ["iteration"]} or "controller", ["flags"]}
@@ -41,7 +43,7 @@ KINDS = {
     "sweep": {"kind", "label", "out", "log", "controllers"},
     "robustness_cases": {"kind", "label", "for", "out", "policy", "log"},
 }
-RUN_KEYS = {"name", "for", "config", "seed", "iterations", "total_iterations", "dist"}
+RUN_KEYS = {"name", "for", "config", "seed", "iterations", "total_iterations", "dist", "init_from"}
 EVAL_KEYS = {"group", "out", "for", "config", "policy", "controller", "flags"}
 CONTROLLER_KEYS = {"name", "policy", "controller"}
 TOP_KEYS = {"about", "modes", "params", "stages", "signal_sets", "plots", "report"}
@@ -158,10 +160,16 @@ def _int(v, where, minimum=None):
 
 
 class Run:
-    def __init__(self, name, config, seed, iterations, total_iterations, dist, index, where):
+    def __init__(self, name, config, seed, iterations, total_iterations, dist, index, where,
+                 init_from=None):
         self.name, self.config, self.seed = name, config, seed
         self.iterations, self.total_iterations, self.dist = iterations, total_iterations, dist
         self.index, self.where = index, where
+        self.init_from = init_from  # the name of an earlier training, or None
+
+    def checkpoint(self, out):
+        """The learner checkpoint this training ends with."""
+        return os.path.join(out, "train", self.name, "checkpoint.bin")
 
     def policy(self, out, iteration=None):
         """The policy file of this run at `iteration` (default and at its last iteration: the
@@ -329,7 +337,17 @@ class Plan:
                     for k, v in dist.items():
                         if not re.fullmatch(r"[a-z_]+", k) or isinstance(v, (dict, list)):
                             raise PlanError(f"{where}.dist.{k}: expected a dist field and a value")
-                    runs[name] = Run(name, config, seed, its, total, dist, len(runs), where)
+                    init_from = None
+                    if "init_from" in r:
+                        spec = r["init_from"]
+                        if not isinstance(spec, dict) or set(spec) != {"run"}:
+                            raise PlanError(f"{where}.init_from: expected {{\"run\": NAME}}")
+                        init_from = fmt(spec["run"], ns, f"{where}.init_from.run")
+                        if init_from not in runs:
+                            raise PlanError(f"{where}.init_from.run: {init_from!r} is not a "
+                                            f"training planned before {name!r}")
+                    runs[name] = Run(name, config, seed, its, total, dist, len(runs), where,
+                                     init_from)
                     runs[name].stage = i
         return runs
 

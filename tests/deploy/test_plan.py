@@ -160,6 +160,20 @@ class MalformedPlanTest(unittest.TestCase):
         self.refused(lambda d: d["stages"][4]["evals"][0].update(**{"for": {"seed": "sedes"}}),
                      "'sedes' is not a parameter or loop variable")
         self.refused(lambda d: d["modes"]["quick"].update(eval_seed=1), "eval_seed: also in params")
+        self.refused(lambda d: d["stages"][0]["runs"][0].update(init_from={"run": "paper_s1"}),
+                     "init_from.run: 'paper_s1' is not a training planned before 'proposed_s1'")
+        self.refused(lambda d: d["stages"][0]["runs"][1].update(init_from="proposed_s1"),
+                     'stages[0].runs[1].init_from: expected {"run": NAME}')
+
+    def test_a_warm_start_names_an_earlier_training(self):
+        data = plan_data()
+        robust = [st for st in data["stages"] if st["kind"] == "train"][-1]["runs"][0]
+        robust["init_from"] = {"run": "truav_s{seed}"}
+        p = Plan.from_data(data, "plan.json")
+        runs = p.runs(p.resolve("quick", FakeConfigs(FIELDS)))
+        self.assertEqual(runs["robust_s2"].init_from, "truav_s2")
+        self.assertIsNone(runs["truav_s2"].init_from)
+        self.assertEqual(runs["truav_s2"].checkpoint("/o"), "/o/train/truav_s2/checkpoint.bin")
 
 
 class FormatTest(unittest.TestCase):
