@@ -7,39 +7,21 @@ import os
 import subprocess
 import sys
 
-# Folders searched first, in order: bin/, where every truav program is built, then the program
-# folders of older build layouts. Anything else in the build directory is searched after these.
-PREFERRED = ("bin", "common", "learner", "actor")
-SKIPPED = {"CMakeFiles", "Testing", "_deps"}
-
 
 class ToolError(Exception):
     pass
 
 
 def find_tool(build_dir, name):
-    """Absolute path of the executable `name` in `build_dir`, or ToolError saying what to build."""
+    """Absolute path of the executable `name` in `build_dir`/bin (where a build puts every truav
+    program, as an install does), or ToolError saying what to build."""
     build_dir = os.path.abspath(build_dir)
     if not os.path.isdir(build_dir):
         raise ToolError(f"{build_dir}: no such build directory (configure it: cmake -S . -B build)")
-
-    def ok(p):
-        return os.path.isfile(p) and os.access(p, os.X_OK)
-
-    for sub in PREFERRED:
-        p = os.path.join(build_dir, sub, name)
-        if ok(p):
-            return p
-    found = []
-    for root, dirs, files in os.walk(build_dir):
-        dirs[:] = sorted(d for d in dirs if d not in SKIPPED)
-        if name in files and ok(os.path.join(root, name)):
-            found.append(os.path.join(root, name))
-    if len(found) == 1:
-        return found[0]
-    if found:
-        raise ToolError(f"{name}: several in {build_dir}: {', '.join(found)}")
-    raise ToolError(f"{name}: not built in {build_dir} "
+    p = os.path.join(build_dir, "bin", name)
+    if os.path.isfile(p) and os.access(p, os.X_OK):
+        return p
+    raise ToolError(f"{name}: not built in {os.path.join(build_dir, 'bin')} "
                     f"(cmake --build {os.path.relpath(build_dir)} -j2 --target {name})")
 
 

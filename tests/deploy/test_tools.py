@@ -26,28 +26,22 @@ class FindToolTest(unittest.TestCase):
     def tearDown(self):
         self.tmp.cleanup()
 
-    def test_bin_first_then_where_cmake_builds_then_anywhere(self):
-        executable(os.path.join(self.b, "learner", "truav-eval"))
-        self.assertEqual(tools.find_tool(self.b, "truav-eval"),
-                         os.path.join(self.b, "learner", "truav-eval"))
+    def test_found_in_bin_only(self):
         executable(os.path.join(self.b, "bin", "truav-eval"))
         self.assertEqual(tools.find_tool(self.b, "truav-eval"), os.path.join(self.b, "bin", "truav-eval"))
-        executable(os.path.join(self.b, "tools", "x", "truav-config"))
-        self.assertEqual(tools.find_tool(self.b, "truav-config"),
-                         os.path.join(self.b, "tools", "x", "truav-config"))
+        # A program left elsewhere by another build layout is not taken.
+        executable(os.path.join(self.b, "learner", "truav-config"))
+        with self.assertRaisesRegex(tools.ToolError, "truav-config: not built in .*/bin"):
+            tools.find_tool(self.b, "truav-config")
 
-    def test_missing_ambiguous_and_not_executable(self):
+    def test_missing_and_not_executable(self):
         with self.assertRaisesRegex(tools.ToolError, "truav-launch: not built in .*--target truav-launch"):
             tools.find_tool(self.b, "truav-launch")
-        plain = os.path.join(self.b, "actor", "truav-launch")
+        plain = os.path.join(self.b, "bin", "truav-launch")
         os.makedirs(os.path.dirname(plain))
         open(plain, "w").close()  # not executable: not a program
         with self.assertRaisesRegex(tools.ToolError, "not built"):
             tools.find_tool(self.b, "truav-launch")
-        executable(os.path.join(self.b, "a", "truav-x"))
-        executable(os.path.join(self.b, "b", "truav-x"))
-        with self.assertRaisesRegex(tools.ToolError, "truav-x: several in"):
-            tools.find_tool(self.b, "truav-x")
         with self.assertRaisesRegex(tools.ToolError, "no such build directory"):
             tools.find_tool(os.path.join(self.b, "nope"), "truav-eval")
 
