@@ -103,11 +103,34 @@ std::optional<Rejection> CheckLength(const char* field, uint32_t got, uint64_t w
   return std::nullopt;
 }
 
+// The index of the first value of x[0, n) that is not finite (NaN or an infinity), or n. A
+// segment's ~17,000 values are checked twice per message (writer and reader), so the common case
+// is a branch-free test per block of kBlock values, which the compiler vectorises; only a block
+// that holds a bad value is searched value by value. A value is not finite when its exponent bits
+// are all set.
+size_t FirstNonFinite(const double* x, size_t n) {
+  constexpr size_t kBlock = 64;
+  constexpr uint64_t kExponent = 0x7ff0000000000000ull;
+  size_t i = 0;
+  for (; i + kBlock <= n; i += kBlock) {
+    uint64_t bad = 0;
+    for (size_t j = 0; j < kBlock; ++j) {
+      uint64_t bits;
+      std::memcpy(&bits, x + i + j, sizeof bits);
+      bad |= static_cast<uint64_t>((bits & kExponent) == kExponent);
+    }
+    if (bad != 0) break;
+  }
+  for (; i < n; ++i)
+    if (!std::isfinite(x[i])) return i;
+  return n;
+}
+
 std::optional<Rejection> CheckFinite(const char* field, const dds_sequence_double& s) {
-  for (uint32_t i = 0; i < s._length; ++i)
-    if (!std::isfinite(s._buffer[i]))
-      return Reject(RejectReason::kNonFinite,
-                    std::string(field) + "[" + std::to_string(i) + "] is not finite");
+  const size_t i = FirstNonFinite(s._buffer, s._length);
+  if (i < s._length)
+    return Reject(RejectReason::kNonFinite,
+                  std::string(field) + "[" + std::to_string(i) + "] is not finite");
   return std::nullopt;
 }
 

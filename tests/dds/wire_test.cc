@@ -106,6 +106,38 @@ TEST(WireTest, WeightsChecksum) {
   EXPECT_EQ(r->reason, RejectReason::kSizes);
 }
 
+// A non-finite value anywhere in a long sequence (inside a checked block, at a block's edges, in
+// the tail after the last whole block) is found, and the first one is the one named.
+TEST(WireTest, FirstNonFiniteValueOfASegmentIsNamedWherever) {
+  const Segment good = MakeSegment(200, 5);
+  const size_t n = good.obs.size();
+  ASSERT_GT(n, 1000u);
+  for (size_t i : {size_t{0}, size_t{1}, size_t{63}, size_t{64}, size_t{65}, size_t{127},
+                   size_t{128}, n / 2, n - 65, n - 64, n - 2, n - 1}) {
+    for (double bad :
+         {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+          -std::numeric_limits<double>::infinity()}) {
+      Segment s = good;
+      s.obs[i] = bad;
+      if (i + 3 < n) s.obs[i + 3] = bad;  // a second one later: the first is named
+      Wire<Segment>::C c;
+      Wire<Segment>::ToWire(s, kTag, 1, &c);
+      const auto r = Wire<Segment>::Validate(c, kTag);
+      ASSERT_TRUE(r.has_value()) << i;
+      EXPECT_EQ(r->reason, RejectReason::kNonFinite) << i;
+      EXPECT_EQ(r->detail, "obs[" + std::to_string(i) + "] is not finite") << i;
+    }
+  }
+  // The largest finite values and subnormals are finite.
+  Segment s = good;
+  s.obs[70] = std::numeric_limits<double>::max();
+  s.obs[71] = -std::numeric_limits<double>::max();
+  s.obs[72] = std::numeric_limits<double>::denorm_min();
+  Wire<Segment>::C c;
+  Wire<Segment>::ToWire(s, kTag, 1, &c);
+  EXPECT_FALSE(Wire<Segment>::Validate(c, kTag).has_value());
+}
+
 TEST(WireTest, StatusAndMetricsNonFinite) {
   ActorStatus st;
   st.host = "h";
