@@ -24,7 +24,8 @@
 #   Fig. 6    kept policies of proposed seed 1 and of the capped paper run
 #   Fig. 7-8, 13-15  every method and seed and the PID baseline, from the same initial states
 #   Fig. 9-12 mass, wheelbase and tilt-schedule sweeps of every seed's proposed policy
-#   robustness configs/robust.pbtxt trained per seed, then deploy/robustness_sweep.py (robust,
+#   robustness configs/default.pbtxt trained per seed and configs/robust.pbtxt fine-tuned from it
+#             (truav-launch --init-from), then deploy/robustness_sweep.py (robust,
 #             default, paper's and PID controllers on every robustness case, swept to where each
 #             breaks) and deploy/robustness.sh for the other robust seeds
 # Resumable: rerun the same command; finished trainings and evaluations are skipped, an

@@ -524,10 +524,10 @@ int ClearDefaulted(google::protobuf::Message* m) {
 }
 
 // Every default parses and passes the rules: the config of every section and every disturbance
-// part (configs/robust.pbtxt), each defaulted field left out, upgrades to a valid config whose
+// part (configs/robust_full.pbtxt), each defaulted field left out, upgrades to a valid config whose
 // fields hold the schema's defaults (no shipped config sets them).
 TEST(ConfigSchema, EveryDefaultParsesAndPassesTheRules) {
-  auto full = LoadRunConfig("configs/robust.pbtxt", {"sim", "learn", "dist"});
+  auto full = LoadRunConfig("configs/robust_full.pbtxt", {"sim", "learn", "dist"});
   ASSERT_TRUE(full.ok()) << full.message();
   ASSERT_TRUE(full.value().sim().disturbances().has_randomisation());
   RunConfig cleared = full.value();

@@ -24,7 +24,8 @@ class FakeConfigs:
 
 FIELDS = {("configs/compare/proposed.pbtxt", "dist.max_iterations"): 750,
           ("configs/compare/proposed.pbtxt", "dist.keep_policy_every_iterations"): 25,
-          ("configs/robust.pbtxt", "dist.max_iterations"): 3000}
+          ("configs/default.pbtxt", "dist.max_iterations"): 750,
+          ("configs/robust.pbtxt", "dist.max_iterations"): 1000}
 
 
 def plan_data():
@@ -37,7 +38,8 @@ class ResolveTest(unittest.TestCase):
         cfg = FakeConfigs(FIELDS)
         P = Plan(PATH).resolve("full", cfg)
         self.assertEqual(P["iterations"], 750)
-        self.assertEqual(P["robust_iterations"], 3000)
+        self.assertEqual(P["robust_iterations"], 1000)
+        self.assertEqual(P["default_iterations"], 750)
         # The first kept policy, 750/9 and 750/3 rounded down to a kept policy, the last.
         self.assertEqual(P["checkpoints"], [25, 75, 250, 750])
         self.assertEqual(P["seeds"], [1, 2, 3])
@@ -66,9 +68,9 @@ class ExpandTest(unittest.TestCase):
 
     def test_trainings(self):
         names = list(self.runs)
-        self.assertEqual(len(names), 5 * 2 + 1 + 2)
+        self.assertEqual(len(names), 5 * 2 + 1 + 2 + 2)
         self.assertEqual(names[:3], ["proposed_s1", "proposed_s2", "standard_s1"])
-        self.assertEqual(names[-3:], ["paper_s1", "robust_s1", "robust_s2"])
+        self.assertEqual(names[-5:], ["paper_s1", "default_s1", "default_s2", "robust_s1", "robust_s2"])
         paper = self.runs["paper_s1"]
         self.assertEqual((paper.iterations, paper.total_iterations, paper.seed), (60, None, 1))
         self.assertEqual(paper.dist, {"envs_per_actor": 80, "keep_policy_every_iterations": 20})
@@ -166,14 +168,12 @@ class MalformedPlanTest(unittest.TestCase):
                      'stages[0].runs[1].init_from: expected {"run": NAME}')
 
     def test_a_warm_start_names_an_earlier_training(self):
-        data = plan_data()
-        robust = [st for st in data["stages"] if st["kind"] == "train"][-1]["runs"][0]
-        robust["init_from"] = {"run": "truav_s{seed}"}
-        p = Plan.from_data(data, "plan.json")
+        p = Plan.from_data(plan_data(), "plan.json")
         runs = p.runs(p.resolve("quick", FakeConfigs(FIELDS)))
-        self.assertEqual(runs["robust_s2"].init_from, "truav_s2")
-        self.assertIsNone(runs["truav_s2"].init_from)
-        self.assertEqual(runs["truav_s2"].checkpoint("/o"), "/o/train/truav_s2/checkpoint.bin")
+        self.assertEqual(runs["robust_s2"].init_from, "default_s2")
+        self.assertIsNone(runs["default_s2"].init_from)
+        self.assertEqual(runs["default_s2"].checkpoint("/o"), "/o/train/default_s2/checkpoint.bin")
+        self.assertLess(runs["default_s2"].index, runs["robust_s1"].index)
 
 
 class FormatTest(unittest.TestCase):
