@@ -44,6 +44,16 @@ StatusOr<Learner> Learner::WarmStart(const config::LearnConfig& config, const Le
         shape(from.config_.policy_net()), shape(from.config_.value_net()),
         shape(config.policy_net()), shape(config.value_net()));
   }
+  // The policy acts on observations normalised as it was trained; another normalisation would
+  // feed it inputs it never saw.
+  if (config.normalize_observations() != from.config_.normalize_observations() ||
+      config.observation_clip() != from.config_.observation_clip()) {
+    return Status::InvalidArgument(
+        "warm start: the checkpoint's observation normalisation (normalize_observations {}, "
+        "observation_clip {}) differs from the config's ({}, {})",
+        from.config_.normalize_observations(), from.config_.observation_clip(),
+        config.normalize_observations(), config.observation_clip());
+  }
   std::copy(from.params_.begin(), from.params_.end(), l.params_.begin());
   l.normalizer_ = from.normalizer_;
   if (config.scale_rewards() && from.config_.scale_rewards() &&

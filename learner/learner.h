@@ -51,7 +51,7 @@ class Learner {
   // disturbances. Iteration, Adam and the learning-rate schedule start afresh; the reward scaler
   // is kept when both scale rewards with the same gamma; training_time_s carries `from`'s, so
   // that the run reports the whole training time of its controller. Refuses networks of other
-  // shapes than config's, naming both.
+  // shapes than config's and another observation normalisation, naming both.
   static StatusOr<Learner> WarmStart(const config::LearnConfig& config, const Learner& from);
 
   // One update on experience gathered by policy() (or a recent version of it). The behaviour

@@ -140,6 +140,13 @@ TEST(Checkpoint, WarmStartIntoOtherNetworksIsRefusedNamingBoth) {
   EXPECT_EQ(w.status().code(), StatusCode::kInvalidArgument);
   EXPECT_NE(w.message().find("policy 2x16"), std::string::npos) << w.message();
   EXPECT_NE(w.message().find("policy 2x32"), std::string::npos) << w.message();
+  config::LearnConfig clipped = SmallLearn();
+  clipped.set_observation_clip(5);
+  StatusOr<Learner> c = Learner::WarmStart(clipped, from);
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.message().find("observation_clip 10) differs from the config's (true, 5)"),
+            std::string::npos)
+      << c.message();
 }
 
 // The run's training time travels with the learner; a state written before the field existed
