@@ -110,6 +110,11 @@ class Context:
     def metrics(self, run):
         return read_metrics(os.path.join(self.out, "train", run, "metrics.csv"))
 
+    def metrics_of(self, run):
+        """A training's iterations and training time (metrics.csv)."""
+        return read_metrics(os.path.join(self.out, "train", run, "metrics.csv"),
+                            need=("iteration", "training_time_s"))
+
     # ------------------------------------------------------------ claims
     def judge(self, section, values=None, per_item=None):
         """Judges the claims of `section` in the table's order: seeds claims from their groups,
@@ -670,9 +675,28 @@ def fig13(ctx):
     md()
 
 
+def read_text(path):
+    with open(path) as f:
+        return f.read()
+
+
 def robustness(ctx):
     """The robustness stage's tables (deploy/robustness_sweep.py, deploy/robustness.sh), their
     plots referred to from report.md's folder."""
+    runs = ctx.plan.runs(ctx.P)
+    warm = [r for r in runs.values() if r.init_from is not None]
+    if warm:
+        ctx.md()
+        ctx.md("Warm-started trainings (truav-launch --init-from), their training time in all "
+               "(metrics.csv's training_time_s, which carries the base's):")
+        ctx.md()
+        for r in warm:
+            m = ctx.metrics_of(r.name)
+            base = ctx.metrics_of(r.init_from)
+            ctx.md(f"- {r.name} ({r.config}, from {r.init_from}): {int(m['iteration'][-1])} "
+                   f"iterations, {m['training_time_s'][-1]:.0f} s in all, of which "
+                   f"{base['training_time_s'][-1]:.0f} s are {r.init_from}'s "
+                   f"({int(base['iteration'][-1])} iterations)")
     for i, st in enumerate(ctx.plan.stages()):
         if st["kind"] == "sweep":
             out = fmt(st["out"], ctx.P, f"{ctx.plan.name}: stages[{i}].out")
@@ -681,7 +705,7 @@ def robustness(ctx):
                 raise ReportError(f"{p}: missing (did the sweep stage finish?)")
             ctx.md()
             rel = os.path.relpath(os.path.join(ctx.out, out), ctx.out)
-            for line in open(p).read().rstrip("\n").split("\n"):
+            for line in read_text(p).rstrip("\n").split("\n"):
                 ctx.md(line.replace("(plots/sweep_", f"({rel}/plots/sweep_"))
         elif st["kind"] == "robustness_cases":
             for ns in loops(st, ctx.P, f"{ctx.plan.name}: stages[{i}]"):
@@ -693,7 +717,7 @@ def robustness(ctx):
                 ctx.md(f"Robust controller, seed {ns.get('seed', '?')}, on the same cases "
                        "(deploy/robustness.sh):")
                 ctx.md()
-                for line in open(p).read().rstrip("\n").split("\n"):
+                for line in read_text(p).rstrip("\n").split("\n"):
                     ctx.md(line)
 
 
