@@ -221,7 +221,8 @@ class Runner:
             flags = self.plan.controller(stage, ns, where, self.runs, self.out)
             self.check_policy(flags, where)
             log = self.log(fmt(stage["log"], ns, f"{where}.log"))
-            cmd = [os.path.join(DEPLOY, "robustness.sh"), out] + flags
+            cmd = [os.path.join(DEPLOY, "robustness.sh"), out, "--seed", str(self.P["eval_seed"]),
+                   "--episodes", str(self.P["episodes"])] + flags
             if self.run_logged(cmd, log, echo=("[robustness]",), env=env) != 0:
                 raise ExperimentError(f"deploy/robustness.sh failed on {out} (see {log})")
 
