@@ -150,7 +150,13 @@ class Runner:
                                   f"{d}/launch.log and {d}/logs/")
         shutil.copyfile(os.path.join(d, "checkpoint.bin"), snap + ".tmp")
         os.replace(snap + ".tmp", snap)
-        self.say(f"  {run.name}: iteration {k} reached in {int(time.time() - s0)} s")
+        # A run with a wall-time limit or the success criterion may stop before iteration k.
+        it = last_iteration(metrics)
+        if it is None or it == str(k):
+            self.say(f"  {run.name}: iteration {k} reached in {int(time.time() - s0)} s")
+        else:
+            self.say(f"  {run.name}: stopped at iteration {it} of {k} by its stop condition, "
+                     f"{int(time.time() - s0)} s")
 
     def criterion(self, stage, index):
         where = f"{self.plan.name}: stages[{index}]"
