@@ -31,7 +31,8 @@ sys.dont_write_bytecode = True  # no __pycache__ in the checkout
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from truavlib import stats, tools  # noqa: E402
 from truavlib.claims import Claims, ClaimsError  # noqa: E402
-from truavlib.evaldata import METRICS, DataError, Eval, read_json, read_metrics, read_table  # noqa: E402
+from truavlib.evaldata import (METRICS, METRICS_NEED, DataError, Eval, read_json,  # noqa: E402
+                               read_metrics, read_table)
 from truavlib.plan import Plan, PlanError, fmt, loops  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -107,13 +108,8 @@ class Context:
         given = {k: v for k, v in ref.items() if k != "group"}
         return [self.ev(ref["group"], seed=s, **given) for s in self.P["seeds"]]
 
-    def metrics(self, run):
-        return read_metrics(os.path.join(self.out, "train", run, "metrics.csv"))
-
-    def metrics_of(self, run):
-        """A training's iterations and training time (metrics.csv)."""
-        return read_metrics(os.path.join(self.out, "train", run, "metrics.csv"),
-                            need=("iteration", "training_time_s"))
+    def metrics(self, run, need=METRICS_NEED):
+        return read_metrics(os.path.join(self.out, "train", run, "metrics.csv"), need)
 
     # ------------------------------------------------------------ claims
     def judge(self, section, values=None, per_item=None):
@@ -691,8 +687,8 @@ def robustness(ctx):
                "(metrics.csv's training_time_s, which carries the base's):")
         ctx.md()
         for r in warm:
-            m = ctx.metrics_of(r.name)
-            base = ctx.metrics_of(r.init_from)
+            m = ctx.metrics(r.name, need=("iteration", "training_time_s"))
+            base = ctx.metrics(r.init_from, need=("iteration", "training_time_s"))
             ctx.md(f"- {r.name} ({r.config}, from {r.init_from}): {int(m['iteration'][-1])} "
                    f"iterations, {m['training_time_s'][-1]:.0f} s in all, of which "
                    f"{base['training_time_s'][-1]:.0f} s are {r.init_from}'s "

@@ -9,10 +9,11 @@
 # OUT_DIR/table.md. truav-eval is looked up in TRUAV_BUILD_DIR (default build/).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-if (($# < 3)); then
+usage() {
   echo "usage: deploy/robustness.sh OUT_DIR [--seed N] [--episodes N] --policy FILE | --controller pid" >&2
   exit 2
-fi
+}
+(($# >= 3)) || usage
 OUT="$1"
 shift
 SEED=0
@@ -32,10 +33,7 @@ if ! [[ "$SEED" =~ ^[0-9]+$ && "$EPISODES" =~ ^[1-9][0-9]*$ ]]; then
   echo "deploy/robustness.sh: --seed must be an integer >= 0 and --episodes one >= 1 (got '$SEED', '$EPISODES')" >&2
   exit 2
 fi
-if (($# < 2)); then
-  echo "usage: deploy/robustness.sh OUT_DIR [--seed N] [--episodes N] --policy FILE | --controller pid" >&2
-  exit 2
-fi
+(($# >= 2)) || usage
 EVAL="$(/usr/bin/python3 "$ROOT/deploy/truavlib/tools.py" truav-eval "${TRUAV_BUILD_DIR:-$ROOT/build}")" || {
   echo "deploy/robustness.sh: no truav-eval (run deploy/setup.sh)" >&2; exit 2; }
 mkdir -p "$OUT"

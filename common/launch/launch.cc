@@ -141,17 +141,11 @@ int RunLaunch(const LaunchOptions& o) {
                              "continue it or use a new run directory");
     return 1;
   }
-  if (o.resume && !o.init_from.empty()) {
-    spdlog::error(
-        "--init-from starts a new run from a trained learner; --resume continues the run's own "
-        "checkpoint: give one of them");
-    return 1;
-  }
   const std::string init_from =
       o.init_from.empty() ? "" : fs::absolute(o.init_from, ec).lexically_normal().string();
   if (o.resume || !init_from.empty()) {
-    // Refuse a checkpoint the learner would refuse before anything in the run dir changes: the
-    // learner program checks it (--check touches nothing).
+    // Refuse a checkpoint the learner would refuse (and --resume with --init-from) before
+    // anything in the run dir changes: the learner program checks it (--check touches nothing).
     const std::string learner_bin =
         o.learner_bin.empty() ? DefaultExecutable("truav-learner") : o.learner_bin;
     std::vector<std::string> argv{learner_bin, "--check", "--config",    o.config_path,

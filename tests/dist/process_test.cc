@@ -191,6 +191,14 @@ std::vector<std::string> LaunchArgs(const std::string& config, const std::string
           std::to_string(domain), "--tag",    tag};
 }
 
+// Runs one truav-launch to its exit, logging to <dir>/<name>.log; its exit code.
+int RunLaunchToExit(const TempDir& dir, const std::string& name,
+                    const std::vector<std::string>& argv, std::chrono::seconds timeout) {
+  proc::Supervisor sup;
+  EXPECT_TRUE(sup.Start({name, argv, dir / (name + ".log"), false}).ok());
+  return testing::WaitExit(sup, name, timeout);
+}
+
 // The pid of the first actor whose status arrives with a pid other than `other` (0: any), or 0
 // when none does within the timeout.
 int32_t ActorPid(dds::ActorStatusSubscriber& status, int32_t other,
@@ -321,10 +329,8 @@ TEST(DistProcessTest, LaunchRefusesBadArgumentsAndExitsWithTheLearnersCode) {
   TempDir dir("launch_args");
   const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
   const std::string tag = "t212_" + std::to_string(getpid());
-  auto run_launch = [&](const std::string& name, std::vector<std::string> argv) {
-    proc::Supervisor sup;
-    EXPECT_TRUE(sup.Start({name, argv, dir / (name + ".log"), false}).ok());
-    return testing::WaitExit(sup, name, 30s);
+  auto run_launch = [&](const std::string& name, const std::vector<std::string>& argv) {
+    return RunLaunchToExit(dir, name, argv, 30s);
   };
   std::vector<std::string> resume = LaunchArgs(config, dir / "fresh", 68, tag);
   resume.push_back("--resume");
@@ -393,10 +399,8 @@ TEST(DistProcessTest, LaunchWarmStartsFromACheckpointAndRefusesOneItCannotUse) {
   TempDir dir("warm_start");
   const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 2 }");
   const std::string tag = "t215_" + std::to_string(getpid());
-  auto run_launch = [&](const std::string& name, std::vector<std::string> argv) {
-    proc::Supervisor sup;
-    EXPECT_TRUE(sup.Start({name, argv, dir / (name + ".log"), false}).ok());
-    return testing::WaitExit(sup, name, 60s);
+  auto run_launch = [&](const std::string& name, const std::vector<std::string>& argv) {
+    return RunLaunchToExit(dir, name, argv, 60s);
   };
   const std::string first = dir / "first", second = dir / "second";
   ASSERT_EQ(run_launch("first", LaunchArgs(config, first, 69, tag)), 0)
