@@ -34,7 +34,8 @@ class RobustnessSectionTest(unittest.TestCase):
                   metrics([(1, 202.0), (2, 204.0), (2, 205.0), (100, 700.25)]))
             write(os.path.join(out, "train/robust_s2/metrics.csv"), metrics([(1, 191.0), (80, 650.0)]))
             write(os.path.join(out, "robustness/robustness.md"),
-                  "| case | robust |\n|---|---|\n| nominal | 97 % |\n![mass](plots/sweep_mass.png)\n")
+                  "## Robustness\n\n| case | robust |\n|---|---|\n| nominal | 97 % |\n"
+                  "![mass](plots/sweep_mass.png)\n")
             write(os.path.join(out, "robustness/robust_s2/table.md"), "| case | success |\n")
             ctx = report.Context(out, P, plan, None, None)
             report.robustness(ctx)
@@ -45,6 +46,10 @@ class RobustnessSectionTest(unittest.TestCase):
                       "all, of which 190 s are default_s2's (90 iterations)", text)
         self.assertIn("![mass](robustness/plots/sweep_mass.png)", text)
         self.assertIn("Robust controller, seed 2, on the same cases", text)
+        # The training times sit in the robustness section, after the sweep and before the seeds.
+        self.assertLess(text.index("## Robustness"), text.index("Warm-started trainings"))
+        self.assertLess(text.index("![mass]"), text.index("Warm-started trainings"))
+        self.assertLess(text.index("Warm-started trainings"), text.index("Robust controller, seed 2"))
 
     def test_a_missing_base_is_named(self):
         plan = Plan(PATH)
