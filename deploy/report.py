@@ -686,15 +686,15 @@ def robustness(ctx):
     for r in runs.values():
         if r.init_from is None:
             continue
-        if not warm:
-            warm = ["", "Warm-started trainings (truav-launch --init-from), their training time "
-                    "in all (metrics.csv's training_time_s, which carries the base's):", ""]
         m = ctx.metrics(r.name, need=("iteration", "training_time_s"))
         base = ctx.metrics(r.init_from, need=("iteration", "training_time_s"))
         warm.append(f"- {r.name} ({r.config}, from {r.init_from}): {int(m['iteration'][-1])} "
                     f"iterations, {m['training_time_s'][-1]:.0f} s in all, of which "
                     f"{base['training_time_s'][-1]:.0f} s are {r.init_from}'s "
                     f"({int(base['iteration'][-1])} iterations)")
+    if warm:
+        warm[:0] = ["", "Warm-started trainings (truav-launch --init-from), their training time "
+                    "in all (metrics.csv's training_time_s, which carries the base's):", ""]
 
     def warm_lines():
         for line in warm:
@@ -711,8 +711,7 @@ def robustness(ctx):
             rel = os.path.relpath(os.path.join(ctx.out, out), ctx.out)
             for line in read_text(p).rstrip("\n").split("\n"):
                 ctx.md(line.replace("(plots/sweep_", f"({rel}/plots/sweep_"))
-            if warm:
-                warm_lines()
+            warm_lines()
         elif st["kind"] == "robustness_cases":
             for ns in loops(st, ctx.P, f"{ctx.plan.name}: stages[{i}]"):
                 out = fmt(st["out"], ns, f"{ctx.plan.name}: stages[{i}].out")
@@ -725,8 +724,7 @@ def robustness(ctx):
                 ctx.md()
                 for line in read_text(p).rstrip("\n").split("\n"):
                     ctx.md(line)
-    if warm:
-        warm_lines()
+    warm_lines()
 
 
 SECTIONS = {"config": config_section, "criterion": criterion_section, "fig5": fig5, "fig6": fig6,

@@ -11,7 +11,7 @@
 namespace truav::sim {
 
 // Instances per packet: 8 doubles, one AVX-512 register or two AVX2 ones. Wider packets spill the
-// derivative's temporaries to memory: with AVX2, 32 lanes step the batch about 30 % slower than 8
+// derivative's temporaries to memory: with AVX2, 8 lanes step the batch 20-50 % faster than 32
 // (truav_env_bench, interleaved runs); the lanes never interact, so the results are the same bits.
 inline constexpr int kLanes = 8;
 using Packet = Eigen::Array<double, kLanes, 1>;
