@@ -36,6 +36,7 @@ ActorOptions OptionsFromConfig(const config::RunConfig& config, uint32_t actor_i
   o.status_period = FromSeconds(config.dist().status_period_s());
   o.env_seed = random::DeriveSeed(config.learn().seed(), actor_id, 1);
   o.action_seed = random::DeriveSeed(config.learn().seed(), actor_id, 2);
+  o.hard_starts = sim::MakeHardStarts(config.learn());
   return o;
 }
 
@@ -57,6 +58,7 @@ Actor::Actor(const sim::SimParams& params, const ActorOptions& options,
       episode_return_(options.num_envs, 0.0),
       episode_length_(options.num_envs, 0),
       out_(options.num_envs) {
+  env_.SetHardStarts(options.hard_starts);
   last_status_ = clock_->Now();
 }
 

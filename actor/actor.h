@@ -39,6 +39,7 @@ struct ActorOptions {
   dds::Duration status_period = std::chrono::seconds(1);  // dist.status_period_s
   uint64_t env_seed = 0;                                  // initial states of the instances
   uint64_t action_seed = 0;                               // action sampling
+  sim::HardStartOptions hard_starts;                      // learn.hard_start_*
   // Names this process's segment streams: random and non-zero (main.cc draws it), so a
   // restarted actor, whose seqs start again from 0, never repeats a (actor, instance,
   // incarnation, seq) key.

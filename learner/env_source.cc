@@ -5,14 +5,16 @@
 namespace truav::learner {
 
 EnvSource::EnvSource(const sim::SimParams& params, int num_envs, int steps, uint64_t env_seed,
-                     uint64_t action_seed)
+                     uint64_t action_seed, const sim::HardStartOptions& hard_starts)
     : env_(params, sim::BatchEnv::Options{num_envs, env_seed, true, sim::InitialMode::kRandom}),
       steps_(steps),
       rng_(action_seed),
       actions_(static_cast<size_t>(num_envs) * policy::kActDim),
       log_prob_(num_envs),
       episode_return_(num_envs, 0.0),
-      episode_length_(num_envs, 0) {}
+      episode_length_(num_envs, 0) {
+  env_.SetHardStarts(hard_starts);
+}
 
 Status EnvSource::Collect(const policy::Policy& policy, SegmentBatch* out) {
   const int n = env_.num_envs(), T = steps_;

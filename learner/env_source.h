@@ -15,7 +15,7 @@ class EnvSource : public ExperienceSource {
  public:
   // Environments seeded with env_seed (initial states), actions sampled with action_seed.
   EnvSource(const sim::SimParams& params, int num_envs, int steps, uint64_t env_seed,
-            uint64_t action_seed);
+            uint64_t action_seed, const sim::HardStartOptions& hard_starts = {});
 
   // Always ok.
   Status Collect(const policy::Policy& policy, SegmentBatch* out) override;

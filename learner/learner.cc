@@ -24,7 +24,8 @@ Learner::Learner(const config::LearnConfig& config)
       adam_(layout_.num_params, config.adam_beta1(), config.adam_beta2(), config.adam_epsilon()),
       rng_(config.seed()),
       normalizer_(policy::kObsDim, config.normalize_observations(), config.observation_clip()),
-      reward_scaler_(config.scale_rewards(), config.gamma()) {
+      reward_scaler_(config.scale_rewards(), config.gamma()),
+      adaptive_lr_(config.learning_rate()) {
   OrthogonalInit(layout_.policy, std::sqrt(2.0), 0.01, rng_, params_.data());
   std::fill_n(params_.begin() + layout_.log_std_offset, policy::kActDim,
               static_cast<float>(config.initial_log_std()));
@@ -74,6 +75,7 @@ void Learner::SyncPolicy() {
 }
 
 double Learner::CurrentLearningRate() const {
+  if (config_.desired_kl() > 0) return adaptive_lr_;
   const double lr = config_.learning_rate();
   if (!config_.anneal_learning_rate()) return lr;
   const double frac = static_cast<double>(iteration_) / config_.total_iterations();
@@ -205,7 +207,7 @@ LossStats Learner::MinibatchGradient() {
   return ls;
 }
 
-bool Learner::Step(const SegmentBatch& b, const int* idx, int n, double lr, UpdateStats* stats) {
+bool Learner::Step(const SegmentBatch& b, const int* idx, int n, UpdateStats* stats) {
   mb_.Resize(n);
   for (int i = 0; i < n; ++i) {
     const int k = idx[i];
@@ -228,6 +230,20 @@ bool Learner::Step(const SegmentBatch& b, const int* idx, int n, double lr, Upda
   if (config_.target_kl() > 0 && ls.approx_kl > config_.target_kl()) {
     stats->stopped_early = true;
     return false;
+  }
+  double lr = stats->learning_rate;
+  if (config_.desired_kl() > 0) {
+    // rsl_rl's rule: a factor 1.5 away from a band of [desired / 2, 2 desired].
+    const double kl = ls.approx_kl, desired = config_.desired_kl();
+    if (kl > 2 * desired) {
+      adaptive_lr_ /= 1.5;
+    } else if (kl < desired / 2) {
+      adaptive_lr_ *= 1.5;
+    }
+    adaptive_lr_ =
+        std::clamp(adaptive_lr_, config_.learning_rate_min(), config_.learning_rate_max());
+    lr = adaptive_lr_;
+    stats->adapted_lr_sum += lr;
   }
   stats->grad_norm += ClipGradNorm(grad_.data(), layout_.num_params, config_.max_grad_norm());
   adam_.Step(params_.data(), grad_.data(), lr);
@@ -255,6 +271,7 @@ StatusOr<UpdateStats> Learner::Update(const SegmentBatch& b) {
   const Adam adam_before = adam_;
   const random::Rng rng_before = rng_;
   const RewardScaler scaler_before = reward_scaler_;
+  const double lr_before = adaptive_lr_;
   Prepare(b, &stats);
   index_.resize(N);
   std::iota(index_.begin(), index_.end(), 0);
@@ -263,7 +280,7 @@ StatusOr<UpdateStats> Learner::Update(const SegmentBatch& b) {
     if (plan.shuffle) rng_.Shuffle(index_);
     for (int m = 0; m < mbs; ++m) {
       const int* idx = index_.data() + static_cast<size_t>(m) * n;
-      if (!Step(b, idx, n, stats.learning_rate, &stats)) break;
+      if (!Step(b, idx, n, &stats)) break;
     }
   }
   if (stats.gradient_steps > 0) {
@@ -272,6 +289,7 @@ StatusOr<UpdateStats> Learner::Update(const SegmentBatch& b) {
     mean.AddScaled(stats.loss, 1.0 / g);
     stats.loss = mean;
     stats.grad_norm /= g;
+    if (config_.desired_kl() > 0) stats.learning_rate = stats.adapted_lr_sum / g;
   }
   const char* bad = nullptr;
   if (!std::isfinite(stats.grad_norm)) bad = "gradient norm";
@@ -290,6 +308,7 @@ StatusOr<UpdateStats> Learner::Update(const SegmentBatch& b) {
     adam_ = adam_before;
     rng_ = rng_before;
     reward_scaler_ = scaler_before;
+    adaptive_lr_ = lr_before;
     return Status::Internal(
         "learner: the update of iteration {} gave a non-finite {} (learning rate {} too high?); "
         "the learner keeps the state of iteration {}",
@@ -311,6 +330,7 @@ learn::LearnerState Learner::ToProto() const {
   p.set_adam_steps(adam_.steps());
   p.set_iteration(iteration_);
   p.set_training_time_s(training_time_s_);
+  if (config_.desired_kl() > 0) p.set_adaptive_learning_rate(adaptive_lr_);
   for (uint64_t w : rng_.state()) p.add_rng_state(w);
   *p.mutable_reward_scaler() = reward_scaler_.ToProto();
   return p;
@@ -358,6 +378,13 @@ StatusOr<Learner> Learner::FromProto(const learn::LearnerState& p) {
   if (!std::isfinite(p.training_time_s()) || p.training_time_s() < 0) {
     return Status::InvalidArgument("learner.training_time_s: must be finite and >= 0");
   }
+  if (const double a = p.adaptive_learning_rate();
+      a != 0 && !(a >= l.config_.learning_rate_min() && a <= l.config_.learning_rate_max())) {
+    return Status::InvalidArgument(
+        "learner.adaptive_learning_rate: {} is outside [learn.learning_rate_min, "
+        "learn.learning_rate_max] = [{}, {}] (0 = none)",
+        a, l.config_.learning_rate_min(), l.config_.learning_rate_max());
+  }
   if (p.rng_state_size() != 4 ||
       (p.rng_state(0) | p.rng_state(1) | p.rng_state(2) | p.rng_state(3)) == 0) {
     return Status::InvalidArgument("learner.rng_state: must be 4 words, not all zero");
@@ -372,6 +399,7 @@ StatusOr<Learner> Learner::FromProto(const learn::LearnerState& p) {
   l.adam_.Set(p.adam_steps(), m, v);
   l.iteration_ = p.iteration();
   l.training_time_s_ = p.training_time_s();
+  if (p.adaptive_learning_rate() != 0) l.adaptive_lr_ = p.adaptive_learning_rate();
   l.rng_.set_state({p.rng_state(0), p.rng_state(1), p.rng_state(2), p.rng_state(3)});
   l.SyncPolicy();
   return l;

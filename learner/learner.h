@@ -28,11 +28,12 @@ struct UpdateStats {
   LossStats loss;
   double explained_variance = 0;  // 1 - Var(R - V) / Var(R), V before the update
   double grad_norm = 0;           // mean global gradient norm before clipping
-  double learning_rate = 0;       // used in this update
+  double learning_rate = 0;       // used in this update (KL-adapted: the mean over its steps)
   double value_mean = 0;          // mean V over the batch before the update
   int epochs = 0;                 // epochs started
   int gradient_steps = 0;
   bool stopped_early = false;  // target_kl reached
+  double adapted_lr_sum = 0;   // with desired_kl: the sum of the steps' rates
 };
 
 // Parameters and gradients aligned alike in every learner, so that Eigen's vectorised reductions
@@ -73,8 +74,9 @@ class Learner {
   const Adam& adam() const { return adam_; }
   const random::Rng& rng() const { return rng_; }
   const policy::ObsNormalizer& normalizer() const { return normalizer_; }
-  // The learning rate the next Update uses (with anneal_learning_rate: annealed linearly to
-  // final_learning_rate_fraction of it at total_iterations, and kept there).
+  // The learning rate the next Update starts with: with desired_kl > 0 the KL-adapted rate (which
+  // Update changes step by step), else learning_rate, with anneal_learning_rate annealed linearly
+  // to final_learning_rate_fraction of it at total_iterations, and kept there.
   double CurrentLearningRate() const;
   // V(s) for n observations (row-major n x kObsDim) with the current normaliser.
   void Values(const double* obs, int n, double* values);
@@ -91,7 +93,8 @@ class Learner {
   // The loss and its gradient (into grad_) on mb_, over learn.update_threads threads.
   LossStats MinibatchGradient();
   // One gradient step on rows idx[0, n); returns false (no step) when the KL target is exceeded.
-  bool Step(const SegmentBatch& b, const int* idx, int n, double lr, UpdateStats* stats);
+  // With desired_kl > 0 it first adapts the rate to this minibatch's KL and steps with it.
+  bool Step(const SegmentBatch& b, const int* idx, int n, UpdateStats* stats);
 
   config::LearnConfig config_;
   std::shared_ptr<const Algorithm> algorithm_;  // immutable, shared by copies
@@ -103,6 +106,7 @@ class Learner {
   RewardScaler reward_scaler_;
   int64_t iteration_ = 0;
   double training_time_s_ = 0;
+  double adaptive_lr_ = 0;  // with desired_kl > 0
   policy::Policy policy_;
 
   // Per-row buffers of the current batch.

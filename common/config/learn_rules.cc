@@ -40,6 +40,23 @@ RuleSet LearnRules() {
   r.InRange("learn.update_threads", G(l.update_threads()), 1, 256);
   r.InRange("learn.steps_per_rollout", G(l.steps_per_rollout()), 1, 1e6);
   r.InRange("learn.final_learning_rate_fraction", G(l.final_learning_rate_fraction()), 0, 1);
+  r.InRange("learn.hard_start_fraction", G(l.hard_start_fraction()), 0, 0.5);
+  r.InRange("learn.hard_start_pool_size", G(l.hard_start_pool_size()), 1, 1e6);
+  r.InRange("learn.hard_start_max_replays", G(l.hard_start_max_replays()), 1, 1000);
+  r.Add(
+      "learn.desired_kl", G(l.desired_kl()),
+      [](const RunConfig& c) {
+        const LearnConfig& l = c.learn();
+        return l.desired_kl() == 0 || (l.desired_kl() > 0 && l.algorithm() == ALGORITHM_PPO);
+      },
+      "must be >= 0, and 0 unless learn.algorithm is ALGORITHM_PPO");
+  r.Positive("learn.learning_rate_min", G(l.learning_rate_min()));
+  r.Add(
+      "learn.learning_rate_max", G(l.learning_rate_max()),
+      [](const RunConfig& c) {
+        return c.learn().learning_rate_max() >= c.learn().learning_rate_min();
+      },
+      "must be >= learn.learning_rate_min");
   r.Add(
       "learn.num_minibatches", G(l.num_minibatches()),
       [](const RunConfig& c) {

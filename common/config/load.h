@@ -20,8 +20,10 @@
 namespace truav::config {
 
 // The config format version this build reads (1 to this) and writes. Version 2 added
-// RunConfig.format_version itself and learn.final_learning_rate_fraction.
-inline constexpr uint32_t kConfigFormatVersion = 2;
+// RunConfig.format_version itself and learn.final_learning_rate_fraction; version 3 the hard
+// starts (learn.hard_start_*) and the KL-adaptive learning rate (learn.desired_kl,
+// learning_rate_min, learning_rate_max).
+inline constexpr uint32_t kConfigFormatVersion = 3;
 
 // Reads a RunConfig from a text-format file, following its `base` chain (paths relative to the
 // file that names them), and validates it. On failure the message names the file, the line and

@@ -28,8 +28,9 @@ inline constexpr char kLearnerKind[] = "truav.learner";
 inline constexpr uint32_t kPolicyFormatVersion = 1;
 // LearnerState: 2. Version 1 is the state before formats had versions; version 2 adds
 // training_time_s (0 in a version 1 file) and a config of config format 2 (a version 1 file's
-// config lacks learn.final_learning_rate_fraction, which the reader fills with its default).
-inline constexpr uint32_t kLearnerFormatVersion = 2;
+// config lacks learn.final_learning_rate_fraction, which the reader fills with its default);
+// version 3 adds adaptive_learning_rate (with learn.desired_kl) and a config of config format 3.
+inline constexpr uint32_t kLearnerFormatVersion = 3;
 
 // The format version this build writes (and the newest it reads) for `kind`; 0 for a kind it
 // does not know.

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/random/episode_rng.h"
+#include "common/sim/success.h"
 #include "common/sim/tilt.h"
 
 namespace truav::sim {
@@ -27,12 +28,14 @@ BatchEnv::BatchEnv(const SimParams& params, const Options& options)
       opt_(options),
       n_(std::max(1, options.num_envs)),
       cap_((n_ + kLanes - 1) / kLanes * kLanes),
+      pool_(HardStartOptions{}, 0),
       dist_(p_, cap_) {
   x_.assign(static_cast<size_t>(kStateSize) * cap_, 0.0);
   prev_action_.assign(static_cast<size_t>(kActDim) * cap_, 0.0);
   step_.assign(cap_, 0);
   active_.assign(cap_, 0);
   episode_id_.assign(cap_, 0);
+  missed_.assign(cap_, 0);
   obs_.assign(static_cast<size_t>(n_) * kObsDim, 0.0);
   const int halves = 2 * p_.substeps;
   const size_t len = static_cast<size_t>(p_.max_steps) * halves + 1;
@@ -69,6 +72,10 @@ void BatchEnv::ResetAll() {
   next_episode_id_ = static_cast<uint64_t>(n_);
 }
 
+void BatchEnv::SetHardStarts(const HardStartOptions& options) {
+  pool_ = StartPool(options, random::DeriveSeed(opt_.seed, 0x48617264, 0));
+}
+
 void BatchEnv::Reset(int i, uint64_t episode_id) {
   const auto& init = p_.episode.initial();
   const auto& target = p_.episode.target();
@@ -97,6 +104,7 @@ void BatchEnv::Reset(int i, uint64_t episode_id) {
   for (int k = 0; k < kStateSize; ++k) x_[k * cap_ + i] = s[k];
   for (int m = 0; m < kActDim; ++m) prev_action_[m * cap_ + i] = dist_.hover_action(i);
   step_[i] = 0;
+  missed_[i] = 0;
   active_[i] = 1;
   episode_id_[i] = episode_id;
   WriteObservation(i);
@@ -240,13 +248,26 @@ void BatchEnv::StepPacket(int base, const double* actions, StepResult* out) {
                          std::abs(in.euler.y[l]) > bounds.roll_pitch_max_abs_rad() ||
                          std::abs(x[kWx][l]) > rate_max || std::abs(x[kWy][l]) > rate_max ||
                          std::abs(x[kWz][l]) > rate_max;
+    if (pool_.enabled() && step_[i] == p_.episode.max_steps()) {
+      const Vec3<double> e{in.euler.x[l], in.euler.y[l], in.euler.z[l]};
+      missed_[i] =
+          MissedSuccessBounds(p_.success, p_.episode.target(), e, x[kPy][l], x[kPz][l], v_W.x[l])
+              .any() != 0;
+    }
     out->reward[i] = finite ? total : 0.0;
     out->terminated[i] = crashed;
     out->truncated[i] = !crashed && step_[i] >= p_.max_steps;
     if (crashed || out->truncated[i]) {
       std::copy(obs, obs + kObsDim, out->final_obs.begin() + static_cast<size_t>(i) * kObsDim);
       if (opt_.auto_reset) {
-        Reset(i, next_episode_id_++);
+        uint64_t id = next_episode_id_;
+        if (pool_.enabled()) {
+          pool_.Finished(episode_id_[i], crashed || missed_[i] != 0);
+          if (!pool_.TakeReplay(&id)) ++next_episode_id_;
+        } else {
+          ++next_episode_id_;
+        }
+        Reset(i, id);
       } else {
         active_[i] = 0;
       }

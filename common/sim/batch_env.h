@@ -9,6 +9,7 @@
 #include "common/sim/disturbances.h"
 #include "common/sim/dynamics.h"
 #include "common/sim/reward.h"
+#include "common/sim/start_pool.h"
 
 namespace truav::sim {
 
@@ -53,6 +54,10 @@ class BatchEnv {
   void Reset(int i, uint64_t episode_id);
   // Instance i starts episode i; later auto-resets continue from num_envs upwards.
   void ResetAll();
+  // Training only: from now on auto-resets replay recently failed starts (StartPool, seeded from
+  // options.seed). An episode fails when it crashes, or misses sim.success at the end of the
+  // transition (episode.max_steps). Options with fraction 0 turn it off.
+  void SetHardStarts(const HardStartOptions& options);
 
   // One control step of every active instance. actions: num_envs x kActDim, row-major; values
   // outside [-1, 1] are clipped. Frozen instances (auto_reset off, finished) are skipped and
@@ -72,6 +77,8 @@ class BatchEnv {
   EpisodeDraw draw(int i) const { return dist_.draw(i); }
   std::array<double, 3> wind_W(int i) const { return dist_.wind_W(i); }
   const Disturbances& disturbances() const { return dist_; }
+  // The hard-start pool (options.hard_starts; disabled when its fraction is 0).
+  const StartPool& start_pool() const { return pool_; }
 
  private:
   int Lanes() const { return cap_; }
@@ -88,7 +95,9 @@ class BatchEnv {
   std::vector<int> step_;            // control steps taken, per instance
   std::vector<uint8_t> active_;
   std::vector<uint64_t> episode_id_;
+  std::vector<uint8_t> missed_;  // missed sim.success at the transition's end (with a pool)
   uint64_t next_episode_id_ = 0;
+  StartPool pool_;
   std::vector<double> obs_;  // n_ x kObsDim
   // sin, cos and angle of the tilt at every half substep of an episode, index
   // step * 2 * substeps + 2 * j + stage; with random schedules one table per schedule, one after

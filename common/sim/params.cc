@@ -44,4 +44,12 @@ SimParams MakeParams(const config::SimConfig& sim, const Scenario& scenario) {
   return p;
 }
 
+HardStartOptions MakeHardStarts(const config::LearnConfig& learn) {
+  HardStartOptions h;
+  h.fraction = learn.hard_start_fraction();
+  h.capacity = learn.hard_start_pool_size();
+  h.max_replays = learn.hard_start_max_replays();
+  return h;
+}
+
 }  // namespace truav::sim

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 
+#include "common/sim/start_pool.h"
 #include "truav/config.pb.h"
 
 namespace truav::sim {
@@ -49,5 +50,8 @@ struct SimParams {
 
 // Requires a config that passed config::ValidateSimConfig, and scale factors > 0.
 SimParams MakeParams(const config::SimConfig& sim, const Scenario& scenario = {});
+
+// The hard starts of a training environment (learn.hard_start_*).
+HardStartOptions MakeHardStarts(const config::LearnConfig& learn);
 
 }  // namespace truav::sim

@@ -10,6 +10,7 @@ if(TRUAV_BUILD_TESTS)
     tilt_test.cc
     reward_test.cc
     batch_env_test.cc
+    start_pool_test.cc
     disturbances_test.cc
     sim_golden_test.cc
   )

@@ -236,6 +236,17 @@ const std::vector<Row>& Rows() {
       {"learn.steps_per_rollout", "1000001", "1000000"},
       {"learn.final_learning_rate_fraction", "-0.01", "0"},
       {"learn.final_learning_rate_fraction", "1.01", "1"},
+      {"learn.hard_start_fraction", "-0.01", "0"},
+      {"learn.hard_start_fraction", "0.51", "0.5"},
+      {"learn.hard_start_pool_size", "0", "1"},
+      {"learn.hard_start_pool_size", "1000001", "1000000"},
+      {"learn.hard_start_max_replays", "0", "1"},
+      {"learn.hard_start_max_replays", "1001", "1000"},
+      {"learn.desired_kl", "-0.01", "0"},
+      // only for PPO: A2C refuses any desired KL but 0
+      {"learn.desired_kl", "0.01", "0", "learn { algorithm: ALGORITHM_A2C }"},
+      {"learn.learning_rate_min", "0", "1e-12"},
+      {"learn.learning_rate_max", "0.5e-5", "1e-5"},  // >= learning_rate_min (1e-5)
       // dist
       {"dist.envs_per_actor", "0", "1"},
       {"dist.envs_per_actor", "65537", "65536"},

@@ -13,6 +13,7 @@
 #include <set>
 
 #include "common/config/load.h"
+#include "tests/common/later_defaults.h"
 #include "tests/common/temp_dir.h"
 
 namespace truav::config {
@@ -316,7 +317,7 @@ TEST_F(ConfigFiles, AKeptVersion1RunConfigLoadsWithTheDefaultsOfLaterFields) {
   // Everything else is the file's: the file parsed as it stands, plus the default and version.
   RunConfig as_written;
   ASSERT_TRUE(google::protobuf::TextFormat::ParseFromString(text, &as_written));
-  as_written.mutable_learn()->set_final_learning_rate_fraction(0);
+  testing::SetLaterLearnDefaults(as_written.mutable_learn());
   as_written.set_format_version(kConfigFormatVersion);
   EXPECT_EQ(c.value().SerializeAsString(), as_written.SerializeAsString());
   EXPECT_EQ(c.value().dist().run_tag(), "run_b82eb94426a7");

@@ -1,6 +1,7 @@
 if(TRUAV_BUILD_TESTS)
   truav_test(truav_learner_tests LIBS truav_learner SOURCES
     adam_test.cc
+    adaptive_lr_test.cc
     checkpoint_test.cc
     compat_test.cc
     gae_test.cc

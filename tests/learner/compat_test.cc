@@ -19,6 +19,7 @@
 #include "learner/env_source.h"
 #include "learner/learner_process.h"
 #include "learner/train.h"
+#include "tests/common/later_defaults.h"
 #include "tests/common/temp_dir.h"
 #include "truav/checkpoint.pb.h"
 
@@ -66,7 +67,7 @@ TEST(CompatV1, TheKeptCheckpointIsOfVersion1AndLoadsWithTheDefaultsOfLaterFields
   // Everything else is the file's, to the bit: the state written back is the stored one with the
   // default added.
   learn::LearnerState expected = stored;
-  expected.mutable_config()->set_final_learning_rate_fraction(0);
+  testing::SetLaterLearnDefaults(expected.mutable_config());
   EXPECT_EQ(l.value().ToProto().SerializeAsString(), expected.SerializeAsString());
   // The schedule is the one the file was trained with: annealed to 0 at total_iterations.
   const config::LearnConfig& c = l.value().config();

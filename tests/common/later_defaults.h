@@ -1,0 +1,19 @@
+// The schema defaults of the learn fields added since config format version 1, written out by
+// hand: what a kept version 1 file must read as (tests of the format upgrades).
+#pragma once
+
+#include "truav/learn.pb.h"
+
+namespace truav::testing {
+
+inline void SetLaterLearnDefaults(config::LearnConfig* l) {
+  l->set_final_learning_rate_fraction(0);  // version 2
+  l->set_hard_start_fraction(0);           // version 3
+  l->set_hard_start_pool_size(1024);
+  l->set_hard_start_max_replays(3);
+  l->set_desired_kl(0);
+  l->set_learning_rate_min(1e-5);
+  l->set_learning_rate_max(1e-2);
+}
+
+}  // namespace truav::testing
