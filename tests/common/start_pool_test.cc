@@ -133,6 +133,29 @@ TEST(BatchEnvHardStarts, AFailedStartIsReplayedWithItsInitialState) {
   EXPECT_EQ(env.start_pool().replays(), static_cast<uint64_t>(replayed));
 }
 
+// Evaluation and validation environments never call SetHardStarts: every new episode is a fresh
+// one, in order, whatever failed before.
+TEST(BatchEnvHardStarts, WithoutAPoolEveryEpisodeIsFreshAndInOrder) {
+  const SimParams p = testing::PaperParams();
+  const int n = 8;
+  BatchEnv env(p, {.num_envs = n, .seed = 4});
+  const std::vector<double> off(static_cast<size_t>(n) * kActDim, -1.0);
+  StepResult r;
+  uint64_t expected = n;
+  int ended = 0;
+  for (int t = 0; t < 500; ++t) {
+    env.Step(off.data(), &r);
+    for (int i = 0; i < n; ++i) {
+      if (!r.terminated[i]) continue;
+      ++ended;
+      EXPECT_EQ(env.episode_id(i), expected++);
+    }
+  }
+  EXPECT_GT(ended, 50);
+  EXPECT_FALSE(env.start_pool().enabled());
+  EXPECT_EQ(env.start_pool().replays(), 0u);
+}
+
 // An episode that never crashes (bounds opened wide) fails only by missing sim.success at the
 // end of the transition: with the paper's criterion the hover command misses it (no forward
 // speed control at all), and enters the pool; with every bound of the criterion opened the same
