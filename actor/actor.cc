@@ -37,6 +37,7 @@ ActorOptions OptionsFromConfig(const config::RunConfig& config, uint32_t actor_i
   o.env_seed = random::DeriveSeed(config.learn().seed(), actor_id, 1);
   o.action_seed = random::DeriveSeed(config.learn().seed(), actor_id, 2);
   o.hard_starts = sim::MakeHardStarts(config.learn());
+  o.start_curriculum = sim::MakeStartCurriculum(config.learn());
   return o;
 }
 
@@ -155,6 +156,7 @@ void Actor::Rollout() {
   using sim::kActDim;
   using sim::kObsDim;
   const int n = env_.num_envs(), T = options_.steps;
+  env_.SetInitialScale(options_.start_curriculum.Scale(policy_.version()));
   for (int s = 0; s < n; ++s) {
     dds::Segment& m = out_[s];
     m.actor_id = options_.actor_id;

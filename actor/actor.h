@@ -40,6 +40,7 @@ struct ActorOptions {
   uint64_t env_seed = 0;                                  // initial states of the instances
   uint64_t action_seed = 0;                               // action sampling
   sim::HardStartOptions hard_starts;                      // learn.hard_start_*
+  sim::StartCurriculum start_curriculum;                  // learn.start_curriculum_*
   // Names this process's segment streams: random and non-zero (main.cc draws it), so a
   // restarted actor, whose seqs start again from 0, never repeats a (actor, instance,
   // incarnation, seq) key.

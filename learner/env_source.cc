@@ -5,9 +5,11 @@
 namespace truav::learner {
 
 EnvSource::EnvSource(const sim::SimParams& params, int num_envs, int steps, uint64_t env_seed,
-                     uint64_t action_seed, const sim::HardStartOptions& hard_starts)
+                     uint64_t action_seed, const sim::HardStartOptions& hard_starts,
+                     const sim::StartCurriculum& curriculum)
     : env_(params, sim::BatchEnv::Options{num_envs, env_seed, true, sim::InitialMode::kRandom}),
       steps_(steps),
+      curriculum_(curriculum),
       rng_(action_seed),
       actions_(static_cast<size_t>(num_envs) * policy::kActDim),
       log_prob_(num_envs),
@@ -19,6 +21,7 @@ EnvSource::EnvSource(const sim::SimParams& params, int num_envs, int steps, uint
 Status EnvSource::Collect(const policy::Policy& policy, SegmentBatch* out) {
   const int n = env_.num_envs(), T = steps_;
   acting_.CopyFrom(policy);
+  env_.SetInitialScale(curriculum_.Scale(policy.version()));
   out->Resize(n, T);
   std::fill(out->final_obs.begin(), out->final_obs.end(), 0.0);
   std::fill(out->policy_version.begin(), out->policy_version.end(), policy.version());

@@ -15,7 +15,8 @@ class EnvSource : public ExperienceSource {
  public:
   // Environments seeded with env_seed (initial states), actions sampled with action_seed.
   EnvSource(const sim::SimParams& params, int num_envs, int steps, uint64_t env_seed,
-            uint64_t action_seed, const sim::HardStartOptions& hard_starts = {});
+            uint64_t action_seed, const sim::HardStartOptions& hard_starts = {},
+            const sim::StartCurriculum& curriculum = {});
 
   // Always ok.
   Status Collect(const policy::Policy& policy, SegmentBatch* out) override;
@@ -23,6 +24,7 @@ class EnvSource : public ExperienceSource {
  private:
   sim::BatchEnv env_;
   int steps_;
+  sim::StartCurriculum curriculum_;
   random::Rng rng_;
   policy::Policy acting_;
   sim::StepResult result_;

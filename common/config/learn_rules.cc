@@ -43,6 +43,14 @@ RuleSet LearnRules() {
   r.InRange("learn.hard_start_fraction", G(l.hard_start_fraction()), 0, 0.5);
   r.InRange("learn.hard_start_pool_size", G(l.hard_start_pool_size()), 1, 1e6);
   r.InRange("learn.hard_start_max_replays", G(l.hard_start_max_replays()), 1, 1000);
+  r.InRange("learn.start_curriculum_iterations", G(l.start_curriculum_iterations()), 0, 1e9);
+  r.Add(
+      "learn.start_curriculum_initial_scale", G(l.start_curriculum_initial_scale()),
+      [](const RunConfig& c) {
+        const double v = c.learn().start_curriculum_initial_scale();
+        return v > 0 && v <= 1;
+      },
+      "must be in (0, 1]");
   r.Add(
       "learn.desired_kl", G(l.desired_kl()),
       [](const RunConfig& c) {

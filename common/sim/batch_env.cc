@@ -85,12 +85,13 @@ void BatchEnv::Reset(int i, uint64_t episode_id) {
   tilt_offset_[i] = static_cast<size_t>(dist_.tilt_index(i)) * tilt_len_;
   if (opt_.initial == InitialMode::kRandom) {
     random::EpisodeRng rng(opt_.seed, episode_id, kStreamInitialState);
-    roll = init.euler_max_abs_rad() * rng.UniformSym();
-    pitch = init.euler_max_abs_rad() * rng.UniformSym();
-    yaw = init.euler_max_abs_rad() * rng.UniformSym();
-    for (int k = 0; k < 3; ++k) v_W[k] = init.velocity_max_abs_m_s() * rng.UniformSym();
-    y += init.y_max_abs_m() * rng.UniformSym();
-    z += init.z_max_dev_m() * rng.UniformSym();
+    const double c = initial_scale_;
+    roll = c * init.euler_max_abs_rad() * rng.UniformSym();
+    pitch = c * init.euler_max_abs_rad() * rng.UniformSym();
+    yaw = c * init.euler_max_abs_rad() * rng.UniformSym();
+    for (int k = 0; k < 3; ++k) v_W[k] = c * init.velocity_max_abs_m_s() * rng.UniformSym();
+    y += c * init.y_max_abs_m() * rng.UniformSym();
+    z += c * init.z_max_dev_m() * rng.UniformSym();
   }
   const std::array<double, 4> q = QuaternionFromEuler(roll, pitch, yaw);
   const Rotation<double> R = RotationFromQuaternion(q[0], q[1], q[2], q[3]);

@@ -58,6 +58,10 @@ class BatchEnv {
   // options.seed). An episode fails when it crashes, or misses sim.success at the end of the
   // transition (episode.max_steps). Options with fraction 0 turn it off.
   void SetHardStarts(const HardStartOptions& options);
+  // Training only: later resets draw their initial state from Table 2's ranges times `scale`
+  // (in (0, 1]; 1, the default, is Table 2 itself), a curriculum on the start.
+  void SetInitialScale(double scale) { initial_scale_ = scale; }
+  double initial_scale() const { return initial_scale_; }
 
   // One control step of every active instance. actions: num_envs x kActDim, row-major; values
   // outside [-1, 1] are clipped. Frozen instances (auto_reset off, finished) are skipped and
@@ -98,6 +102,7 @@ class BatchEnv {
   std::vector<uint8_t> missed_;  // missed sim.success at the transition's end (with a pool)
   uint64_t next_episode_id_ = 0;
   StartPool pool_;
+  double initial_scale_ = 1.0;
   std::vector<double> obs_;  // n_ x kObsDim
   // sin, cos and angle of the tilt at every half substep of an episode, index
   // step * 2 * substeps + 2 * j + stage; with random schedules one table per schedule, one after

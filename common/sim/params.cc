@@ -52,4 +52,11 @@ HardStartOptions MakeHardStarts(const config::LearnConfig& learn) {
   return h;
 }
 
+StartCurriculum MakeStartCurriculum(const config::LearnConfig& learn) {
+  StartCurriculum c;
+  c.iterations = learn.start_curriculum_iterations();
+  c.initial_scale = learn.start_curriculum_initial_scale();
+  return c;
+}
+
 }  // namespace truav::sim

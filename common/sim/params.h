@@ -54,4 +54,7 @@ SimParams MakeParams(const config::SimConfig& sim, const Scenario& scenario = {}
 // The hard starts of a training environment (learn.hard_start_*).
 HardStartOptions MakeHardStarts(const config::LearnConfig& learn);
 
+// The start curriculum of a training environment (learn.start_curriculum_*).
+StartCurriculum MakeStartCurriculum(const config::LearnConfig& learn);
+
 }  // namespace truav::sim

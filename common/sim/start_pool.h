@@ -22,6 +22,17 @@ struct HardStartOptions {
   int max_replays = 3;  // a start that keeps failing leaves after this many replays
 };
 
+// A curriculum on the start: Table 2's ranges times a scale that grows linearly from
+// initial_scale at policy version 0 to 1 at version `iterations` (0 = off: always 1).
+struct StartCurriculum {
+  int iterations = 0;
+  double initial_scale = 0.5;
+  double Scale(uint64_t version) const {
+    if (iterations <= 0 || version >= static_cast<uint64_t>(iterations)) return 1.0;
+    return initial_scale + (1.0 - initial_scale) * static_cast<double>(version) / iterations;
+  }
+};
+
 class StartPool {
  public:
   StartPool(const HardStartOptions& options, uint64_t seed);

@@ -225,7 +225,7 @@ const std::vector<Row>& Rows() {
       {"learn.num_minibatches", "0", "1"},
       // at most 1e6, and at most the batch num_envs * steps_per_rollout (5000 * 200 = 1e6)
       {"learn.num_minibatches", "1000001", "1000000", "learn { num_envs: 5000 }"},
-      {"learn.num_minibatches", "12801", "12800"},  // 64 * 200
+      {"learn.num_minibatches", "25601", "25600"},  // 128 * 200
       {"learn.target_kl", "-0.01", "0"},
       {"learn.observation_clip", "0", "0.01"},
       {"learn.num_envs", "0", "1"},
@@ -242,6 +242,10 @@ const std::vector<Row>& Rows() {
       {"learn.hard_start_pool_size", "1000001", "1000000"},
       {"learn.hard_start_max_replays", "0", "1"},
       {"learn.hard_start_max_replays", "1001", "1000"},
+      {"learn.start_curriculum_iterations", "-1", "0"},
+      {"learn.start_curriculum_iterations", "1000000001", "1000000000"},
+      {"learn.start_curriculum_initial_scale", "0", "1e-6"},
+      {"learn.start_curriculum_initial_scale", "1.01", "1"},
       {"learn.desired_kl", "-0.01", "0"},
       // only for PPO: A2C refuses any desired KL but 0
       {"learn.desired_kl", "0.01", "0", "learn { algorithm: ALGORITHM_A2C }"},

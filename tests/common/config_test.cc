@@ -526,18 +526,24 @@ int ClearDefaulted(google::protobuf::Message* m) {
 
 // Every default parses and passes the rules: the config of every section and every disturbance
 // part (configs/robust_full.pbtxt), each defaulted field left out, upgrades to a valid config whose
-// fields hold the schema's defaults (no shipped config sets them).
+// fields hold the schema's defaults. robust_full bases default.pbtxt, which sets
+// learn.hard_start_fraction (schema default 0): it is reset to 0 first, so that every defaulted
+// field holds its default.
 TEST(ConfigSchema, EveryDefaultParsesAndPassesTheRules) {
-  auto full = LoadRunConfig("configs/robust_full.pbtxt", {"sim", "learn", "dist"});
-  ASSERT_TRUE(full.ok()) << full.message();
-  ASSERT_TRUE(full.value().sim().disturbances().has_randomisation());
-  RunConfig cleared = full.value();
+  auto loaded = LoadRunConfig("configs/robust_full.pbtxt", {"sim", "learn", "dist"});
+  ASSERT_TRUE(loaded.ok()) << loaded.message();
+  RunConfig full = loaded.value();
+  ASSERT_TRUE(full.sim().disturbances().has_randomisation());
+  full.mutable_learn()->set_hard_start_fraction(0);
+  RunConfig cleared = full;
   ASSERT_GE(ClearDefaulted(&cleared), 1);
   EXPECT_FALSE(ValidateRunConfig(cleared, {"sim", "learn", "dist"}, "cleared").ok());
   auto up = UpgradeRunConfig(cleared, {"sim", "learn", "dist"}, "cleared");
   ASSERT_TRUE(up.ok()) << up.message();
-  EXPECT_EQ(up.value().SerializeAsString(), full.value().SerializeAsString());
+  EXPECT_EQ(up.value().SerializeAsString(), full.SerializeAsString());
   EXPECT_EQ(up.value().learn().final_learning_rate_fraction(), 0.0);
+  EXPECT_EQ(up.value().learn().hard_start_pool_size(), 1024);
+  EXPECT_EQ(up.value().learn().start_curriculum_initial_scale(), 0.5);
 }
 
 }  // namespace

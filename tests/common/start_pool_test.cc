@@ -156,6 +156,36 @@ TEST(BatchEnvHardStarts, WithoutAPoolEveryEpisodeIsFreshAndInOrder) {
   EXPECT_EQ(env.start_pool().replays(), 0u);
 }
 
+TEST(StartCurriculum, GrowsLinearlyToTable2) {
+  StartCurriculum off;
+  EXPECT_EQ(off.Scale(0), 1.0);
+  StartCurriculum c{.iterations = 100, .initial_scale = 0.4};
+  EXPECT_DOUBLE_EQ(c.Scale(0), 0.4);
+  EXPECT_DOUBLE_EQ(c.Scale(50), 0.7);
+  EXPECT_DOUBLE_EQ(c.Scale(100), 1.0);
+  EXPECT_DOUBLE_EQ(c.Scale(5000), 1.0);
+}
+
+// The scale multiplies every range of Table 2: the same episode id, a start scaled toward the
+// target (level, at rest, at (0, 5)).
+TEST(StartCurriculum, TheScaleShrinksEveryInitialRange) {
+  const SimParams p = testing::PaperParams();
+  BatchEnv full(p, {.num_envs = 1, .seed = 3});
+  BatchEnv scaled(p, {.num_envs = 1, .seed = 3});
+  scaled.SetInitialScale(0.25);
+  for (uint64_t id = 0; id < 20; ++id) {
+    full.Reset(0, id);
+    scaled.Reset(0, id);
+    const Snapshot a = full.snapshot(0), b = scaled.snapshot(0);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(b.euler_rad[k], 0.25 * a.euler_rad[k], 1e-9) << "id " << id << " axis " << k;
+      EXPECT_NEAR(b.velocity_W[k], 0.25 * a.velocity_W[k], 1e-9) << "id " << id << " axis " << k;
+    }
+    EXPECT_NEAR(b.position_W.y(), 0.25 * a.position_W.y(), 1e-12);
+    EXPECT_NEAR(b.position_W.z() - 5, 0.25 * (a.position_W.z() - 5), 1e-12);
+  }
+}
+
 // An episode that never crashes (bounds opened wide) fails only by missing sim.success at the
 // end of the transition: with the paper's criterion the hover command misses it (no forward
 // speed control at all), and enters the pool; with every bound of the criterion opened the same
