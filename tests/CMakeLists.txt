@@ -2,14 +2,20 @@ if(TRUAV_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
-# One test binary per area; gtest_discover_tests registers every TEST with ctest.
-# Usage: truav_test(<name> LIBS <libs...> SOURCES <files...>)
+# One test binary per area; gtest_discover_tests registers every TEST with ctest, with the
+# PROPERTIES given (e.g. a RESOURCE_LOCK) on each.
+# Usage: truav_test(<name> LIBS <libs...> SOURCES <files...> [PROPERTIES <name value...>])
+# A test that skips (GTEST_SKIP) fails: ctest's default would report it as skipped and the suite
+# as passed, and a test that does not run guards nothing. (The skip expression is replaced by one
+# that no test prints, and the skip line is a failure.)
 function(truav_test name)
-  cmake_parse_arguments(T "" "" "LIBS;SOURCES" ${ARGN})
+  cmake_parse_arguments(T "" "" "LIBS;SOURCES;PROPERTIES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock ${T_LIBS}
                         truav_simd_warnings)
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                       PROPERTIES SKIP_REGULAR_EXPRESSION "^no test of this suite may skip$"
+                                  FAIL_REGULAR_EXPRESSION "\\[  SKIPPED \\]" ${T_PROPERTIES})
 endfunction()
 
 # Google Benchmark binaries: built with the tests, measured by hand or by deploy/bench.sh. Each

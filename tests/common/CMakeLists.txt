@@ -6,6 +6,8 @@ if(TRUAV_BUILD_TESTS)
     config_test.cc
     config_rules_test.cc
     dynamics_test.cc
+    rigid_body_test.cc
+    env_spec_test.cc
     integrator_test.cc
     tilt_test.cc
     reward_test.cc

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "common/config/load.h"
-#include "temp_dir.h"
+#include "tests/common/test_support.h"
 
 namespace truav {
 namespace {
@@ -22,12 +22,7 @@ struct Result {
   std::string out, err;
 };
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string Slurp(const std::string& path) { return testing::ReadText(path); }
 
 // Runs truav-config with `args` (already shell-quoted where needed).
 Result RunTool(const std::string& args) {

@@ -345,6 +345,7 @@ TEST(DisturbedEnv, AnEpisodeIsAPureFunctionOfSeedAndEpisodeId) {
   small.Reset(1, 37);  // big's instance 37 starts episode 37
   StepResult r1, r2;
   std::vector<double> a1 = Hover(big), a2 = Hover(small);
+  int compared = 0;
   for (int t = 0; t < 150; ++t) {
     for (int m = 0; m < kActDim; ++m) {
       const double v = 0.1 * std::sin(0.2 * t + m);
@@ -358,7 +359,12 @@ TEST(DisturbedEnv, AnEpisodeIsAPureFunctionOfSeedAndEpisodeId) {
       ASSERT_EQ(big.observations()[37 * kObsDim + k], small.observations()[1 * kObsDim + k])
           << "step " << t << " component " << k;
     }
+    ++compared;
   }
+  // The episode flies long enough for the comparison to mean something (it lasts 60 steps or
+  // more under these actions), and both batches end it at the same step.
+  EXPECT_GE(compared, 50);
+  EXPECT_EQ(big.active(37), small.active(1));
 }
 
 // Switching a part on leaves what the other parts draw alone.

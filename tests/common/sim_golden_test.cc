@@ -1,17 +1,23 @@
-// The simulator with every disturbance off (absent, or present with zero strength) reproduces,
-// bit for bit, the trajectories it produced before disturbances existed. The digests in
-// tests/data/sim_golden.txt were recorded from that simulator; floating-point results depend on
-// the compiler, its optimisation and the CPU's instruction set, so they are kept per build
-// fingerprint, and a build without recorded digests skips with the fingerprint it has.
+// The simulator with every disturbance off (absent, or present with zero strength) reproduces the
+// trajectories it produced before disturbances existed. tests/data/sim_golden_trajectories.txt
+// holds those trajectories, summed over the instances at every fifth step, recorded from that
+// simulator; every build compares with them within a tolerance far above the rounding
+// differences between instruction sets and compilers (measured: about 1e-13 relative between an
+// AVX-512 and an AVX2 build of this code) and far below any change of the model (a wind
+// 1e-6 m/s stronger is seen). Where the build's fingerprint has an exact digest recorded in
+// tests/data/sim_golden.txt, the trajectories must also match it bit for bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
+#include <cstdlib>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "common/config/load.h"
 #include "common/sim/batch_env.h"
@@ -49,16 +55,31 @@ class Fnv {
   uint64_t h_ = 0xCBF29CE484222325ull;
 };
 
-// Steps 67 instances (two packets and a partial one) for 500 control steps under actions that
-// are a pure function of (step, instance, motor), around hover and past the [-1, 1] clip, and
-// hashes every observation, reward, reward term, flag and final observation.
-uint64_t Digest(const SimParams& p) {
-  const int n = 67;
+constexpr int kInstances = 67;  // two packets and a partial one
+constexpr int kSteps = 500;
+constexpr int kEvery = 5;  // the trajectories keep every fifth step
+// One kept step, summed over the instances: the episodes ended so far (crashes, time limits),
+// then the step's reward, every observation component, and the final observations of the
+// episodes that ended at the step (all components).
+constexpr int kColumns = 2 + 1 + kObsDim + 1;
+
+struct Run {
+  uint64_t digest = 0;
+  std::vector<std::array<double, kColumns>> rows;  // kSteps / kEvery
+};
+
+// Steps the instances for 500 control steps under actions that are a pure function of (step,
+// instance, motor), around hover and past the [-1, 1] clip. The digest hashes every observation,
+// reward, reward term, flag and final observation.
+Run Simulate(const SimParams& p) {
+  const int n = kInstances;
   BatchEnv env(p, {.num_envs = n, .seed = 11});
   StepResult r;
   std::vector<double> a(static_cast<size_t>(n) * kActDim);
   Fnv h;
-  for (int t = 0; t < 500; ++t) {
+  Run run;
+  double crashes = 0, limits = 0;
+  for (int t = 0; t < kSteps; ++t) {
     for (int i = 0; i < n; ++i) {
       for (int m = 0; m < kActDim; ++m) {
         a[i * kActDim + m] = p.hover_action() + 0.45 * std::sin(0.37 * t + 1.1 * i + 0.7 * m);
@@ -70,13 +91,23 @@ uint64_t Digest(const SimParams& p) {
     h.Add(r.reward_terms.data(), sizeof(double) * r.reward_terms.size());
     h.Add(r.terminated.data(), n);
     h.Add(r.truncated.data(), n);
+    std::array<double, kColumns> row{};
     for (int i = 0; i < n; ++i) {
+      crashes += r.terminated[i];
+      limits += r.truncated[i];
+      row[2] += r.reward[i];
+      for (int k = 0; k < kObsDim; ++k) row[3 + k] += env.observations()[i * kObsDim + k];
       if (r.terminated[i] || r.truncated[i]) {
         h.Add(&r.final_obs[static_cast<size_t>(i) * kObsDim], sizeof(double) * kObsDim);
+        for (int k = 0; k < kObsDim; ++k) row[3 + kObsDim] += r.final_obs[i * kObsDim + k];
       }
     }
+    row[0] = crashes;
+    row[1] = limits;
+    if ((t + 1) % kEvery == 0) run.rows.push_back(row);
   }
-  return h.value();
+  run.digest = h.value();
+  return run;
 }
 
 config::SimConfig Load(const std::string& path) {
@@ -127,28 +158,77 @@ config::SimConfig WithZeroDisturbances(config::SimConfig c) {
 
 // The cases: the paper's config, the default one (truav's reward), the paper's with a steady
 // wind, a scaled airframe and another schedule, and with instant motors.
-std::map<std::string, uint64_t> Digests(bool zero_disturbances) {
-  auto params = [&](const config::SimConfig& c, const Scenario& s = {}) {
+std::map<std::string, Run> Runs(bool zero_disturbances, double extra_wind_x_m_s = 0) {
+  auto params = [&](config::SimConfig c, const Scenario& s = {}) {
+    c.mutable_episode()->set_wind_x_m_s(c.episode().wind_x_m_s() + extra_wind_x_m_s);
     return MakeParams(zero_disturbances ? WithZeroDisturbances(c) : c, s);
   };
-  std::map<std::string, uint64_t> d;
+  std::map<std::string, Run> d;
   const config::SimConfig paper = Load("configs/paper.pbtxt");
-  d["paper"] = Digest(params(paper));
-  d["default"] = Digest(params(Load("configs/default.pbtxt")));
+  d["paper"] = Simulate(params(paper));
+  d["default"] = Simulate(params(Load("configs/default.pbtxt")));
   config::SimConfig windy = paper;
   windy.mutable_episode()->set_wind_x_m_s(-3.0);
   windy.mutable_episode()->set_wind_y_m_s(1.0);
   windy.mutable_episode()->set_wind_z_m_s(0.5);
-  d["wind_scaled_sine"] = Digest(params(
+  d["wind_scaled_sine"] = Simulate(params(
       windy, {.mass_scale = 1.1, .wheelbase_scale = 0.8, .tilt_schedule = config::TILT_SINE}));
   config::SimConfig instant = paper;
   instant.mutable_motors()->set_time_constant_s(0.0);
-  d["instant_motors"] = Digest(params(instant));
+  d["instant_motors"] = Simulate(params(instant));
   return d;
 }
 
-// The recorded digests of this build's fingerprint: case -> digest.
-std::map<std::string, uint64_t> Recorded() {
+const char* const kTrajectories = "tests/data/sim_golden_trajectories.txt";
+
+// The recorded trajectories: case -> rows. Each line: <case> <step> <kColumns numbers>.
+std::map<std::string, std::vector<std::array<double, kColumns>>> RecordedTrajectories() {
+  std::map<std::string, std::vector<std::array<double, kColumns>>> out;
+  std::ifstream in(kTrajectories);
+  EXPECT_TRUE(in.good()) << kTrajectories << " is missing";
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::string name;
+    int step = 0;
+    std::array<double, kColumns> row;
+    fields >> name >> step;
+    for (double& v : row) fields >> v;
+    if (fields.fail()) {
+      ADD_FAILURE() << kTrajectories << ":" << line_no << ": expected a case, a step and "
+                    << kColumns << " numbers";
+      continue;
+    }
+    auto& rows = out[name];
+    EXPECT_EQ(step, static_cast<int>(rows.size() + 1) * kEvery)
+        << kTrajectories << ":" << line_no << ": steps out of order";
+    rows.push_back(row);
+  }
+  return out;
+}
+
+// Writes the trajectories in the format RecordedTrajectories reads.
+void WriteTrajectories(const std::string& path, const std::map<std::string, Run>& runs) {
+  std::ofstream out(path);
+  out << "# The simulator's trajectories before sim.disturbances existed (see\n"
+         "# tests/common/sim_golden_test.cc): <case> <step> <crashes so far> <time limits so far>\n"
+         "# <reward> <observation components 0-11> <final observations>, each summed over the\n"
+         "# instances.\n";
+  out << std::setprecision(15);
+  for (const auto& [name, run] : runs) {
+    for (size_t j = 0; j < run.rows.size(); ++j) {
+      out << name << ' ' << (j + 1) * kEvery;
+      for (double v : run.rows[j]) out << ' ' << v;
+      out << '\n';
+    }
+  }
+  EXPECT_TRUE(out.good()) << "cannot write " << path;
+}
+
+// The recorded exact digests of this build's fingerprint: case -> digest.
+std::map<std::string, uint64_t> RecordedDigests() {
   std::map<std::string, uint64_t> out;
   std::ifstream in("tests/data/sim_golden.txt");
   EXPECT_TRUE(in.good()) << "tests/data/sim_golden.txt is missing";
@@ -162,17 +242,55 @@ std::map<std::string, uint64_t> Recorded() {
   return out;
 }
 
-void ExpectRecorded(bool zero_disturbances) {
-  const std::map<std::string, uint64_t> recorded = Recorded();
-  if (recorded.empty()) {
-    GTEST_SKIP() << "no digests recorded for the build " << Fingerprint()
-                 << " in tests/data/sim_golden.txt";
+// Relative tolerance of every column, against the largest magnitude the column takes over the
+// case's trajectory; the episode counts must match exactly.
+constexpr double kRelTolerance = 1e-9;
+
+// The largest deviation of `run` from `recorded`, relative to each column's scale (infinity when
+// an episode count differs or the shapes disagree).
+double WorstDeviation(const Run& run, const std::vector<std::array<double, kColumns>>& recorded,
+                      std::string* where) {
+  if (run.rows.size() != recorded.size()) {
+    *where = "number of rows";
+    return INFINITY;
   }
-  for (const auto& [name, digest] : Digests(zero_disturbances)) {
-    ASSERT_TRUE(recorded.count(name)) << "no recorded digest for the case " << name;
-    EXPECT_EQ(digest, recorded.at(name))
+  double worst = 0;
+  for (int c = 0; c < kColumns; ++c) {
+    double scale = 1e-300;
+    for (const auto& row : recorded) scale = std::max(scale, std::abs(row[c]));
+    for (size_t j = 0; j < recorded.size(); ++j) {
+      const double d = c < 2 ? (run.rows[j][c] == recorded[j][c] ? 0.0 : INFINITY)
+                             : std::abs(run.rows[j][c] - recorded[j][c]) / scale;
+      if (!(d <= worst)) {
+        worst = d;
+        *where = "step " + std::to_string((j + 1) * kEvery) + " column " + std::to_string(c);
+      }
+    }
+  }
+  return worst;
+}
+
+void ExpectRecorded(bool zero_disturbances) {
+  const std::map<std::string, Run> runs = Runs(zero_disturbances);
+  if (const char* path = std::getenv("TRUAV_SIM_GOLDEN_RECORD")) WriteTrajectories(path, runs);
+  const auto recorded = RecordedTrajectories();
+  ASSERT_EQ(recorded.size(), runs.size()) << kTrajectories << " must hold every case";
+  for (const auto& [name, run] : runs) {
+    ASSERT_TRUE(recorded.count(name)) << "no recorded trajectory for the case " << name;
+    std::string where;
+    const double worst = WorstDeviation(run, recorded.at(name), &where);
+    EXPECT_LE(worst, kRelTolerance)
+        << name << ": the trajectories differ from the recorded simulator at " << where
+        << " (relative deviation " << worst << ")";
+  }
+  // The exact digests, where this build's fingerprint has them.
+  const std::map<std::string, uint64_t> digests = RecordedDigests();
+  ::testing::Test::RecordProperty("exact_digests", digests.empty() ? "none" : Fingerprint());
+  for (const auto& [name, digest] : digests) {
+    ASSERT_TRUE(runs.count(name)) << "a recorded digest of no case: " << name;
+    EXPECT_EQ(runs.at(name).digest, digest)
         << name << ": the trajectories differ from the recorded simulator (digest " << std::hex
-        << digest << ")";
+        << runs.at(name).digest << ")";
   }
 }
 
@@ -180,12 +298,18 @@ TEST(SimGolden, WithoutDisturbancesTheSimulatorIsTheRecordedOne) { ExpectRecorde
 
 TEST(SimGolden, EveryDisturbanceAtZeroStrengthIsTheRecordedSimulator) { ExpectRecorded(true); }
 
-// The digest sees a change of one bit: the same cases with a wind 1e-12 m/s stronger differ.
-TEST(SimGolden, TheDigestSeesTheSmallestChange) {
+// The tolerance sees a small change of the model: the same cases with a wind 1e-6 m/s stronger
+// deviate beyond it; and the digest sees a change of one bit (1e-12 m/s).
+TEST(SimGolden, TheToleranceSeesASmallChangeAndTheDigestTheSmallest) {
+  const auto recorded = RecordedTrajectories();
+  ASSERT_TRUE(recorded.count("paper"));
   config::SimConfig c = Load("configs/paper.pbtxt");
-  const uint64_t a = Digest(MakeParams(c));
-  c.mutable_episode()->set_wind_x_m_s(c.episode().wind_x_m_s() + 1e-12);
-  EXPECT_NE(a, Digest(MakeParams(c)));
+  const Run base = Simulate(MakeParams(c));
+  c.mutable_episode()->set_wind_x_m_s(c.episode().wind_x_m_s() + 1e-6);
+  std::string where;
+  EXPECT_GT(WorstDeviation(Simulate(MakeParams(c)), recorded.at("paper"), &where), kRelTolerance);
+  c.mutable_episode()->set_wind_x_m_s(c.episode().wind_x_m_s() - 1e-6 + 1e-12);
+  EXPECT_NE(base.digest, Simulate(MakeParams(c)).digest);
 }
 
 }  // namespace

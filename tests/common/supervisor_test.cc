@@ -11,7 +11,7 @@
 #include <thread>
 
 #include "tests/common/process_util.h"
-#include "tests/common/temp_dir.h"
+#include "tests/common/test_support.h"
 
 namespace truav::proc {
 namespace {
@@ -22,29 +22,24 @@ using namespace std::chrono_literals;
 class SupervisorTest : public ::testing::Test {
  protected:
   std::string Log(const std::string& name) { return (dir_ / (name + ".log")).string(); }
-  static std::string Read(const std::string& path) {
-    std::ifstream in(path);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  }
-  // Polls until `n` events arrived or 60 s passed.
+  static std::string Read(const std::string& path) { return ::truav::testing::ReadText(path); }
+  // Polls until `n` events arrived or 60 s (scaled) passed.
   static std::vector<ChildEvent> WaitEvents(Supervisor& s, size_t n) {
     std::vector<ChildEvent> all;
-    const auto deadline = std::chrono::steady_clock::now() + 60s;
-    while (all.size() < n && std::chrono::steady_clock::now() < deadline) {
-      auto e = s.Poll();
-      all.insert(all.end(), e.begin(), e.end());
-      if (all.size() < n) std::this_thread::sleep_for(10ms);
-    }
+    ::truav::testing::WaitFor(
+        [&] {
+          auto e = s.Poll();
+          all.insert(all.end(), e.begin(), e.end());
+          return all.size() >= n;
+        },
+        60s, 10ms);
     return all;
   }
-  // Waits until the log at `path` contains `text` (a child saying it is ready), at most 60 s.
+  // Waits until the log at `path` contains `text` (a child saying it is ready), at most 60 s
+  // (scaled).
   static bool WaitForLog(const std::string& path, const std::string& text) {
-    const auto deadline = std::chrono::steady_clock::now() + 60s;
-    while (Read(path).find(text) == std::string::npos) {
-      if (std::chrono::steady_clock::now() >= deadline) return false;
-      std::this_thread::sleep_for(10ms);
-    }
-    return true;
+    return ::truav::testing::WaitFor([&] { return Read(path).find(text) != std::string::npos; },
+                                     60s, 10ms);
   }
   ::truav::testing::TempDir tmp_{"supervisor"};
   fs::path dir_ = tmp_.dir();
@@ -177,12 +172,8 @@ TEST_F(SupervisorTest, ChildDiesWithItsSupervisor) {
   ASSERT_EQ(::kill(helper, SIGKILL), 0);
   int status = 0;
   ASSERT_EQ(::waitpid(helper, &status, 0), helper);
-  bool gone = false;
-  const auto deadline = std::chrono::steady_clock::now() + 60s;
-  while (!gone && std::chrono::steady_clock::now() < deadline) {
-    gone = !truav::testing::ProcessAlive(child);
-    if (!gone) std::this_thread::sleep_for(10ms);
-  }
+  const bool gone =
+      ::truav::testing::WaitFor([&] { return !truav::testing::ProcessAlive(child); }, 60s, 10ms);
   EXPECT_TRUE(gone) << "child " << child << " outlived its supervisor";
   if (!gone) ::kill(child, SIGKILL);
 }

@@ -7,17 +7,13 @@
 
 #include "common/config/load.h"
 #include "common/sim/dynamics.h"
+#include "tests/common/test_util.h"
 
 namespace truav::control {
 namespace {
 
-sim::SimParams PaperParams() {
-  auto cfg = config::LoadRunConfig("configs/paper.pbtxt");
-  EXPECT_TRUE(cfg.ok()) << cfg.message();
-  return sim::MakeParams(cfg.value().sim());
-}
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+using ::truav::testing::kDeg;
+using ::truav::testing::PaperParams;
 
 WrenchRequest RequestOf(const sim::SimParams& p, double tilt, const std::array<double, 4>& t) {
   const auto w = sim::RotorWrench(p, std::sin(tilt), std::cos(tilt), t[0], t[1], t[2], t[3]);

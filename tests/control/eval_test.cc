@@ -16,18 +16,14 @@
 #include "common/eval/step_csv.h"
 #include "common/eval/tables.h"
 #include "tests/common/temp_dir.h"
+#include "tests/common/test_util.h"
 
 namespace truav::eval {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-sim::SimParams PaperParams() {
-  auto cfg = config::LoadRunConfig("configs/paper.pbtxt");
-  EXPECT_TRUE(cfg.ok()) << cfg.message();
-  return sim::MakeParams(cfg.value().sim());
-}
+using ::truav::testing::kDeg;
+using ::truav::testing::PaperParams;
 
 using ::truav::testing::TempDir;
 
@@ -322,11 +318,9 @@ TEST(RunEvalTest, WritesResultsAndRefusesToOverwrite) {
   a.initial = "level";
   a.log_level = "warn";
   ASSERT_TRUE(RunEval(a).ok());
-  std::ifstream f(fs::path(a.out_dir) / "summary.json");
-  std::stringstream json;
-  json << f.rdbuf();
+  const std::string json = ::truav::testing::ReadText(fs::path(a.out_dir) / "summary.json");
   Summary s;
-  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json.str(), &s).ok());
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json, &s).ok());
   EXPECT_EQ(s.episodes(), 3);
   EXPECT_EQ(s.successes(), 3);  // the level start is the same episode three times
   EXPECT_EQ(s.initial(), "level");
@@ -337,29 +331,9 @@ TEST(RunEvalTest, WritesResultsAndRefusesToOverwrite) {
   EXPECT_EQ(again.message().rfind("--out:", 0), 0u);
 }
 
-// A CSV file with a header as rows of column -> text.
+// A CSV file the evaluation wrote, with a header, as rows of column -> text.
 std::vector<std::map<std::string, std::string>> ReadCsvFile(const fs::path& path) {
-  std::ifstream in(path);
-  std::vector<std::map<std::string, std::string>> rows;
-  std::string line;
-  std::vector<std::string> header;
-  auto split = [](const std::string& l) {
-    std::vector<std::string> cells;
-    std::stringstream ss(l);
-    std::string c;
-    while (std::getline(ss, c, ',')) cells.push_back(c);
-    return cells;
-  };
-  if (!std::getline(in, line)) return rows;
-  header = split(line);
-  while (std::getline(in, line)) {
-    const std::vector<std::string> cells = split(line);
-    EXPECT_EQ(cells.size(), header.size()) << path << ": " << line;
-    std::map<std::string, std::string> row;
-    for (size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
-    rows.push_back(row);
-  }
-  return rows;
+  return ::truav::testing::ReadCsv(path.string(), /*complete=*/true);
 }
 
 double Num(const std::map<std::string, std::string>& row, const std::string& col) {

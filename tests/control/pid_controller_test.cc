@@ -6,16 +6,17 @@
 
 #include "common/config/load.h"
 #include "common/eval/evaluate.h"
+#include "tests/common/test_util.h"
 
 namespace truav::control {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+using ::truav::testing::kDeg;
+using ::truav::testing::PaperConfig;
+using ::truav::testing::PaperParams;
 
 TEST(PidControllerTest, CompletesTransitionFromLevelState) {
-  auto cfg = config::LoadRunConfig("configs/paper.pbtxt");
-  ASSERT_TRUE(cfg.ok()) << cfg.message();
-  const sim::SimParams p = sim::MakeParams(cfg.value().sim());
+  const sim::SimParams p = PaperParams();
   sim::BatchEnv::Options o;
   o.num_envs = 1;
   o.auto_reset = false;
@@ -46,9 +47,7 @@ TEST(PidControllerTest, CompletesTransitionFromLevelState) {
 }
 
 TEST(PidControllerTest, ResetClearsIntegrators) {
-  auto cfg = config::LoadRunConfig("configs/paper.pbtxt");
-  ASSERT_TRUE(cfg.ok()) << cfg.message();
-  const sim::SimParams p = sim::MakeParams(cfg.value().sim());
+  const sim::SimParams p = PaperParams();
   sim::BatchEnv::Options o;
   o.initial = sim::InitialMode::kRandom;
   o.auto_reset = false;
@@ -66,9 +65,7 @@ TEST(PidControllerTest, ResetClearsIntegrators) {
 // With sensor noise the PID flies on what it observes, as a policy does: a roll bias in the
 // observation changes its command, and equals its command for the true state rolled by the bias.
 TEST(PidControllerTest, WithSensorNoiseItActsOnTheObservation) {
-  auto cfg = config::LoadRunConfig("configs/paper.pbtxt");
-  ASSERT_TRUE(cfg.ok()) << cfg.message();
-  config::SimConfig sim = cfg.value().sim();
+  config::SimConfig sim = PaperConfig().sim();
   auto* s = sim.mutable_disturbances()->mutable_sensor_noise();
   s->set_position_noise_m(0);
   s->set_position_bias_m(0);

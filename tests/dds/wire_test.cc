@@ -241,12 +241,32 @@ TEST(WireTest, EveryRejectReasonAndTopicHasItsName) {
   EXPECT_EQ(TopicName("r", TopicKind::kLearnerMetrics), "truav/r/learner_metrics");
 }
 
+// An interrupted Take returns at once with nothing, whether the interrupt comes before or while
+// it waits; one that is not interrupted waits its whole timeout. The Take waits up to 120 s and
+// must return within 30 s (far above any scheduling delay), so a Take the interrupt does not
+// wake fails instead of passing late. The interrupt is used up: the next Take waits again.
 TEST(WireTest, InMemoryChannelInterruptWakesATake) {
+  using namespace std::chrono_literals;
   InMemoryChannel<Segment> ch(4);
-  std::thread t([&] { ch.Interrupt(); });
   std::vector<Segment> got;
-  EXPECT_EQ(ch.Take(&got, 8, std::chrono::seconds(600)).value(), 0u);
-  t.join();
+  for (const bool before : {true, false}) {
+    if (before) ch.Interrupt();
+    std::thread t([&] {
+      if (!before) {
+        std::this_thread::sleep_for(100ms);
+        ch.Interrupt();
+      }
+    });
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(ch.Take(&got, 8, 120s).value(), 0u);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, 30s)
+        << (before ? "an earlier" : "a concurrent") << " interrupt did not wake the Take";
+    t.join();
+    EXPECT_TRUE(got.empty());
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(ch.Take(&got, 8, 200ms).value(), 0u);
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, 190ms) << "the interrupt was not used up";
 }
 
 }  // namespace

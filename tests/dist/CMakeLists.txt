@@ -13,12 +13,17 @@ set(TRUAV_DIST_TEST_DEFS
 truav_test(truav_dist_loop_tests LIBS truav_actor truav_learner truav_proc SOURCES loop_test.cc)
 target_compile_definitions(truav_dist_loop_tests PRIVATE ${TRUAV_DIST_TEST_DEFS})
 
-truav_test(truav_dist_process_tests LIBS truav_actor truav_learner truav_proc SOURCES process_test.cc)
+# The process tests each run a learner and one or two actors, which keep both cores of a 2-core
+# machine busy: one at a time (they may run beside the unit tests), with the secured runs and the
+# multi-host scenarios.
+truav_test(truav_dist_process_tests LIBS truav_actor truav_learner truav_proc SOURCES process_test.cc
+           PROPERTIES RESOURCE_LOCK dist_processes)
 target_compile_definitions(truav_dist_process_tests PRIVATE ${TRUAV_DIST_TEST_DEFS})
 add_dependencies(truav_dist_process_tests truav-learner truav-actor truav-launch truav-monitor
                  truav_dds_test_peer)
 
-truav_test(truav_dist_security_tests LIBS truav_actor truav_learner truav_proc SOURCES security_test.cc)
+truav_test(truav_dist_security_tests LIBS truav_actor truav_learner truav_proc SOURCES security_test.cc
+           PROPERTIES RESOURCE_LOCK dist_processes)
 target_compile_definitions(truav_dist_security_tests PRIVATE ${TRUAV_DIST_TEST_DEFS}
   TRUAV_IDENTITY_SCRIPT="${PROJECT_SOURCE_DIR}/deploy/security/make_identities.sh")
 add_dependencies(truav_dist_security_tests truav-learner truav-actor truav-launch truav-monitor)
@@ -37,5 +42,5 @@ foreach(scenario learn loss partition resume secure)
                    $<TARGET_FILE:truav-actor> ${scenario}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(NetnsTest.${scenario} PROPERTIES LABELS netns SKIP_RETURN_CODE 77
-                       TIMEOUT ${truav_netns_timeout} RESOURCE_LOCK netns)
+                       TIMEOUT ${truav_netns_timeout} RESOURCE_LOCK "netns;dist_processes")
 endforeach()

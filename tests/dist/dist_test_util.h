@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "common/proc/supervisor.h"
-#include "tests/common/temp_dir.h"
+#include "tests/common/test_support.h"
 
 namespace truav::learner::testing {
 
@@ -32,37 +32,11 @@ inline std::string WriteConfig(const TempDir& dir, const std::string& overrides 
   return path;
 }
 
-inline std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Rows of a CSV with a header line, as column -> value text.
-inline std::vector<std::map<std::string, std::string>> ReadCsv(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::vector<std::string> header;
-  std::vector<std::map<std::string, std::string>> rows;
-  auto split = [](const std::string& s) {
-    std::vector<std::string> out;
-    std::stringstream ss(s);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) out.push_back(cell);
-    return out;
-  };
-  if (!std::getline(in, line)) return rows;
-  header = split(line);
-  while (std::getline(in, line)) {
-    const std::vector<std::string> cells = split(line);
-    if (cells.size() != header.size()) continue;  // a line being written
-    std::map<std::string, std::string> row;
-    for (size_t i = 0; i < cells.size(); ++i) row[header[i]] = cells[i];
-    rows.push_back(std::move(row));
-  }
-  return rows;
-}
+using ::truav::testing::ReadCsv;
+using ::truav::testing::ReadText;
+using ::truav::testing::Scaled;
+// Every time bound of these tests is multiplied by TRUAV_TIME_SCALE.
+using ::truav::testing::WaitFor;
 
 // One line of <run-dir>/segments.csv (learner --record-segments).
 struct UsedSegment {
@@ -82,16 +56,6 @@ inline std::vector<UsedSegment> ReadAudit(const std::string& path) {
   return out;
 }
 
-// Polls pred every 50 ms until it holds or timeout passes; returns its last value.
-inline bool WaitFor(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() >= deadline) return pred();
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  return true;
-}
-
 // The programs under test.
 inline std::vector<std::string> Learner(const std::string& config, const std::string& run_dir,
                                         int domain, const std::string& tag) {
@@ -104,7 +68,7 @@ inline std::vector<std::string> Actor(const std::string& config, int id, int dom
           std::to_string(domain), "--tag",    tag};
 }
 
-// Waits for the named child to exit by itself; its exit code, or -1 after timeout.
+// Waits for the named child to exit by itself; its exit code, or -1 after Scaled(timeout).
 inline int WaitExit(proc::Supervisor& sup, const std::string& name,
                     std::chrono::milliseconds timeout) {
   int code = -1;
@@ -119,10 +83,10 @@ inline int WaitExit(proc::Supervisor& sup, const std::string& name,
   return code;
 }
 
-// Sends SIGTERM and returns the exit code (-1 if it had to be killed).
+// Sends SIGTERM and returns the exit code (-1 if it had to be killed after Scaled(timeout)).
 inline int Terminate(proc::Supervisor& sup, const std::string& name,
                      std::chrono::milliseconds timeout = std::chrono::seconds(20)) {
-  for (const proc::ChildEvent& e : sup.Stop({name}, SIGTERM, timeout)) {
+  for (const proc::ChildEvent& e : sup.Stop({name}, SIGTERM, Scaled(timeout))) {
     if (e.signaled) return e.signal == SIGKILL ? -1 : 128 + e.signal;
     return e.exit_code;
   }

@@ -251,12 +251,20 @@ scenario_partition() {
   local cut_at
   cut_at="$(rows "$run")"
   say "partition: actor 2 cut off at iteration $cut_at"
-  sleep 15
-  local during=$(($(rows "$run") - cut_at))
+  # The cut lasts past DDS's lease duration (10 s), so that the learner loses actor 2 for good,
+  # and until the learner has made two iterations without it (within a scaled bound: a slow build
+  # gets the time it needs instead of failing).
+  local cut_until=$((SECONDS + 15)) deadline=$((SECONDS + $(scaled 120)))
+  while ((SECONDS < cut_until || $(rows "$run") < cut_at + 2)); do
+    ((SECONDS < deadline)) \
+      || fail "partition: $(($(rows "$run") - cut_at)) iterations without actor 2 in $(scaled 120) s"
+    kill -0 "$LEARNER_PID" 2> /dev/null || fail "partition: the learner exited"
+    sleep 0.5
+  done
+  local during=$(($(rows "$run") - cut_at)) cut_s=$((SECONDS - cut_until + 15))
   ip -n "$NS_SW" link set sw-a2 up
   local back_at
   back_at="$(rows "$run")"
-  ((during >= 1)) || fail "partition: the learner made no iteration in the 15 s without actor 2"
   # Actor 2 rejoins: its segments are used again after the link came back.
   local deadline=$((SECONDS + $(scaled 120)))
   until awk -F, -v after="$back_at" '$2 == 2 && $1 > after { found = 1 } END { exit !found }' \
@@ -269,7 +277,7 @@ scenario_partition() {
   rejoined_at="$(rows "$run")"
   stop_all
   audit "$run" 32
-  say "partition: passed ($during iterations during the 15 s cut; actor 2 back by iteration $rejoined_at)"
+  say "partition: passed ($during iterations during the $cut_s s cut; actor 2 back by iteration $rejoined_at)"
 }
 
 scenario_resume() {

@@ -147,39 +147,63 @@ TEST(DistProcessTest, LateActorReceivesTheCurrentWeightsAtOnce) {
       sup.Start({"actor-0", testing::Actor(config, 0, domain, tag), dir / "a0.log", false}).ok());
   ASSERT_TRUE(WaitFor([&] { return Rows(dir) >= 3; }, 30s));
   EXPECT_EQ(testing::Terminate(sup, "actor-0"), 0);
-  // The learner may still finish an iteration from segments already received; V is the version
-  // it then waits at, once metrics.csv has stopped growing.
-  size_t v = Rows(dir);
-  for (int i = 0; i < 20; ++i) {
-    std::this_thread::sleep_for(500ms);
-    const size_t now = Rows(dir);
-    if (now == v) break;
-    v = now;
-  }
   auto p = Join(domain, tag);
   ASSERT_TRUE(p);
+  // The current version, as the weights topic has it (it keeps the latest for late joiners):
+  // the learner may still finish an iteration from segments already received, so this reader
+  // keeps reading while the new actor starts; `current` is the newest version published so far.
+  auto weights = dds::WeightsSubscriber::Create(p);
+  ASSERT_TRUE(weights.ok()) << weights.message();
+  uint64_t current = 0;
+  auto read_weights = [&] {
+    std::vector<dds::PolicyWeights> w;
+    (void)weights.value()->Take(&w, 100, 100ms);
+    for (const auto& x : w) current = std::max(current, x.version);
+  };
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        read_weights();
+        return current >= 2;
+      },
+      20s))
+      << "no weights of version 2 or later on the topic (newest " << current << ")";
+  const uint64_t before_join = current;
   auto status = dds::ActorStatusSubscriber::Create(p);
   ASSERT_TRUE(status.ok());
   ASSERT_TRUE(
       sup.Start({"actor-1", testing::Actor(config, 1, domain, tag), dir / "a1.log", false}).ok());
-  uint64_t seen = 0;
+  // Its log names the version it started with: at least the one current when it joined, at
+  // most the newest published (not 0, not one it waited for).
+  uint64_t started_with = 0;
   const bool got = WaitFor(
+      [&] {
+        read_weights();
+        const std::string log = testing::ReadText(dir / "a1.log");
+        const std::string key = "actor 1: policy version ";
+        const size_t at = log.find(key);
+        if (at == std::string::npos) return false;
+        started_with = std::stoull(log.substr(at + key.size()));
+        return true;
+      },
+      60s);
+  ASSERT_TRUE(got) << testing::ReadText(dir / "a1.log");
+  read_weights();
+  EXPECT_GE(started_with, before_join);
+  EXPECT_LE(started_with, current);
+  // Its status reports it, and the learner carries on with it.
+  uint64_t seen = 0;
+  EXPECT_TRUE(WaitFor(
       [&] {
         std::vector<dds::ActorStatus> st;
         (void)status.value()->Take(&st, 100, 100ms);
         for (const auto& s : st) {
-          if (s.actor_id == 1 && s.policy_version >= v) seen = s.policy_version;
+          if (s.actor_id == 1) seen = std::max(seen, s.policy_version);
         }
-        return seen != 0;
+        return seen >= started_with;
       },
-      60s);
-  ASSERT_TRUE(got) << testing::ReadText(dir / "a1.log");
-  EXPECT_GE(seen, v);
-  // Its log names the version it started with: the learner's, not 0.
-  EXPECT_NE(testing::ReadText(dir / "a1.log").find("policy version " + std::to_string(v)),
-            std::string::npos);
-  // And the learner carries on with it.
-  EXPECT_TRUE(WaitFor([&] { return Rows(dir) >= v + 2; }, 20s));
+      30s));
+  const size_t rows = Rows(dir);
+  EXPECT_TRUE(WaitFor([&] { return Rows(dir) >= rows + 2; }, 20s));
   EXPECT_EQ(testing::Terminate(sup, "learner"), 0);
   ExpectAuditClean(dir / "segments.csv", 4);
 }
@@ -271,7 +295,7 @@ TEST(DistProcessTest, KilledLauncherTakesItsLearnerAndActorsAlong) {
   const pid_t learner = std::stoi(testing::ReadText(run + "/learner.lock"));
   ASSERT_GT(learner, 0);
   ASSERT_TRUE(ProcessAlive(learner));
-  EXPECT_EQ(sup.Stop({"launch"}, SIGKILL, 10s).size(), 1u);
+  EXPECT_EQ(sup.Stop({"launch"}, SIGKILL, testing::Scaled(10s)).size(), 1u);
   EXPECT_TRUE(WaitFor([&] { return !ProcessAlive(learner) && !ProcessAlive(actor); }, 30s))
       << "learner alive " << ProcessAlive(learner) << ", actor alive " << ProcessAlive(actor);
   // The learner got SIGTERM, so it left a checkpoint to resume from.
@@ -629,7 +653,7 @@ TEST(DistProcessTest, AStalledSegmentsReaderDoesNotStallTheRun) {
   // the learner would get (almost) nothing.
   EXPECT_TRUE(WaitFor([&] { return Rows(dir) >= before + 10; }, 30s))
       << Rows(dir) - before << " iterations with the stalled reader";
-  (void)sup.Stop({"stalled"}, SIGTERM, 10s);
+  (void)sup.Stop({"stalled"}, SIGTERM, testing::Scaled(10s));
   EXPECT_EQ(testing::Terminate(sup, "learner"), 0);
   EXPECT_EQ(testing::Terminate(sup, "actor"), 0);
   EXPECT_EQ(testing::ReadText(dir / "actor.log").find("segments of policy version"),

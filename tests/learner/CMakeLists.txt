@@ -4,6 +4,8 @@ if(TRUAV_BUILD_TESTS)
     checkpoint_test.cc
     compat_test.cc
     gae_test.cc
+    learner_gae_test.cc
+    reward_scaler_test.cc
     gradient_test.cc
     learning_test.cc
     loss_test.cc

@@ -12,15 +12,14 @@
 #include "common/config/load.h"
 #include "common/policy/policy_file.h"
 #include "tests/common/temp_dir.h"
+#include "tests/common/test_util.h"
 #include "truav/checkpoint.pb.h"
 
 namespace truav::learner {
 namespace {
 
 config::LearnConfig SmallLearn() {
-  auto c = config::LoadRunConfig("configs/paper.pbtxt", {"learn"});
-  EXPECT_TRUE(c.ok()) << c.message();
-  config::LearnConfig l = c.value().learn();
+  config::LearnConfig l = testing::PaperLearn();
   l.mutable_policy_net()->set_hidden_width(16);
   l.mutable_value_net()->set_hidden_width(24);
   l.set_learning_rate(1e-3);

@@ -12,6 +12,7 @@
 #include "common/policy/policy_file.h"
 #include "learner/checkpoint.h"
 #include "tests/common/temp_dir.h"
+#include "tests/common/test_util.h"
 #include "truav/eval.pb.h"
 
 namespace truav::learner {
@@ -21,11 +22,7 @@ namespace fs = std::filesystem;
 
 class EvalPolicy : public ::testing::Test {
  protected:
-  void SetUp() override {
-    auto c = config::LoadRunConfig("configs/paper.pbtxt", {"sim", "learn"});
-    ASSERT_TRUE(c.ok()) << c.message();
-    learner_ = std::make_unique<Learner>(c.value().learn());
-  }
+  void SetUp() override { learner_ = std::make_unique<Learner>(::truav::testing::PaperLearn()); }
 
   eval::EvalArgs Args(const std::string& policy, const std::string& out) {
     eval::EvalArgs a;

@@ -15,15 +15,14 @@
 #include "common/sim/params.h"
 #include "learner/env_source.h"
 #include "learner/train.h"
+#include "tests/common/test_util.h"
 
 namespace truav::learner {
 namespace {
 
 // A faster config than the paper's (learning rate 1e-5 needs thousands of iterations).
 config::RunConfig LearningTestConfig() {
-  auto loaded = config::LoadRunConfig("configs/paper.pbtxt", {"sim", "learn"});
-  EXPECT_TRUE(loaded.ok()) << loaded.message();
-  config::RunConfig c = loaded.value();
+  config::RunConfig c = testing::PaperConfig();
   config::LearnConfig& l = *c.mutable_learn();
   l.set_learning_rate(5e-4);
   l.set_num_envs(32);

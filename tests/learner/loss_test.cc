@@ -45,11 +45,30 @@ TEST(PpoClip, InsideTheIntervalTheGradientFlows) {
   EXPECT_EQ(st.clip_fraction, 0.0);
 }
 
-TEST(PpoClip, AtTheBoundaryTheUnclippedBranchIsTaken) {
-  OneSample s(1.1, 2.0);
-  const LossStats st = s.Run(0.1);
-  EXPECT_NEAR(st.policy_loss, -1.1 * 2.0, 1e-12);
-  EXPECT_NEAR(s.dlog_std0(), -1.1 * 2.0 * (0.25 - 1), 1e-9);
+// Each side of the boundary 1 + eps, a relative 1e-9 away (far above the ulps by which
+// exp(log r) misses r): just inside, the unclipped branch and its gradient; just outside, the
+// clipped value and no gradient. Likewise each side of 1 - eps for a negative advantage.
+TEST(PpoClip, EachSideOfTheBoundaryTakesItsOwnBranch) {
+  const double hi = 1.1, lo = 0.9;
+  OneSample inside(hi * (1 - 1e-9), 2.0);
+  LossStats st = inside.Run(0.1);
+  EXPECT_NEAR(st.policy_loss, -hi * (1 - 1e-9) * 2.0, 1e-12);
+  EXPECT_NEAR(inside.dlog_std0(), -hi * 2.0 * (0.25 - 1), 1e-8);
+  EXPECT_EQ(st.clip_fraction, 0.0);
+  OneSample outside(hi * (1 + 1e-9), 2.0);
+  st = outside.Run(0.1);
+  EXPECT_NEAR(st.policy_loss, -hi * 2.0, 1e-12);
+  EXPECT_EQ(outside.dlog_std0(), 0.0);
+  EXPECT_EQ(st.clip_fraction, 1.0);
+  OneSample inside_lo(lo * (1 + 1e-9), -2.0);
+  st = inside_lo.Run(0.1);
+  EXPECT_NEAR(inside_lo.dlog_std0(), lo * 2.0 * (0.25 - 1), 1e-8);
+  EXPECT_EQ(st.clip_fraction, 0.0);
+  OneSample outside_lo(lo * (1 - 1e-9), -2.0);
+  st = outside_lo.Run(0.1);
+  EXPECT_NEAR(st.policy_loss, lo * 2.0, 1e-12);
+  EXPECT_EQ(outside_lo.dlog_std0(), 0.0);
+  EXPECT_EQ(st.clip_fraction, 1.0);
 }
 
 TEST(PpoClip, BeyondTheBoundaryOnTheFavouredSideTheGradientIsZero) {

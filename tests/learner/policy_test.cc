@@ -7,15 +7,12 @@
 #include "common/config/load.h"
 #include "learner/init.h"
 #include "learner/learner.h"
+#include "tests/common/test_util.h"
 
 namespace truav::learner {
 namespace {
 
-config::LearnConfig PaperLearn() {
-  auto c = config::LoadRunConfig("configs/paper.pbtxt", {"learn"});
-  EXPECT_TRUE(c.ok()) << c.message();
-  return c.value().learn();
-}
+using testing::PaperLearn;
 
 TEST(LearnConfig, PaperCarriesTable3) {
   const config::LearnConfig l = PaperLearn();
@@ -130,15 +127,36 @@ TEST(Policy, LogProbIsTheGaussianDensityOfTheUnclippedSample) {
   EXPECT_GT(max_diff, 1e-2);
 }
 
+// The deterministic action is the network's output clipped to [-1, 1]: an output layer whose
+// biases are (3, -2.5, 0.4, -0.7) and whose weights are 0 gives (1, -1, 0.4, -0.7) for any
+// observation, twice the same.
 TEST(Policy, MeanIsDeterministicAndClipped) {
-  Learner learner(PaperLearn());
-  policy::Policy policy = learner.policy();
-  std::vector<double> obs(3 * policy::kObsDim, 100.0), a1(3 * policy::kActDim),
-      a2(3 * policy::kActDim);
+  learn::PolicyState state = Learner(PaperLearn()).policy().ToProto();
+  const policy::MlpShape shape(
+      std::vector<int>(state.net().sizes().begin(), state.net().sizes().end()));
+  const int last = shape.layers() - 1;
+  for (int i = 0; i < shape.sizes()[last + 1] * shape.sizes()[last]; ++i) {
+    state.mutable_net()->set_params(shape.weight_offset(last) + i, 0.0f);
+  }
+  const float bias[policy::kActDim] = {3.0f, -2.5f, 0.4f, -0.7f};
+  for (int j = 0; j < policy::kActDim; ++j) {
+    state.mutable_net()->set_params(shape.bias_offset(last) + j, bias[j]);
+  }
+  StatusOr<policy::Policy> loaded = policy::Policy::FromProto(state);
+  ASSERT_TRUE(loaded.ok()) << loaded.message();
+  policy::Policy policy = std::move(loaded).value();
+  std::vector<double> obs(3 * policy::kObsDim), a1(3 * policy::kActDim), a2(3 * policy::kActDim);
+  random::Rng rng(4);
+  rng.FillNormal(obs.data(), static_cast<int>(obs.size()));
   policy.Mean(obs.data(), 3, a1.data());
   policy.Mean(obs.data(), 3, a2.data());
   EXPECT_EQ(a1, a2);
-  for (double v : a1) EXPECT_LE(std::abs(v), 1.0);
+  const double expected[policy::kActDim] = {1.0, -1.0, 0.4f, -0.7f};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < policy::kActDim; ++j) {
+      EXPECT_EQ(a1[i * policy::kActDim + j], expected[j]) << "sample " << i << " action " << j;
+    }
+  }
 }
 
 TEST(Learner, FirstEpochRatioIsOneAgainstTheActingPolicy) {

@@ -21,16 +21,13 @@
 #include "common/sim/params.h"
 #include "tests/common/temp_dir.h"
 // Generated at build time by truav-export from tests/data/policy.bin.
+#include "tests/common/test_util.h"
 #include "truav_test_policy.h"
 
 namespace truav::policy {
 namespace {
 
-config::RunConfig PaperConfig() {
-  auto c = config::LoadRunConfig("configs/paper.pbtxt", {"sim", "learn"});
-  EXPECT_TRUE(c.ok()) << c.message();
-  return c.value();
-}
+using ::truav::testing::PaperConfig;
 
 // A policy with weights of every sign and size and a normaliser that centres, scales and clips,
 // so that every part of the exported computation matters.
