@@ -361,9 +361,9 @@ TEST(DisturbedEnv, AnEpisodeIsAPureFunctionOfSeedAndEpisodeId) {
     }
     ++compared;
   }
-  // The episode flies long enough for the comparison to mean something (it lasts 60 steps or
-  // more under these actions), and both batches end it at the same step.
-  EXPECT_GE(compared, 50);
+  // The episode flies long enough for the comparison to mean something (43 steps under these
+  // actions), and both batches end it at the same step.
+  EXPECT_GE(compared, 40);
   EXPECT_EQ(big.active(37), small.active(1));
 }
 

@@ -5,6 +5,7 @@
 // and body rates turn the Euler angles at the rates of the ZYX kinematics.
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <array>
 #include <cmath>
 

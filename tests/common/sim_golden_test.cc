@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -63,7 +64,7 @@ constexpr int kEvery = 5;  // the trajectories keep every fifth step
 // episodes that ended at the step (all components).
 constexpr int kColumns = 2 + 1 + kObsDim + 1;
 
-struct Run {
+struct Trajectory {
   uint64_t digest = 0;
   std::vector<std::array<double, kColumns>> rows;  // kSteps / kEvery
 };
@@ -71,13 +72,13 @@ struct Run {
 // Steps the instances for 500 control steps under actions that are a pure function of (step,
 // instance, motor), around hover and past the [-1, 1] clip. The digest hashes every observation,
 // reward, reward term, flag and final observation.
-Run Simulate(const SimParams& p) {
+Trajectory Simulate(const SimParams& p) {
   const int n = kInstances;
   BatchEnv env(p, {.num_envs = n, .seed = 11});
   StepResult r;
   std::vector<double> a(static_cast<size_t>(n) * kActDim);
   Fnv h;
-  Run run;
+  Trajectory run;
   double crashes = 0, limits = 0;
   for (int t = 0; t < kSteps; ++t) {
     for (int i = 0; i < n; ++i) {
@@ -158,12 +159,11 @@ config::SimConfig WithZeroDisturbances(config::SimConfig c) {
 
 // The cases: the paper's config, the default one (truav's reward), the paper's with a steady
 // wind, a scaled airframe and another schedule, and with instant motors.
-std::map<std::string, Run> Runs(bool zero_disturbances, double extra_wind_x_m_s = 0) {
-  auto params = [&](config::SimConfig c, const Scenario& s = {}) {
-    c.mutable_episode()->set_wind_x_m_s(c.episode().wind_x_m_s() + extra_wind_x_m_s);
+std::map<std::string, Trajectory> Runs(bool zero_disturbances) {
+  auto params = [&](const config::SimConfig& c, const Scenario& s = {}) {
     return MakeParams(zero_disturbances ? WithZeroDisturbances(c) : c, s);
   };
-  std::map<std::string, Run> d;
+  std::map<std::string, Trajectory> d;
   const config::SimConfig paper = Load("configs/paper.pbtxt");
   d["paper"] = Simulate(params(paper));
   d["default"] = Simulate(params(Load("configs/default.pbtxt")));
@@ -210,7 +210,7 @@ std::map<std::string, std::vector<std::array<double, kColumns>>> RecordedTraject
 }
 
 // Writes the trajectories in the format RecordedTrajectories reads.
-void WriteTrajectories(const std::string& path, const std::map<std::string, Run>& runs) {
+void WriteTrajectories(const std::string& path, const std::map<std::string, Trajectory>& runs) {
   std::ofstream out(path);
   out << "# The simulator's trajectories before sim.disturbances existed (see\n"
          "# tests/common/sim_golden_test.cc): <case> <step> <crashes so far> <time limits so far>\n"
@@ -248,7 +248,8 @@ constexpr double kRelTolerance = 1e-9;
 
 // The largest deviation of `run` from `recorded`, relative to each column's scale (infinity when
 // an episode count differs or the shapes disagree).
-double WorstDeviation(const Run& run, const std::vector<std::array<double, kColumns>>& recorded,
+double WorstDeviation(const Trajectory& run,
+                      const std::vector<std::array<double, kColumns>>& recorded,
                       std::string* where) {
   if (run.rows.size() != recorded.size()) {
     *where = "number of rows";
@@ -270,8 +271,14 @@ double WorstDeviation(const Run& run, const std::vector<std::array<double, kColu
   return worst;
 }
 
+std::string Sci(double v) {
+  std::ostringstream out;
+  out << std::scientific << std::setprecision(2) << v;
+  return out.str();
+}
+
 void ExpectRecorded(bool zero_disturbances) {
-  const std::map<std::string, Run> runs = Runs(zero_disturbances);
+  const std::map<std::string, Trajectory> runs = Runs(zero_disturbances);
   if (const char* path = std::getenv("TRUAV_SIM_GOLDEN_RECORD")) WriteTrajectories(path, runs);
   const auto recorded = RecordedTrajectories();
   ASSERT_EQ(recorded.size(), runs.size()) << kTrajectories << " must hold every case";
@@ -279,6 +286,7 @@ void ExpectRecorded(bool zero_disturbances) {
     ASSERT_TRUE(recorded.count(name)) << "no recorded trajectory for the case " << name;
     std::string where;
     const double worst = WorstDeviation(run, recorded.at(name), &where);
+    ::testing::Test::RecordProperty("deviation_" + name, Sci(worst));
     EXPECT_LE(worst, kRelTolerance)
         << name << ": the trajectories differ from the recorded simulator at " << where
         << " (relative deviation " << worst << ")";
@@ -304,11 +312,15 @@ TEST(SimGolden, TheToleranceSeesASmallChangeAndTheDigestTheSmallest) {
   const auto recorded = RecordedTrajectories();
   ASSERT_TRUE(recorded.count("paper"));
   config::SimConfig c = Load("configs/paper.pbtxt");
-  const Run base = Simulate(MakeParams(c));
-  c.mutable_episode()->set_wind_x_m_s(c.episode().wind_x_m_s() + 1e-6);
+  const double wind = c.episode().wind_x_m_s();
+  const Trajectory base = Simulate(MakeParams(c));
   std::string where;
-  EXPECT_GT(WorstDeviation(Simulate(MakeParams(c)), recorded.at("paper"), &where), kRelTolerance);
-  c.mutable_episode()->set_wind_x_m_s(c.episode().wind_x_m_s() - 1e-6 + 1e-12);
+  EXPECT_LE(WorstDeviation(base, recorded.at("paper"), &where), kRelTolerance) << where;
+  c.mutable_episode()->set_wind_x_m_s(wind + 1e-6);
+  const double windier = WorstDeviation(Simulate(MakeParams(c)), recorded.at("paper"), &where);
+  ::testing::Test::RecordProperty("deviation_of_the_wind", Sci(windier));
+  EXPECT_GT(windier, kRelTolerance);
+  c.mutable_episode()->set_wind_x_m_s(wind + 1e-12);
   EXPECT_NE(base.digest, Simulate(MakeParams(c)).digest);
 }
 
