@@ -33,16 +33,25 @@ ActorOptions OptionsFromConfig(const config::RunConfig& config, uint32_t actor_i
   o.steps = config.learn().steps_per_rollout();
   o.max_policy_lag = config.dist().max_policy_lag();
   o.weights_log_period = FromSeconds(config.dist().weights_wait_timeout_s());
+  o.repeat_grant_wait = FromSeconds(config.dist().weights_wait_timeout_s() / 2);
   o.status_period = FromSeconds(config.dist().status_period_s());
   o.env_seed = random::DeriveSeed(config.learn().seed(), actor_id, 1);
   o.action_seed = random::DeriveSeed(config.learn().seed(), actor_id, 2);
   return o;
 }
 
+std::optional<std::string> CheckWeightsPayload(std::string_view policy, uint64_t version) {
+  StatusOr<policy::Policy> p = policy::DecodePolicy(std::string(policy), "the policy bytes");
+  if (!p.ok()) return p.message();
+  if (p.value().version() != version)
+    return "its policy payload says version " + std::to_string(p.value().version());
+  return std::nullopt;
+}
+
 Actor::Actor(const sim::SimParams& params, const ActorOptions& options,
              dds::Source<dds::PolicyWeights>* weights, dds::Sink<dds::Segment>* segments,
              dds::Sink<dds::ActorStatus>* status, const dds::Clock* clock,
-             std::function<uint64_t()> rejected_messages)
+             std::function<TransportRejects()> rejected_messages)
     : options_(options),
       env_(params, sim::BatchEnv::Options{options.num_envs, options.env_seed, true,
                                           sim::InitialMode::kRandom}),
@@ -71,7 +80,7 @@ Status Actor::TakeWeights(dds::Duration timeout) {
     const dds::PolicyWeights& w = *it;
     const bool same_session = has_policy_ && w.learner_session == session_;
     if (same_session && w.version == policy_.version() && w.checksum == checksum_) {
-      rollouts_left_ = options_.max_policy_lag + 1;  // the learner asks again for this version
+      repeat_pending_ = true;  // the learner asks again for this version (granted in AwaitPolicy)
       break;
     }
     auto refuse = [&](const std::string& why) {
@@ -80,13 +89,11 @@ Status Actor::TakeWeights(dds::Duration timeout) {
         spdlog::warn("actor {}: refused weights version {}: {} ({} so far)", options_.actor_id,
                      w.version, why, counters_.weights_not_newer);
     };
-    if (same_session && w.version <= policy_.version()) {
-      refuse("not newer than the current version " + std::to_string(policy_.version()));
-      continue;
-    }
-    if (!same_session && std::find(sessions_seen_.begin(), sessions_seen_.end(),
-                                   w.learner_session) != sessions_seen_.end()) {
-      refuse("from an earlier learner session");
+    auto seen = std::find_if(sessions_seen_.begin(), sessions_seen_.end(),
+                             [&](const Session& s) { return s.id == w.learner_session; });
+    if (seen != sessions_seen_.end() && w.version <= seen->newest) {
+      refuse(fmt::format("not newer than version {} of its learner session{}", seen->newest,
+                         same_session ? "" : " (an earlier one)"));
       continue;
     }
     StatusOr<policy::Policy> p =
@@ -100,21 +107,22 @@ Status Actor::TakeWeights(dds::Duration timeout) {
       refuse("its policy payload says version " + std::to_string(p.value().version()));
       continue;
     }
-    // The first policy and a new learner session (a resumed learner) are worth a line.
+    // The first policy and another learner session (a resumed learner, or the learner announcing
+    // its weights again) are worth a line.
     const bool notable = !same_session;
     spdlog::log(notable ? spdlog::level::info : spdlog::level::debug,
                 "actor {}: policy version {}{}{}", options_.actor_id, p.value().version(),
                 has_policy_ ? " (was " + std::to_string(policy_.version()) + ")" : "",
-                has_policy_ && !same_session ? ", a new learner session" : "");
-    if (!same_session) {
-      sessions_seen_.push_back(w.learner_session);
-      if (sessions_seen_.size() > kMaxSessions) sessions_seen_.pop_front();
-    }
+                has_policy_ && !same_session ? ", another learner session" : "");
+    if (seen != sessions_seen_.end()) sessions_seen_.erase(seen);
+    sessions_seen_.push_back({w.learner_session, w.version});
+    if (sessions_seen_.size() > kMaxSessions) sessions_seen_.pop_front();
     policy_ = std::move(p).value();
     has_policy_ = true;
     session_ = w.learner_session;
     checksum_ = w.checksum;
     rollouts_left_ = options_.max_policy_lag + 1;
+    repeat_pending_ = false;
     break;
   }
   return Status::Ok();
@@ -125,10 +133,20 @@ StatusOr<bool> Actor::AwaitPolicy(const std::atomic<bool>& stop) {
   RETURN_IF_ERROR(TakeWeights(dds::Duration::zero()));
   const auto start = clock_->Now();
   auto next_log = start + options_.weights_log_period;
+  auto grant_repeat = [&] {
+    // A repeat of the current sample, once the grant has been used up for a while.
+    if (!repeat_pending_ || !has_policy_ || rollouts_left_ > 0 ||
+        clock_->Now() - used_up_at_ < options_.repeat_grant_wait)
+      return;
+    repeat_pending_ = false;
+    rollouts_left_ = options_.max_policy_lag + 1;
+  };
+  grant_repeat();
   while (!has_policy_ || rollouts_left_ <= 0) {
     if (stop.load()) return false;
     MaybePublishStatus();
     RETURN_IF_ERROR(TakeWeights(std::min<dds::Duration>(kStopCheckPeriod, options_.status_period)));
+    grant_repeat();
     const auto now = clock_->Now();
     if (now >= next_log && (!has_policy_ || rollouts_left_ <= 0)) {
       const double waited = std::chrono::duration<double>(now - start).count();
@@ -219,7 +237,10 @@ void Actor::Rollout() {
   }
   ++next_seq_;
   ++counters_.rollouts;
-  --rollouts_left_;
+  if (--rollouts_left_ == 0) {
+    used_up_at_ = clock_->Now();
+    repeat_pending_ = false;  // a repeat that came during the rollout asked for this one
+  }
 
   // A learner that went away makes writes block until they time out: after the first failure
   // the rest of this rollout is dropped instead of blocking once per segment.
@@ -276,8 +297,9 @@ void Actor::PublishStatus() {
     st.episode_length_mean = len / k;
     st.success_rate = ok / k;
   }
-  st.weights_invalid = rejected_messages_ ? rejected_messages_() : 0;
-  st.weights_undecodable = counters_.weights_refused;
+  const TransportRejects transport = rejected_messages_ ? rejected_messages_() : TransportRejects{};
+  st.weights_invalid = transport.invalid;
+  st.weights_undecodable = counters_.weights_refused + transport.undecodable;
   st.weights_not_newer = counters_.weights_not_newer;
   st.segments_failed = counters_.segments_failed;
   st.messages_rejected = st.weights_invalid + st.weights_undecodable + st.weights_not_newer;

@@ -2,12 +2,16 @@
 // policy inference; per policy version up to max_policy_lag + 1 rollouts of `steps` steps on
 // every instance (instances continue across rollouts and auto-reset inside them), one Segment
 // per instance and rollout; then it waits for newer weights. A weights sample is adopted only
-// when its version equals the one inside its policy payload and it either advances the version
-// of the current learner session, or opens a session never seen before (a resumed learner,
-// whose versions start again from its checkpoint); a repeat of the current sample grants another
-// lag + 1 rollouts; anything else (a replay, an old session) is refused and counted. Status is
-// published every status_period. The transport reaches it through dds::Sink/Source, so it runs
-// over DDS (main.cc) or InMemoryChannel (tests). Not thread-safe.
+// when its version equals the one inside its policy payload and it is newer than every version
+// of its learner session the actor has had (any version of a session never seen before: a
+// resumed learner, whose versions start again from its checkpoint, or a learner announcing its
+// weights again under a new session because this actor's segments went unused, docs/wire.md).
+// So no single sample, forged or replayed, keeps the actor from the real learner: the learner's
+// next version of its session, or its next session, wins. A repeat of the current sample grants
+// another lag + 1 rollouts, at most once per repeat_grant_wait of waiting (a flood of replays
+// buys nothing more); anything else (a replay, an older version) is refused and counted. Status
+// is published every status_period. The transport reaches it through dds::Sink/Source, so it
+// runs over DDS (main.cc) or InMemoryChannel (tests). Not thread-safe.
 #pragma once
 
 #include <atomic>
@@ -17,6 +21,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/dds/messages.h"
@@ -36,6 +41,10 @@ struct ActorOptions {
   int max_policy_lag = 0;  // dist.max_policy_lag: rollouts per weights sample = lag + 1
   // While waiting for weights, a log line this often (dist.weights_wait_timeout_s).
   dds::Duration weights_log_period = std::chrono::seconds(5);
+  // A repeat of the current weights grants more rollouts only once the actor has waited this
+  // long since its grant ran out (half of dist.weights_wait_timeout_s: the learner repeats its
+  // weights after a whole one without segments).
+  dds::Duration repeat_grant_wait = std::chrono::milliseconds(2500);
   dds::Duration status_period = std::chrono::seconds(1);  // dist.status_period_s
   uint64_t env_seed = 0;                                  // initial states of the instances
   uint64_t action_seed = 0;                               // action sampling
@@ -55,6 +64,17 @@ ActorOptions OptionsFromConfig(const config::RunConfig& config, uint32_t actor_i
 // when that is > 0.
 sim::SimParams TrainingParams(const config::RunConfig& config);
 
+// Whether a weights sample's policy bytes are usable by an actor: they decode into a policy of
+// this build's sizes whose version is `version`. nullopt when usable, else why not. Thread-safe
+// (main.cc installs it as the weights reader's payload check).
+std::optional<std::string> CheckWeightsPayload(std::string_view policy, uint64_t version);
+
+// What the transport dropped before the actor saw it, for the status.
+struct TransportRejects {
+  uint64_t invalid = 0;      // failed the wire validation
+  uint64_t undecodable = 0;  // refused by CheckWeightsPayload in the reader
+};
+
 struct ActorCounters {
   uint64_t rollouts = 0;
   uint64_t segments_sent = 0;
@@ -70,11 +90,11 @@ struct ActorCounters {
 class Actor {
  public:
   // The sources, sinks and clock must outlive the actor. `rejected_messages` (optional) reports
-  // the DDS layer's count of invalid weights samples, for the status.
+  // the DDS layer's counts of weights samples it dropped, for the status.
   Actor(const sim::SimParams& params, const ActorOptions& options,
         dds::Source<dds::PolicyWeights>* weights, dds::Sink<dds::Segment>* segments,
         dds::Sink<dds::ActorStatus>* status, const dds::Clock* clock,
-        std::function<uint64_t()> rejected_messages = {});
+        std::function<TransportRejects()> rejected_messages = {});
 
   // Runs rollouts until *stop is set. Returns Ok then; an error only when taking weights fails.
   Status Run(const std::atomic<bool>& stop);
@@ -102,14 +122,21 @@ class Actor {
   dds::Sink<dds::Segment>* segments_;
   dds::Sink<dds::ActorStatus>* status_;
   const dds::Clock* clock_;
-  std::function<uint64_t()> rejected_messages_;
+  std::function<TransportRejects()> rejected_messages_;
 
   policy::Policy policy_;
   bool has_policy_ = false;
   uint64_t session_ = 0;                // learner_session of the current policy
   uint64_t checksum_ = 0;               // of the current policy's sample
-  std::deque<uint64_t> sessions_seen_;  // the most recent kMaxSessions, current last
-  int rollouts_left_ = 0;               // with the current weights
+  struct Session {
+    uint64_t id = 0;
+    uint64_t newest = 0;  // the newest version of it adopted
+  };
+  std::deque<Session> sessions_seen_;  // the most recent kMaxSessions, most recently adopted last
+  int rollouts_left_ = 0;              // with the current weights
+  // When the current grant ran out, and whether a repeat of the current sample came since.
+  std::chrono::steady_clock::time_point used_up_at_{};
+  bool repeat_pending_ = false;
   random::Rng rng_;
   uint64_t next_seq_ = 0;
   ActorCounters counters_;

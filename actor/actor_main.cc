@@ -47,7 +47,11 @@ int main(int argc, char** argv) {
       run.value(), proc::MakeUserData("actor", run.value(), "id=" + std::to_string(actor_id)));
   if (!participant.ok()) return proc::Fail(participant.message());
   auto p = participant.value();
-  auto weights = dds::WeightsSubscriber::Create(p);
+  // Weights whose policy this actor cannot use never enter the reader's cache, so a flood of
+  // them cannot push the real sample out.
+  dds::SubscriberOptions weights_options;
+  weights_options.weights_payload_check = &actor::CheckWeightsPayload;
+  auto weights = dds::WeightsSubscriber::Create(p, weights_options);
   if (!weights.ok()) return proc::Fail(weights.message());
   // The writer's history holds at least two versions' worth of this actor's segments, so a
   // burst is never overwritten before the learner has acknowledged it.
@@ -69,7 +73,10 @@ int main(int argc, char** argv) {
   const dds::WeightsSubscriber* w = weights.value().get();
   actor::Actor a(actor::TrainingParams(config.value()), options, weights.value().get(),
                  segments.value().get(), status.value().get(), &dds::SystemClock::Instance(),
-                 [w] { return w->rejected_total(); });
+                 [w] {
+                   const uint64_t payload = w->rejected(dds::RejectReason::kPayload);
+                   return actor::TransportRejects{w->rejected_total() - payload, payload};
+                 });
   spdlog::info("truav-actor {}: domain {} tag {}, {} instances x {} steps per segment", actor_id,
                run.value().domain_id, run.value().run_tag, options.num_envs, options.steps);
 

@@ -23,44 +23,122 @@ DdsExperienceSource::DdsExperienceSource(dds::Source<dds::Segment>* segments,
       stop_(stop),
       on_wait_(std::move(on_wait)) {}
 
-bool DdsExperienceSource::AdvanceStream(const dds::Segment& msg) {
-  const auto key = std::make_tuple(msg.actor_id, msg.env_instance, msg.incarnation);
+bool DdsExperienceSource::SeqFits(const dds::Segment& msg) {
+  auto it = streams_.find(std::make_tuple(msg.actor_id, msg.env_instance, msg.incarnation));
+  if (it == streams_.end()) return true;
+  const Stream& st = it->second;
+  if (msg.seq <= st.mark) {
+    const uint64_t below = st.mark - msg.seq;
+    if (below < kSeqWindow && !st.used[below]) return true;
+    const uint64_t n = ++counters_.duplicate;
+    if (n <= 5 || n % 1000 == 0)
+      spdlog::warn(
+          "dropped duplicate segment: actor {} instance {} seq {} ({}; {} so far)", msg.actor_id,
+          msg.env_instance, msg.seq,
+          below < kSeqWindow ? "used already"
+                             : fmt::format("{} or more below the stream's last {}", kSeqWindow,
+                                           st.mark),
+          n);
+    return false;
+  }
+  if (msg.seq - st.mark > dds::kMaxSeqStep) {
+    const uint64_t n = ++counters_.seq_jump;
+    if (n <= 5 || n % 1000 == 0)
+      spdlog::warn(
+          "dropped segment of actor {} instance {}: seq {} jumps {} past the stream's "
+          "last {} (at most {} allowed; {} so far)",
+          msg.actor_id, msg.env_instance, msg.seq, msg.seq - st.mark, st.mark, dds::kMaxSeqStep,
+          n);
+    return false;
+  }
+  return true;
+}
+
+void DdsExperienceSource::MarkUsed(const dds::Segment& msg) {
+  const StreamKey key = std::make_tuple(msg.actor_id, msg.env_instance, msg.incarnation);
   auto it = streams_.find(key);
   if (it == streams_.end()) {
     // Bounds the memory of a peer that invents streams; no test makes the 65,537 streams it takes.
     if (streams_.size() >= kMaxStreams) {
       auto oldest = streams_.begin();
       for (auto j = streams_.begin(); j != streams_.end(); ++j) {
-        if (j->second.last_heard < oldest->second.last_heard) oldest = j;
+        if (j->second.last_admitted < oldest->second.last_admitted) oldest = j;
       }
       streams_.erase(oldest);
     }
-    streams_[key] = Stream{msg.seq, admitted_};
-    return true;
+    Stream& st = streams_[key];
+    st.mark = msg.seq;
+    st.used.set(0);
+    st.last_admitted = admitted_;
+    return;
   }
   Stream& st = it->second;
-  if (msg.seq <= st.last_seq) {
-    const uint64_t n = ++counters_.duplicate;
-    if (n <= 5 || n % 1000 == 0)
-      spdlog::warn(
-          "dropped duplicate segment: actor {} instance {} seq {} (last seen {}; {} so "
-          "far)",
-          msg.actor_id, msg.env_instance, msg.seq, st.last_seq, n);
-    return false;
+  if (msg.seq > st.mark) {
+    const uint64_t step = msg.seq - st.mark;
+    if (step >= kSeqWindow) {
+      st.used.reset();
+    } else {
+      st.used <<= step;
+    }
+    st.mark = msg.seq;
+    st.used.set(0);
+  } else {
+    st.used.set(st.mark - msg.seq);
   }
-  if (msg.seq - st.last_seq > dds::kMaxSeqStep) {
-    const uint64_t n = ++counters_.seq_jump;
-    if (n <= 5 || n % 1000 == 0)
-      spdlog::warn(
-          "dropped segment of actor {} instance {}: seq {} jumps {} past the stream's "
-          "last {} (at most {} allowed; {} so far)",
-          msg.actor_id, msg.env_instance, msg.seq, msg.seq - st.last_seq, st.last_seq,
-          dds::kMaxSeqStep, n);
-    return false;
+  st.last_admitted = admitted_;
+}
+
+void DdsExperienceSource::PolicyDrop(uint32_t actor, const char* reason) {
+  ActorTrack& t = tracks_[actor];
+  if (t.policy_drops++ == 0) t.first_drop = clock_->Now();
+  t.reason = reason;
+}
+
+std::vector<std::pair<uint32_t, std::string>> DdsExperienceSource::OffPolicyActors(
+    dds::Duration period) const {
+  std::vector<std::pair<uint32_t, std::string>> out;
+  const auto now = clock_->Now();
+  for (const auto& [actor, t] : tracks_) {
+    if (t.policy_drops == 0 || now - t.first_drop < period) continue;
+    out.emplace_back(actor, fmt::format("actor {} ({} segments dropped, the last for {})", actor,
+                                        t.policy_drops, t.reason));
   }
-  st.last_seq = msg.seq;
-  st.last_heard = admitted_;
-  return true;
+  return out;
+}
+
+void DdsExperienceSource::ForgetOffPolicy() { tracks_.clear(); }
+
+void DdsExperienceSource::ExplainWait(const GatherCounters& since, double waited_s,
+                                      WaitReport* r) const {
+  const GatherCounters& c = counters_;
+  const uint64_t dropped = c.dropped() - since.dropped();
+  if (dropped == 0) {
+    if (c.received == since.received) {
+      r->reason = fmt::format("no segment received for {:.0f} s; have {}/{}", waited_s, r->have,
+                              r->need);
+      r->cause = "nothing received";
+    } else {
+      r->reason = fmt::format("{} segments received, none dropped; have {}/{}",
+                              c.received - since.received, r->have, r->need);
+      r->cause = "too few received";
+    }
+    return;
+  }
+  std::string counts, names;
+  auto add = [&](uint64_t now, uint64_t before, const char* name) {
+    if (now == before) return;
+    counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", name, now - before);
+    names += fmt::format("{}{}", names.empty() ? "" : ", ", name);
+  };
+  add(c.logprob_mismatch, since.logprob_mismatch, "log-prob mismatch");
+  add(c.ahead, since.ahead, "ahead");
+  add(c.stale, since.stale, "stale");
+  add(c.duplicate, since.duplicate, "duplicate");
+  add(c.seq_jump, since.seq_jump, "seq jump");
+  add(c.wrong_shape, since.wrong_shape, "wrong length");
+  r->reason = fmt::format("{} segments dropped ({}), the last from actor {}; have {}/{}", dropped,
+                          counts, last_dropped_actor_, r->have, r->need);
+  r->cause = "dropped: " + names;
 }
 
 bool DdsExperienceSource::LogProbsAgree(const dds::Segment& msg) {
@@ -70,6 +148,7 @@ bool DdsExperienceSource::LogProbsAgree(const dds::Segment& msg) {
   }
   if (policy == nullptr) {
     ++counters_.stale;
+    PolicyDrop(msg.actor_id, "a policy version this learner never published");
     spdlog::debug(
         "dropped segment of actor {}: policy version {} is not one this learner "
         "published",
@@ -100,6 +179,7 @@ bool DdsExperienceSource::LogProbsAgree(const dds::Segment& msg) {
     const double claimed = msg.log_probs[steps[i]];
     if (!(std::abs(check_lp_[i] - claimed) <= kLogProbTolerance)) {
       const uint64_t k = ++counters_.logprob_mismatch;
+      PolicyDrop(msg.actor_id, "log-prob mismatch");
       if (k <= 5 || k % 1000 == 0)
         spdlog::warn(
             "dropped segment of actor {} instance {} seq {}: its log_probs disagree with "
@@ -123,16 +203,18 @@ void DdsExperienceSource::Admit(dds::Segment&& msg, uint64_t v) {
           msg.actor_id, msg.env_instance, msg.num_steps, options_.steps, n);
     return;
   }
-  if (!AdvanceStream(msg)) return;
+  if (!SeqFits(msg)) return;
   const uint64_t lag = static_cast<uint64_t>(options_.max_policy_lag);
   if (msg.policy_version > v) {
     ++counters_.ahead;
+    PolicyDrop(msg.actor_id, "a policy version ahead of the learner's");
     spdlog::debug("dropped segment of actor {}: policy version {} is ahead of the learner's {}",
                   msg.actor_id, msg.policy_version, v);
     return;
   }
   if (msg.policy_version + lag < v) {
     ++counters_.stale;
+    PolicyDrop(msg.actor_id, "a stale policy version");
     spdlog::debug(
         "dropped segment of actor {}: policy version {} lags the learner's {} by more "
         "than {}",
@@ -140,6 +222,8 @@ void DdsExperienceSource::Admit(dds::Segment&& msg, uint64_t v) {
     return;
   }
   if (!LogProbsAgree(msg)) return;
+  MarkUsed(msg);
+  tracks_.erase(msg.actor_id);
   pending_.push_back(std::move(msg));
 }
 
@@ -164,7 +248,9 @@ Status DdsExperienceSource::Collect(const policy::Policy& policy, learner::Segme
 
   const auto start = clock_->Now();
   auto next_report = start + options_.wait_report_period;
+  auto next_heartbeat = start + std::min(options_.heartbeat_period, options_.wait_report_period);
   uint64_t received_at_last_report = counters_.received;
+  const GatherCounters at_start = counters_;
   while (static_cast<int>(pending_.size()) < need) {
     if (stop_->load()) {
       stopped_ = true;
@@ -177,18 +263,26 @@ Status DdsExperienceSource::Collect(const policy::Policy& policy, learner::Segme
     for (dds::Segment& m : taken_) {
       ++counters_.received;
       last_heard_[m.actor_id] = now;
+      const uint32_t actor = m.actor_id;
+      const uint64_t dropped = counters_.dropped();
       Admit(std::move(m), v);
+      if (counters_.dropped() != dropped) last_dropped_actor_ = actor;
     }
-    if (now >= next_report && static_cast<int>(pending_.size()) < need) {
-      WaitReport r;
-      r.have = static_cast<int>(pending_.size());
-      r.need = need;
-      r.waited_s = std::chrono::duration<double>(now - start).count();
+    const int have = static_cast<int>(pending_.size());
+    if (have >= need || (now < next_report && now < next_heartbeat)) continue;
+    WaitReport r;
+    r.have = have;
+    r.need = need;
+    r.waited_s = std::chrono::duration<double>(now - start).count();
+    ExplainWait(at_start, r.waited_s, &r);
+    if (now >= next_report) {
+      r.report = true;
       r.nothing_arrived = counters_.received == received_at_last_report;
       received_at_last_report = counters_.received;
       next_report = now + options_.wait_report_period;
-      if (on_wait_) on_wait_(r);
     }
+    next_heartbeat = now + options_.heartbeat_period;
+    if (on_wait_) on_wait_(r);
   }
 
   out->Resize(need, options_.steps);

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <random>
@@ -57,6 +58,26 @@ void EpisodeStats(const learner::SegmentBatch& b, dds::LearnerMetrics* m) {
   m->return_std = std::sqrt(std::max(0.0, sq / n - m->return_mean * m->return_mean));
   m->episode_length_mean = len / n;
   m->success_rate = survived / n;
+}
+
+// The cumulative counters of the learner's metrics, as of now.
+void FillCounters(const GatherCounters& gc, const LearnerIo& io, dds::LearnerMetrics* m) {
+  m->segments_used = gc.used;
+  m->segments_invalid = io.segments_invalid ? io.segments_invalid() : 0;
+  m->status_invalid = io.status_invalid ? io.status_invalid() : 0;
+  m->segments_stale = gc.stale;
+  m->segments_ahead = gc.ahead;
+  m->segments_duplicate = gc.duplicate;
+  m->segments_seq_jump = gc.seq_jump;
+  m->segments_wrong_shape = gc.wrong_shape;
+  m->segments_logprob_mismatch = gc.logprob_mismatch;
+  m->segments_dropped = gc.dropped() + m->segments_invalid;
+}
+
+uint64_t NewSession() {
+  uint64_t session = 0;
+  while (session == 0) session = (uint64_t{std::random_device{}()} << 32) | std::random_device{}();
+  return session;
 }
 
 // Which actors are alive: heard from (status or segment) within the timeout.
@@ -239,9 +260,10 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
   auto busy = [&] { return io.transport_busy_ns ? io.transport_busy_ns() : int64_t{0}; };
 
   // Weights of the current policy; version = iteration, which starts again from the checkpoint
-  // after a --resume: a session of its own tells actors that this is a new learner.
-  uint64_t session = 0;
-  while (session == 0) session = (uint64_t{std::random_device{}()} << 32) | std::random_device{}();
+  // after a --resume: a session of its own tells actors that this is a new learner. A new
+  // session also makes actors that follow weights this learner does not have (a forged or
+  // replayed sample) adopt the current policy again (announce_again below).
+  uint64_t session = NewSession();
   auto publish_weights = [&]() -> Status {
     dds::PolicyWeights w;
     w.learner_session = session;
@@ -263,18 +285,57 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
     }
   };
 
+  // While a batch waits, the latest iteration's metrics go out again every few seconds with the
+  // counters current and the reason (a heartbeat), and the reason is logged as a warning once per
+  // stall (again only when its cause changes).
+  dds::LearnerMetrics latest;
+  latest.iteration = latest.policy_version = static_cast<uint64_t>(learner.iteration());
+  latest.env_steps = static_cast<uint64_t>(learner.iteration() * batch_steps);
+  std::string stall_warned;  // the cause of this stall already warned about
+  const DdsExperienceSource* gather = nullptr;  // source, once made
+  std::function<void(bool)> announce_again;
   DdsExperienceSource source(io.segments, options.gather, &clock, &stop, [&](const WaitReport& r) {
     drain_status();
-    spdlog::info(
-        "waiting for segments of policy version {}: have {}/{} after {:.1f} s; "
-        "actors alive {}",
-        learner.iteration(), r.have, r.need, r.waited_s, roster.Alive(clock.Now()));
+    const std::string reason = fmt::format("waiting for segments of policy version {}: {}",
+                                           learner.iteration(), r.reason);
+    dds::LearnerMetrics beat = latest;
+    FillCounters(gather->counters(), io, &beat);
+    beat.actors_alive = roster.Alive(clock.Now());
+    beat.wait_reason = reason;
+    beat.wait_s = r.waited_s;
+    beat.timestamp_ns = 0;
+    Status ms = io.metrics->Publish(beat);
+    if (!ms.ok()) spdlog::warn("publishing metrics: {}", ms.message());
+    if (!r.report) return;
+    if (r.cause != stall_warned) {
+      spdlog::warn("{} (after {:.1f} s; actors alive {})", reason, r.waited_s, beat.actors_alive);
+      stall_warned = r.cause;
+    } else {
+      spdlog::info("{} (after {:.1f} s; actors alive {})", reason, r.waited_s, beat.actors_alive);
+    }
+    announce_again(true);
     if (r.nothing_arrived) {
       // Nothing is flowing (segments lost, actors restarted): tell them again what to run.
       Status s = publish_weights();
       if (!s.ok()) spdlog::warn("{}", s.message());
     }
   });
+  gather = &source;
+  // Actors whose segments have gone unused for their policy for a report period follow weights
+  // this learner does not have: the current weights again under a new session, which every actor
+  // adopts (docs/wire.md); now, or with the next weights (publish_now false).
+  announce_again = [&](bool publish_now) {
+    const auto off = source.OffPolicyActors(options.gather.wait_report_period);
+    if (off.empty()) return;
+    std::string who;
+    for (const auto& [id, what] : off) who += (who.empty() ? "" : ", ") + what;
+    session = NewSession();
+    spdlog::warn("{}: announcing the weights again under a new learner session", who);
+    source.ForgetOffPolicy();
+    if (!publish_now) return;
+    Status s = publish_weights();
+    if (!s.ok()) spdlog::warn("{}", s.message());
+  };
 
   const auto start = clock.Now();
   const int64_t first_iteration = learner.iteration();
@@ -330,6 +391,8 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
       result = s;
       break;
     }
+    stall_warned.clear();
+    announce_again(false);  // an actor may be off the policy while others fill the batches
     const auto t1 = clock.Now();
     StatusOr<learner::UpdateStats> u = learner.Update(batch);
     if (!u.ok()) {
@@ -356,17 +419,7 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
     m.explained_variance = Finite(st.explained_variance);
     m.learning_rate = Finite(st.learning_rate);
     m.actors_alive = roster.Alive(clock.Now());
-    m.segments_used = source.counters().used;
-    const GatherCounters& gc = source.counters();
-    m.segments_invalid = io.segments_invalid ? io.segments_invalid() : 0;
-    m.status_invalid = io.status_invalid ? io.status_invalid() : 0;
-    m.segments_stale = gc.stale;
-    m.segments_ahead = gc.ahead;
-    m.segments_duplicate = gc.duplicate;
-    m.segments_seq_jump = gc.seq_jump;
-    m.segments_wrong_shape = gc.wrong_shape;
-    m.segments_logprob_mismatch = gc.logprob_mismatch;
-    m.segments_dropped = gc.dropped() + m.segments_invalid;
+    FillCounters(source.counters(), io, &m);
     m.time_wait_s = Seconds(t1 - t0);
     m.time_update_s = Seconds(t2 - t1);
     if (audit != nullptr) {
@@ -386,6 +439,7 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
     m.env_steps_per_s = wall > 0 ? static_cast<double>(batch_steps) / wall : 0;
     Status ms = io.metrics->Publish(m);
     if (!ms.ok()) spdlog::warn("publishing metrics: {}", ms.message());
+    latest = m;
     learner.set_training_time_s(earlier_training_s + m.wall_time_s);
     result = csv.Append(m, learner.training_time_s());
     if (!result.ok()) break;

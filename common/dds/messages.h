@@ -27,6 +27,7 @@ inline constexpr uint32_t kMaxSegmentSteps = 65536;
 inline constexpr size_t kMaxPolicyBytes = 64u << 20;  // 64 MiB
 inline constexpr size_t kMaxRunTagLength = 64;        // == truav_msg_RUN_TAG_MAX
 inline constexpr size_t kMaxHostLength = 255;         // == truav_msg_HOST_MAX
+inline constexpr size_t kMaxWaitReasonLength = 255;   // == truav_msg_WAIT_REASON_MAX
 
 // Actor -> learner. num_steps = T; arrays are row-major per step.
 struct Segment {
@@ -81,7 +82,9 @@ struct ActorStatus {
   uint64_t segments_failed = 0;
 };
 
-// Learner -> monitor, one per iteration, keyed by run tag. All values must be finite.
+// Learner -> monitor, one per iteration, keyed by run tag, and while a batch waits a heartbeat
+// every few seconds: the latest iteration's sample with the counters current and wait_reason /
+// wait_s set. All values must be finite.
 struct LearnerMetrics {
   uint64_t iteration = 0;
   uint64_t env_steps = 0;
@@ -103,6 +106,8 @@ struct LearnerMetrics {
   uint64_t segments_invalid = 0, segments_stale = 0, segments_ahead = 0, segments_duplicate = 0,
            segments_seq_jump = 0, segments_wrong_shape = 0, segments_logprob_mismatch = 0;
   uint64_t status_invalid = 0;
+  std::string wait_reason;  // empty unless waiting (at most kMaxWaitReasonLength bytes are sent)
+  double wait_s = 0;        // how long the learner has waited for this batch
 };
 
 // A stream's seq may advance by at most this much from one accepted segment to the next.

@@ -38,7 +38,9 @@ dds_qos_t* MakeQos(TopicKind kind, bool writer, const PublisherOptions& pub,
   switch (kind) {
     case TopicKind::kWeights:
       dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
-      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      // The reader keeps a few, so that a burst of other samples arriving after the real one
+      // does not push it out before the actor takes it.
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, writer ? 1 : kWeightsReaderDepth);
       break;
     case TopicKind::kSegments: {
       dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
@@ -188,6 +190,9 @@ StatusOr<std::unique_ptr<Subscriber<Msg>>> Subscriber<Msg>::Create(
     filter.mode = DDS_TOPIC_FILTER_SAMPLE_ARG;
     filter.f.sample_arg = &Subscriber::Filter;
     filter.arg = s.get();
+    if constexpr (std::is_same_v<Msg, PolicyWeights>) {
+      s->payload_check_ = options.weights_payload_check;
+    }
     s->filter_run_tag_.store(&s->participant_->run_tag(), std::memory_order_release);
     const dds_return_t frc = dds_set_topic_filter_extended(s->topic_, &filter);
     if (frc < 0) return DdsError("setting the validation filter on " + s->topic_name_, frc);
@@ -231,6 +236,17 @@ bool Subscriber<Msg>::Filter(const void* sample, void* arg) {
   if (auto rej = Wire<Msg>::Validate(c, *run_tag)) {
     self->CountRejection(*rej);
     return false;
+  }
+  if constexpr (std::is_same_v<Msg, PolicyWeights>) {
+    if (self->payload_check_) {
+      const std::string_view bytes(reinterpret_cast<const char*>(c.policy._buffer),
+                                   c.policy._length);
+      if (std::optional<std::string> why = self->payload_check_(bytes, c.version)) {
+        self->CountRejection({RejectReason::kPayload, "version " + std::to_string(c.version) +
+                                                          ": " + std::move(*why)});
+        return false;
+      }
+    }
   }
   return true;
 }

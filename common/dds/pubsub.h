@@ -1,7 +1,8 @@
 // Typed DDS writers and readers for truav's four topics, with the same QoS on both sides:
 //
 //   topic                      reliability  durability       history           resources
-//   truav/<tag>/weights        reliable     transient-local  keep-last 1       -
+//   truav/<tag>/weights        reliable     transient-local  writer keep-last 1, reader
+//                                                            keep-last kWeightsReaderDepth
 //   truav/<tag>/segments       reliable     volatile         writer keep-last N, reader keep-all,
 //   bounded (options) truav/<tag>/actor_status   reliable     transient-local  keep-last 1/key   -
 //   (key actor_id) truav/<tag>/learner_metrics reliable    transient-local  keep-last 1/key   -
@@ -14,8 +15,11 @@
 // stays bounded on both sides. (A reader in the writer's own process is served synchronously by
 // Cyclone and can hold a write back for up to max_blocking.) Segments and weights are validated by
 // a topic filter before they enter the reader's cache, so a flood of invalid samples pushes nothing
-// out. Status/metrics: a monitor started at any time sees the latest sample of every actor and the
-// learner's latest metrics.
+// out; a weights reader may also refuse samples whose policy bytes it cannot use
+// (SubscriberOptions::weights_payload_check) there, and keeps the last kWeightsReaderDepth, so
+// that neither a flood of unusable samples nor a short burst of usable ones pushes the real
+// sample out before it is taken. Status/metrics: a monitor started at any time sees the latest
+// sample of every actor and the learner's latest metrics.
 //
 // Subscriber::Take waits on a DDS waitset (never sleep-polls), skips samples without valid data,
 // validates every sample (wire.h) and drops, counts and logs bad ones. Publisher::Publish
@@ -32,8 +36,11 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/dds/messages.h"
@@ -54,13 +61,25 @@ struct PublisherOptions {
   const Clock* clock = nullptr;
 };
 
+// Weights samples a reader keeps until they are taken (the writer keeps only its latest).
+inline constexpr int32_t kWeightsReaderDepth = 16;
+
+// Checks a weights sample's policy bytes (version = PolicyWeights.version): nullopt when usable,
+// else why not. Called on Cyclone's receive thread for every sample that passes the wire
+// validation; it must be thread-safe and must not block.
+using WeightsPayloadCheck =
+    std::function<std::optional<std::string>(std::string_view policy, uint64_t version)>;
+
 struct SubscriberOptions {
   // Segments only: at most this many received samples buffered in the reader (~29 KB each for
   // T = 200) before writers are held back.
   int32_t max_samples = 1024;
-  // Status/metrics only: samples kept per key until taken (1 = the latest only). Weights are
-  // always keep-last 1.
+  // Status/metrics only: samples kept per key until taken (1 = the latest only). Weights readers
+  // keep kWeightsReaderDepth.
   int32_t history_depth = 1;
+  // Weights only: a sample this refuses is dropped before it enters the cache and counted as
+  // RejectReason::kPayload. Empty = no check.
+  WeightsPayloadCheck weights_payload_check;
 };
 
 struct PublisherStats {
@@ -142,6 +161,7 @@ class Subscriber final : public Source<Msg> {
   // release/acquire: the filter is handed over inside Cyclone, whose own synchronisation this
   // code does not rely on.
   std::atomic<const std::string*> filter_run_tag_{nullptr};
+  WeightsPayloadCheck payload_check_;  // set before the filter is installed, then read-only
   std::string topic_name_;
   dds_entity_t topic_ = 0, reader_ = 0, readcond_ = 0, guard_ = 0, ws_ = 0, match_ws_ = 0;
   std::atomic<uint64_t> received_{0};

@@ -16,6 +16,7 @@ static_assert(truav_msg_STEP_TERMINATED == kStepTerminated &&
               truav_msg_STEP_TRUNCATED == kStepTruncated);
 static_assert(sizeof(truav_msg_Segment::run_tag) == kMaxRunTagLength + 1);
 static_assert(sizeof(truav_msg_ActorStatus::host) == kMaxHostLength + 1);
+static_assert(sizeof(truav_msg_LearnerMetrics::wait_reason) == kMaxWaitReasonLength + 1);
 static_assert(truav_msg_MAX_SEQ_STEP == kMaxSeqStep,
               "idl/truav_msgs.idl MAX_SEQ_STEP != kMaxSeqStep");
 
@@ -33,6 +34,8 @@ const char* RejectReasonName(RejectReason reason) {
       return "checksum";
     case RejectReason::kInvalidValue:
       return "invalid_value";
+    case RejectReason::kPayload:
+      return "payload";
   }
   return "unknown";  // only for an integer cast to RejectReason: every enumerator is named above
 }
@@ -369,7 +372,8 @@ void Wire<ActorStatus>::FromWire(const C& c, ActorStatus* m) {
   X(time_wait_s)                 \
   X(time_update_s)               \
   X(time_dds_s)                  \
-  X(wall_time_s)
+  X(wall_time_s)                 \
+  X(wait_s)
 #define TRUAV_METRICS_OTHERS(X) \
   X(iteration)                  \
   X(env_steps)                  \
@@ -395,6 +399,7 @@ void Wire<LearnerMetrics>::ToWire(const LearnerMetrics& m, std::string_view run_
   c->obs_dim = kObsDim;
   c->act_dim = kActDim;
   CopyString(run_tag, c->run_tag);
+  CopyString(m.wait_reason, c->wait_reason);
 #define X(f) c->f = m.f;
   TRUAV_METRICS_DOUBLES(X)
   TRUAV_METRICS_OTHERS(X)
@@ -408,10 +413,13 @@ std::optional<Rejection> Wire<LearnerMetrics>::Validate(const C& c, std::string_
   if (auto r = CheckFinite(#f, c.f)) return r;
   TRUAV_METRICS_DOUBLES(X)
 #undef X
+  if (!ReadString(c.wait_reason)) return Reject(RejectReason::kSizes, "wait_reason not terminated");
+  if (c.wait_s < 0) return Reject(RejectReason::kInvalidValue, "wait_s < 0");
   return std::nullopt;
 }
 
 void Wire<LearnerMetrics>::FromWire(const C& c, LearnerMetrics* m) {
+  m->wait_reason = std::string(*ReadString(c.wait_reason));
 #define X(f) m->f = c.f;
   TRUAV_METRICS_DOUBLES(X)
   TRUAV_METRICS_OTHERS(X)

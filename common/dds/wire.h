@@ -21,8 +21,9 @@ enum class RejectReason {
   kRunTag,             // run_tag is not this subscriber's run
   kChecksum,           // PolicyWeights.checksum does not match the policy bytes
   kInvalidValue,       // a field out of its domain (unknown step flag, success not 0/1, ...)
+  kPayload,            // PolicyWeights: the reader's payload check refused the policy bytes
 };
-inline constexpr int kNumRejectReasons = 6;
+inline constexpr int kNumRejectReasons = 7;
 const char* RejectReasonName(RejectReason reason);
 
 struct Rejection {

@@ -12,6 +12,10 @@ namespace {
 
 namespace pb = google::protobuf;
 
+// Without a sample for this long (the learner publishes at least every few seconds, also while
+// it waits), the table says the learner has gone quiet.
+constexpr double kSilentLearnerS = 15;
+
 double Age(MonitorView::TimePoint now, MonitorView::TimePoint t) {
   return std::chrono::duration<double>(now - t).count();
 }
@@ -92,12 +96,38 @@ std::string MonitorView::Table(TimePoint now) const {
                   m.value_loss, m.entropy, m.approx_kl, m.clip_fraction, m.time_wait_s,
                   m.time_update_s, m.time_dds_s, Age(now, metrics_received_));
     out += line;
+    std::snprintf(line, sizeof line,
+                  "         segments used %llu, dropped %llu: invalid %llu, stale %llu, ahead %llu, "
+                  "duplicate %llu, seq jump %llu, wrong length %llu, log-prob mismatch %llu; "
+                  "status invalid %llu\n",
+                  static_cast<unsigned long long>(m.segments_used),
+                  static_cast<unsigned long long>(m.segments_dropped),
+                  static_cast<unsigned long long>(m.segments_invalid),
+                  static_cast<unsigned long long>(m.segments_stale),
+                  static_cast<unsigned long long>(m.segments_ahead),
+                  static_cast<unsigned long long>(m.segments_duplicate),
+                  static_cast<unsigned long long>(m.segments_seq_jump),
+                  static_cast<unsigned long long>(m.segments_wrong_shape),
+                  static_cast<unsigned long long>(m.segments_logprob_mismatch),
+                  static_cast<unsigned long long>(m.status_invalid));
+    out += line;
+    const double age = Age(now, metrics_received_);
+    if (!m.wait_reason.empty()) {
+      std::snprintf(line, sizeof line, "STALLED for %.0f s: %s\n", m.wait_s + age,
+                    m.wait_reason.c_str());
+      out += line;
+    } else if (age > kSilentLearnerS) {
+      std::snprintf(line, sizeof line,
+                    "STALLED? no metrics for %.0f s: the learner is stopped, hung or unreachable\n",
+                    age);
+      out += line;
+    }
   } else {
     out += "learner: no metrics yet\n";
   }
   out +=
       "  actor  alive  host              pid      envs  steps/s   version  lag  episodes  "
-      "return    length  survived\n";
+      "return    length  survived  rejected  failed\n";
   for (const auto& [id, a] : actors_) {
     const dds::ActorStatus& s = a.status;
     const long long lag = metrics_ ? static_cast<long long>(metrics_->policy_version) -
@@ -105,11 +135,23 @@ std::string MonitorView::Table(TimePoint now) const {
                                    : 0;
     std::snprintf(line, sizeof line,
                   "  %5u  %-5s  %-16.16s  %-7d  %4u  %8.0f  %7llu  %3lld  %8llu  %8.3f  %6.1f  "
-                  "%7.0f%%\n",
+                  "%7.0f%%  %8llu  %6llu\n",
                   s.actor_id, Alive(a, now) ? "yes" : "no", s.host.c_str(), s.pid, s.num_envs,
                   s.env_steps_per_s, static_cast<unsigned long long>(s.policy_version), lag,
                   static_cast<unsigned long long>(s.episodes), s.return_mean, s.episode_length_mean,
-                  100 * s.success_rate);
+                  100 * s.success_rate, static_cast<unsigned long long>(s.messages_rejected),
+                  static_cast<unsigned long long>(s.segments_failed));
+    out += line;
+  }
+  // Which weights an actor refused, for the actors that refused any.
+  for (const auto& [id, a] : actors_) {
+    const dds::ActorStatus& s = a.status;
+    if (s.messages_rejected == 0) continue;
+    std::snprintf(line, sizeof line,
+                  "  actor %u refused weights: %llu invalid, %llu undecodable, %llu not newer\n",
+                  s.actor_id, static_cast<unsigned long long>(s.weights_invalid),
+                  static_cast<unsigned long long>(s.weights_undecodable),
+                  static_cast<unsigned long long>(s.weights_not_newer));
     out += line;
   }
   return out;
@@ -204,6 +246,8 @@ std::string MonitorView::Json(TimePoint now) const {
     Put(s, "segments_wrong_shape", static_cast<double>(m.segments_wrong_shape));
     Put(s, "segments_logprob_mismatch", static_cast<double>(m.segments_logprob_mismatch));
     Put(s, "status_invalid", static_cast<double>(m.status_invalid));
+    Put(s, "wait_reason", m.wait_reason);
+    Put(s, "wait_s", m.wait_s);
     Put(s, "age_s", Age(now, metrics_received_));
   } else {
     (*root.mutable_fields())["learner"].set_null_value(pb::NULL_VALUE);

@@ -30,7 +30,9 @@ class MonitorView {
   // Participants of this run with user_data role == role.
   int participants_with_role(const std::string& role) const;
 
-  // A table for a terminal: the learner's line, then one line per actor.
+  // A table for a terminal: the learner's lines (progress, losses, segment counters, and a
+  // "STALLED" line with the learner's reason while it waits, or when its metrics stop coming),
+  // then one line per actor (with its rejected weights and failed segments).
   std::string Table(TimePoint now) const;
   // One JSON object (see monitor.cc for its fields), printed by Protobuf's JSON printer.
   std::string Json(TimePoint now) const;

@@ -1,5 +1,6 @@
 // truav-monitor: a live table of a run (actors alive, env steps/s, policy versions and lag,
-// returns, losses), or with --once one JSON snapshot (see monitor.h).
+// returns, losses, every reject counter, and why the learner waits when it does), or with --once
+// one JSON snapshot (see monitor.h).
 //   truav-monitor [--domain D] [--tag T] [--run-dir R] [--once] [--wait-s S] [--refresh-s S]
 // With --run-dir of a secured run (truav-launch --secure) it joins with the run's monitor
 // identity (<run-dir>/security/monitor.xml added to CYCLONEDDS_URI).

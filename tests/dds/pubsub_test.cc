@@ -153,6 +153,8 @@ TEST(DdsPubSubTest, StatusAndMetricsRoundTripLatestPerKeyForLateMonitor) {
     m.actors_alive = 1;
     m.segments_used = 21;
     m.segments_dropped = 2;
+    m.wait_reason = "waiting for segments: " + std::to_string(it);
+    m.wait_s = 0.25 * it;
     ASSERT_TRUE(mpub->Publish(m).ok());
   }
   // A monitor started afterwards gets the latest status of each actor and the latest metrics.
@@ -211,6 +213,8 @@ TEST(DdsPubSubTest, StatusAndMetricsRoundTripLatestPerKeyForLateMonitor) {
   EXPECT_EQ(m.actors_alive, 1u);
   EXPECT_EQ(m.segments_used, 21u);
   EXPECT_EQ(m.segments_dropped, 2u);
+  EXPECT_EQ(m.wait_reason, "waiting for segments: 5");
+  EXPECT_EQ(m.wait_s, 1.25);
 }
 
 TEST(DdsPubSubTest, LateJoiningReaderGetsCurrentWeightsAtOnce) {
@@ -453,6 +457,54 @@ TEST(DdsPubSubTest, AFloodOfInvalidWeightsDoesNotPushOutTheRealSample) {
   ASSERT_EQ(wsub->Take(&got, 4, 1s).value(), 1u);
   EXPECT_EQ(got[0].version, 7u);
   EXPECT_EQ(wsub->rejected(RejectReason::kChecksum), 200u);
+}
+
+// A weights reader with a payload check refuses samples whose policy bytes it cannot use before
+// they enter its cache, counting them: a flood of them, valid on the wire, cannot push out the real
+// sample. A short burst of usable samples after the real one does not either (the reader keeps
+// the last kWeightsReaderDepth).
+TEST(DdsPubSubTest, AFloodOfUnusableWeightsDoesNotPushOutTheRealSample) {
+  const std::string tag = UniqueTag("payload");
+  auto p = MakeParticipant(35, tag), q = MakeParticipant(35, tag);
+  ASSERT_TRUE(p && q);
+  SubscriberOptions options;
+  options.weights_payload_check = [](std::string_view policy,
+                                     uint64_t version) -> std::optional<std::string> {
+    if (policy.substr(0, 4) == "good") return std::nullopt;
+    return "not good (version " + std::to_string(version) + ")";
+  };
+  auto wsub = Must(WeightsSubscriber::Create(q, options));
+  auto wpub = Must(WeightsPublisher::Create(p));
+  ASSERT_TRUE(wsub && wpub);
+  ASSERT_TRUE(wpub->WaitForSubscribers(1, 5s).ok());
+  PolicyWeights real = MakeWeights(7, 5000);
+  real.policy.replace(0, 4, "good");
+  ASSERT_TRUE(wpub->Publish(real).ok());
+  const dds_entity_t raw =
+      RawWriter<truav_msg_PolicyWeights>(*p, TopicKind::kWeights, &truav_msg_PolicyWeights_desc);
+  PolicyWeights bad = MakeWeights(8, 5000);
+  truav_msg_PolicyWeights c;
+  Wire<PolicyWeights>::ToWire(bad, tag, 1, &c);
+  for (int i = 0; i < 300; ++i) ASSERT_EQ(dds_write(raw, &c), DDS_RETCODE_OK);
+  ASSERT_EQ(dds_wait_for_acks(raw, DDS_SECS(5)), DDS_RETCODE_OK);
+  ASSERT_TRUE(wpub->WaitForAcknowledgements(5s).ok());
+  std::vector<PolicyWeights> got;
+  ASSERT_EQ(wsub->Take(&got, 64, 1s).value(), 1u);
+  EXPECT_EQ(got[0].version, 7u);
+  EXPECT_EQ(wsub->rejected(RejectReason::kPayload), 300u);
+  EXPECT_EQ(wsub->rejected_total(), 300u);
+  // Usable samples after the real one: the last kWeightsReaderDepth are kept, the real among them.
+  ASSERT_TRUE(wpub->Publish(real).ok());
+  PolicyWeights usable = MakeWeights(9, 5000);
+  usable.policy.replace(0, 4, "good");
+  Wire<PolicyWeights>::ToWire(usable, tag, 1, &c);
+  for (int i = 0; i < kWeightsReaderDepth - 1; ++i) ASSERT_EQ(dds_write(raw, &c), DDS_RETCODE_OK);
+  ASSERT_EQ(dds_wait_for_acks(raw, DDS_SECS(5)), DDS_RETCODE_OK);
+  ASSERT_TRUE(wpub->WaitForAcknowledgements(5s).ok());
+  got.clear();
+  ASSERT_EQ(wsub->Take(&got, 64, 1s).value(), static_cast<size_t>(kWeightsReaderDepth));
+  EXPECT_EQ(got.front().version, 7u);
+  EXPECT_EQ(got.back().version, 9u);
 }
 
 TEST(DdsParticipantTest, ErrorsAreValues) {

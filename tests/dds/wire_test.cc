@@ -154,6 +154,24 @@ TEST(WireTest, StatusAndMetricsNonFinite) {
   r = Wire<LearnerMetrics>::Validate(cm, kTag);
   ASSERT_TRUE(r.has_value());
   EXPECT_EQ(r->reason, RejectReason::kNonFinite);
+  // The wait fields: finite, not negative, a terminated reason.
+  m.approx_kl = 0;
+  m.wait_s = -1;
+  Wire<LearnerMetrics>::ToWire(m, kTag, 1, &cm);
+  r = Wire<LearnerMetrics>::Validate(cm, kTag);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->detail, "wait_s < 0");
+  m.wait_s = 2;
+  m.wait_reason = std::string(300, 'w');  // cut to WAIT_REASON_MAX on the way out
+  Wire<LearnerMetrics>::ToWire(m, kTag, 1, &cm);
+  EXPECT_FALSE(Wire<LearnerMetrics>::Validate(cm, kTag).has_value());
+  LearnerMetrics back;
+  Wire<LearnerMetrics>::FromWire(cm, &back);
+  EXPECT_EQ(back.wait_reason, std::string(kMaxWaitReasonLength, 'w'));
+  std::memset(cm.wait_reason, 'w', sizeof cm.wait_reason);
+  r = Wire<LearnerMetrics>::Validate(cm, kTag);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->detail, "wait_reason not terminated");
 }
 
 TEST(WireTest, RunTagsAndTopicNames) {
@@ -234,7 +252,8 @@ TEST(WireTest, EveryRejectReasonAndTopicHasItsName) {
                                          RejectReasonName(RejectReason::kNonFinite),
                                          RejectReasonName(RejectReason::kRunTag),
                                          RejectReasonName(RejectReason::kChecksum),
-                                         RejectReasonName(RejectReason::kInvalidValue)};
+                                         RejectReasonName(RejectReason::kInvalidValue),
+                                         RejectReasonName(RejectReason::kPayload)};
   EXPECT_EQ(reasons.size(), static_cast<size_t>(kNumRejectReasons));
   EXPECT_EQ(reasons.count("unknown"), 0u);
   EXPECT_EQ(TopicName("r", TopicKind::kActorStatus), "truav/r/actor_status");

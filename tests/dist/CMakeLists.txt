@@ -1,7 +1,8 @@
 # Distributed-run tests: the actor and learner loops over in-memory channels (loop_test.cc) and
-# the programs as real processes over real DDS on loopback (process_test.cc, domains 60-70), and
-# secured runs (security_test.cc, domains 71-74); multi-host runs in network namespaces
-# (netns_test.sh, domain 80 inside its own namespaces).
+# the programs as real processes over real DDS on loopback (process_test.cc, domains 56-70), and
+# secured runs (security_test.cc, domains 71-74); single bad messages against a running unsecured
+# run (wire_fault_test.cc, domains 75-77); multi-host runs in network namespaces (netns_test.sh,
+# domain 80 inside its own namespaces).
 set(TRUAV_DIST_TEST_DEFS
   TRUAV_DIST_TEST_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/small.pbtxt"
   TRUAV_LEARNER_BIN="$<TARGET_FILE:truav-learner>"
@@ -10,13 +11,23 @@ set(TRUAV_DIST_TEST_DEFS
   TRUAV_MONITOR_BIN="$<TARGET_FILE:truav-monitor>"
   TRUAV_DDS_TEST_PEER="$<TARGET_FILE:truav_dds_test_peer>")
 
-truav_test(truav_dist_loop_tests LIBS truav_actor truav_learner truav_proc SOURCES loop_test.cc)
+truav_test(truav_dist_loop_tests LIBS truav_actor truav_learner truav_proc truav_monitor
+           SOURCES loop_test.cc)
 target_compile_definitions(truav_dist_loop_tests PRIVATE ${TRUAV_DIST_TEST_DEFS})
 
 truav_test(truav_dist_process_tests LIBS truav_actor truav_learner truav_proc SOURCES process_test.cc)
 target_compile_definitions(truav_dist_process_tests PRIVATE ${TRUAV_DIST_TEST_DEFS})
 add_dependencies(truav_dist_process_tests truav-learner truav-actor truav-launch truav-monitor
                  truav_dds_test_peer)
+
+# Each fault test trains for a minute or so with a learner and an actor: one at a time.
+add_executable(truav_dist_wire_fault_tests wire_fault_test.cc)
+target_link_libraries(truav_dist_wire_fault_tests PRIVATE GTest::gtest_main truav_learner truav_proc
+                      truav_simd_warnings)
+target_compile_definitions(truav_dist_wire_fault_tests PRIVATE ${TRUAV_DIST_TEST_DEFS})
+add_dependencies(truav_dist_wire_fault_tests truav-learner truav-actor truav-monitor)
+gtest_discover_tests(truav_dist_wire_fault_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                     DISCOVERY_TIMEOUT 60 PROPERTIES RESOURCE_LOCK truav_dist_faults)
 
 truav_test(truav_dist_security_tests LIBS truav_actor truav_learner truav_proc SOURCES security_test.cc)
 target_compile_definitions(truav_dist_security_tests PRIVATE ${TRUAV_DIST_TEST_DEFS}

@@ -5,7 +5,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -80,6 +82,14 @@ inline std::vector<UsedSegment> ReadAudit(const std::string& path) {
     out.push_back(u);
   }
   return out;
+}
+
+// A time bound of a test, multiplied by TRUAV_TIME_SCALE (a positive integer; deploy/test.sh sets
+// it for sanitizer builds, which run several times slower). 1 when unset.
+inline std::chrono::milliseconds Scaled(std::chrono::milliseconds d) {
+  const char* env = std::getenv("TRUAV_TIME_SCALE");
+  const long scale = env != nullptr ? std::strtol(env, nullptr, 10) : 1;
+  return d * std::max(1L, scale);
 }
 
 // Polls pred every 50 ms until it holds or timeout passes; returns its last value.

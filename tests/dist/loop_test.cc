@@ -9,6 +9,7 @@
 
 #include "actor/actor.h"
 #include "common/config/load.h"
+#include "common/monitor/monitor.h"
 #include "common/policy/policy_file.h"
 #include "common/proc/process.h"
 #include "common/sim/params.h"
@@ -53,11 +54,12 @@ policy::Policy PolicyWithVersion(const policy::Policy& policy, uint64_t version)
 }
 
 struct ActorRig {
-  explicit ActorRig(const config::RunConfig& c, uint32_t id = 3, uint64_t incarnation = 100)
+  explicit ActorRig(const config::RunConfig& c, uint32_t id = 3, uint64_t incarnation = 100,
+                    const dds::Clock* clock = &dds::SystemClock::Instance())
       : options(actor::OptionsFromConfig(c, id)) {
     options.incarnation = incarnation;
     a = std::make_unique<actor::Actor>(actor::TrainingParams(c), options, &weights, &segments,
-                                       &status, &dds::SystemClock::Instance());
+                                       &status, clock);
   }
   actor::ActorOptions options;
   InMemoryChannel<dds::PolicyWeights> weights{16, true};
@@ -130,8 +132,9 @@ TEST(ActorTest, LagBoundAllowsLagPlusOneRolloutsPerVersion) {
   EXPECT_EQ(rig.a->counters().rollouts, 3u);
 }
 
-// Only weights that advance the current learner session, agree with their payload, or open a
-// session never seen are adopted: replays and forgeries are refused and counted.
+// Only weights newer than every version of their learner session the actor has had, and agreeing
+// with their payload, are adopted (any version of a session never seen): replays and forgeries
+// are refused and counted.
 TEST(ActorTest, RefusesReplayedOrMismatchedWeightsAdoptsANewSession) {
   const config::RunConfig c = SmallConfig();
   learner::Learner l(c.learn());
@@ -155,7 +158,7 @@ TEST(ActorTest, RefusesReplayedOrMismatchedWeightsAdoptsANewSession) {
   EXPECT_EQ(rig.a->counters().weights_not_newer, 2u);
   offer(WeightsOf(l.policy(), 3, 2));  // a resumed learner: a new session, a lower version
   EXPECT_EQ(rig.a->policy_version(), 3u);
-  offer(WeightsOf(l.policy(), 10, 1));  // the earlier session again
+  offer(WeightsOf(l.policy(), 7, 1));  // the earlier session's last version again
   EXPECT_EQ(rig.a->policy_version(), 3u);
   EXPECT_EQ(rig.a->counters().weights_not_newer, 3u);
   rig.a->Rollout();  // version 3 is used up ...
@@ -168,6 +171,68 @@ TEST(ActorTest, RefusesReplayedOrMismatchedWeightsAdoptsANewSession) {
   ASSERT_GE(rig.status.Take(&st, 10, 0s).value(), 1u);
   EXPECT_EQ(st.back().weights_not_newer, 3u);
   EXPECT_EQ(st.back().messages_rejected, 3u);
+}
+
+// No single weights sample keeps an actor from the real learner: after each kind of forgery the
+// real learner's next version of its session, or its weights under a new session (what the
+// learner announces when it keeps dropping the actor's segments), is adopted.
+TEST(ActorTest, TheRealLearnersNextVersionOrSessionWinsOverAnySingleForgedSample) {
+  const config::RunConfig c = SmallConfig();
+  learner::Learner l(c.learn());
+  ActorRig rig(c);
+  std::atomic<bool> stop{true};  // take what arrived, do not wait
+  auto offer = [&](const dds::PolicyWeights& w) {
+    ASSERT_TRUE(rig.weights.Publish(w).ok());
+    (void)rig.a->AwaitPolicy(stop);
+  };
+  offer(WeightsOf(l.policy(), 10, 1));
+  ASSERT_EQ(rig.a->policy_version(), 10u);
+  // The learner's own bytes under a fresh session: adopted, but the learner's next version of
+  // its own session wins.
+  offer(WeightsOf(l.policy(), 10, 0xf0f0));
+  EXPECT_EQ(rig.a->policy_version(), 10u);
+  offer(WeightsOf(l.policy(), 11, 1));
+  EXPECT_EQ(rig.a->policy_version(), 11u);
+  // The observed session and the next version, or a version far ahead: adopted; the learner
+  // announces its current weights under a new session, which wins.
+  for (uint64_t forged : {12u, 1011u}) {
+    offer(WeightsOf(l.policy(), forged, 1));
+    EXPECT_EQ(rig.a->policy_version(), forged);
+    offer(WeightsOf(l.policy(), 11, 1));  // the real version again: refused
+    EXPECT_EQ(rig.a->policy_version(), forged);
+    offer(WeightsOf(l.policy(), 11, 100 + forged));
+    EXPECT_EQ(rig.a->policy_version(), 11u) << forged;
+    offer(WeightsOf(l.policy(), 12, 100 + forged));  // and its next version as usual
+    EXPECT_EQ(rig.a->policy_version(), 12u) << forged;
+  }
+}
+
+// A flood of exact replays of the current sample buys at most lag + 1 more rollouts per
+// repeat_grant_wait of waiting, however many there are; the learner's own repeat (after a whole
+// weights_wait_timeout_s without segments) is granted at once.
+TEST(ActorTest, AFloodOfRepeatsGrantsRolloutsOnlyOncePerWait) {
+  const config::RunConfig c = SmallConfig();
+  learner::Learner l(c.learn());
+  dds::ManualClock clock;
+  ActorRig rig(c, 3, 100, &clock);
+  std::atomic<bool> stop{true};
+  const dds::PolicyWeights w = WeightsOf(l.policy(), 4, 1);
+  ASSERT_TRUE(rig.weights.Publish(w).ok());
+  ASSERT_TRUE(rig.a->AwaitPolicy(stop).value());
+  rig.a->Rollout();
+  const auto wait = rig.options.repeat_grant_wait;
+  ASSERT_GT(wait, dds::Duration::zero());
+  for (int round = 0; round < 3; ++round) {
+    for (int i = 0; i < 100; ++i) {
+      ASSERT_TRUE(rig.weights.Publish(w).ok());
+      EXPECT_FALSE(rig.a->AwaitPolicy(stop).value()) << "granted before the wait, " << i;
+    }
+    clock.Advance(wait);
+    ASSERT_TRUE(rig.a->AwaitPolicy(stop).value()) << round;
+    rig.a->Rollout();
+  }
+  EXPECT_EQ(rig.a->counters().rollouts, 4u);
+  EXPECT_EQ(rig.a->counters().weights_not_newer, 0u);  // a repeat is no reject
 }
 
 TEST(ActorTest, UndecodableWeightsAreRefusedAndCounted) {
@@ -319,6 +384,108 @@ TEST(GatherTest, SegmentOfAnotherPolicyIsDroppedAsLogProbMismatch) {
   EXPECT_EQ(src.last_batch().at(0).seq, 1u);
 }
 
+// One segment with a real stream's key and seq + kMaxSeqStep cannot mute the stream: dropped, it
+// does not move the stream's mark; admitted (its log_probs right), the real seqs below it that
+// were never used are still taken. Each seq is used once.
+TEST(GatherTest, AForgedSegmentFarAheadDoesNotShutTheRealStreamOut) {
+  config::RunConfig c = SmallConfig();
+  learner::Learner l(c.learn());
+  InMemoryChannel<dds::Segment> ch;
+  std::atomic<bool> stop{false};
+  GatherOptions o;
+  o.num_segments = 1;
+  o.steps = 6;
+  DdsExperienceSource src(&ch, o, &dds::SystemClock::Instance(), &stop);
+  const policy::Policy v2 = PolicyWithVersion(l.policy(), 2);
+  auto seg = [&](uint64_t seq) { return Signed(HandSegment(2, seq, 1, 0), v2); };
+  learner::SegmentBatch b;
+  auto next_seq = [&] {
+    EXPECT_TRUE(src.Collect(v2, &b).ok());
+    return src.last_batch().at(0).seq;
+  };
+  ASSERT_TRUE(ch.Publish(seg(5)).ok());
+  EXPECT_EQ(next_seq(), 5u);
+  dds::Segment forged = seg(5 + dds::kMaxSeqStep);
+  forged.log_probs[0] += 1;  // dropped: its log_probs are wrong
+  ASSERT_TRUE(ch.Publish(forged).ok());
+  ASSERT_TRUE(ch.Publish(seg(6)).ok());
+  EXPECT_EQ(next_seq(), 6u);
+  EXPECT_EQ(src.counters().logprob_mismatch, 1u);
+  // Admitted this time: the mark moves to 1030, the real 7 and 8 below it are still taken.
+  ASSERT_TRUE(ch.Publish(seg(6 + dds::kMaxSeqStep)).ok());
+  EXPECT_EQ(next_seq(), 6 + dds::kMaxSeqStep);
+  ASSERT_TRUE(ch.Publish(seg(7)).ok());
+  EXPECT_EQ(next_seq(), 7u);
+  // Replays of used seqs, above or below the mark, and a seq too far below it are duplicates.
+  for (uint64_t q : {uint64_t{7}, uint64_t{5}, uint64_t{6 + dds::kMaxSeqStep}, uint64_t{6}})
+    ASSERT_TRUE(ch.Publish(seg(q)).ok());
+  ASSERT_TRUE(ch.Publish(seg(8)).ok());
+  EXPECT_EQ(next_seq(), 8u);
+  EXPECT_EQ(src.counters().duplicate, 4u);
+  ASSERT_TRUE(ch.Publish(seg(2 * dds::kMaxSeqStep + 6)).ok());  // mark + 1024: admitted
+  EXPECT_EQ(next_seq(), 2 * dds::kMaxSeqStep + 6);
+  ASSERT_TRUE(ch.Publish(seg(9)).ok());  // 2 x 1024 - 3 below: out of the window
+  ASSERT_TRUE(ch.Publish(seg(dds::kMaxSeqStep + 7)).ok());
+  EXPECT_EQ(next_seq(), dds::kMaxSeqStep + 7);
+  EXPECT_EQ(src.counters().duplicate, 5u);
+}
+
+// An actor whose segments are dropped for their policy for a whole period, none admitted, is
+// named (to the learner, which announces its weights again); one admitted segment clears it.
+// While a batch waits, on_wait reports why, at the heartbeat period.
+TEST(GatherTest, NamesActorsOffThePolicyAndSaysWhyABatchWaits) {
+  config::RunConfig c = SmallConfig();
+  learner::Learner l(c.learn());
+  InMemoryChannel<dds::Segment> ch;
+  std::atomic<bool> stop{false};
+  GatherOptions o;
+  o.num_segments = 2;
+  o.steps = 6;
+  o.wait_report_period = 1h;  // heartbeats only
+  o.heartbeat_period = 100ms;
+  std::vector<WaitReport> reports;
+  DdsExperienceSource src(&ch, o, &dds::SystemClock::Instance(), &stop, [&](const WaitReport& r) {
+    reports.push_back(r);
+    if (reports.size() >= 4) stop = true;
+  });
+  const policy::Policy v3 = PolicyWithVersion(l.policy(), 3);
+  for (uint64_t q = 0; q < 3; ++q) {
+    dds::Segment lie = Signed(HandSegment(3, q, 4, 0), v3);
+    lie.log_probs[1] += 0.5;
+    ASSERT_TRUE(ch.Publish(lie).ok());
+  }
+  ASSERT_TRUE(ch.Publish(Signed(HandSegment(4, 0, 5, 0), v3)).ok());  // ahead
+  ASSERT_TRUE(ch.Publish(Signed(HandSegment(3, 0, 6, 0), v3)).ok());  // fine
+  learner::SegmentBatch b;
+  EXPECT_FALSE(src.Collect(v3, &b).ok());
+  ASSERT_GE(reports.size(), 4u);
+  for (const WaitReport& r : reports) EXPECT_FALSE(r.report);
+  EXPECT_EQ(reports.back().have, 1);
+  EXPECT_EQ(reports.back().reason,
+            "4 segments dropped (log-prob mismatch 3, ahead 1), the last from actor 5; have 1/2");
+  // Both dropping actors have been off the policy for more than 300 ms (4 heartbeats at least
+  // 100 ms apart); actor 6 is fine.
+  const auto off = src.OffPolicyActors(300ms);
+  ASSERT_EQ(off.size(), 2u);
+  EXPECT_EQ(off[0].first, 4u);
+  EXPECT_EQ(off[0].second, "actor 4 (3 segments dropped, the last for log-prob mismatch)");
+  EXPECT_EQ(off[1].first, 5u);
+  EXPECT_TRUE(src.OffPolicyActors(1h).empty());
+  // One admitted segment of actor 4 clears it; ForgetOffPolicy clears every actor.
+  stop = false;
+  ASSERT_TRUE(ch.Publish(Signed(HandSegment(3, 5, 4, 0), v3)).ok());
+  ASSERT_TRUE(src.Collect(v3, &b).ok());
+  ASSERT_EQ(src.OffPolicyActors(300ms).size(), 1u);
+  EXPECT_EQ(src.OffPolicyActors(300ms)[0].first, 5u);
+  src.ForgetOffPolicy();
+  EXPECT_TRUE(src.OffPolicyActors(dds::Duration::zero()).empty());
+  // Nothing at all arriving is said so too.
+  reports.clear();
+  EXPECT_FALSE(src.Collect(v3, &b).ok());
+  ASSERT_FALSE(reports.empty());
+  EXPECT_EQ(reports.back().reason.rfind("no segment received for ", 0), 0u) << reports.back().reason;
+}
+
 // The learner process with one actor in a thread, over in-memory channels.
 struct LoopRig {
   explicit LoopRig(const config::RunConfig& c) : config(c), rig(c) {}
@@ -358,8 +525,12 @@ TEST(LearnerProcessTest, TrainsCheckpointsAndResumesWithoutUsingASegmentTwice) {
   ASSERT_TRUE(l.ok()) << l.message();
   ASSERT_TRUE(rig.RunLearner(l.value(), dir.path(), 3).ok());
   EXPECT_EQ(l.value().iteration(), 3);
-  std::vector<dds::LearnerMetrics> m;
-  ASSERT_EQ(rig.metrics.Take(&m, 100, 0s).value(), 3u);
+  std::vector<dds::LearnerMetrics> all, m;
+  (void)rig.metrics.Take(&all, 100, 0s);
+  for (const dds::LearnerMetrics& x : all) {
+    if (x.wait_reason.empty()) m.push_back(x);  // the iterations' samples (not heartbeats)
+  }
+  ASSERT_EQ(m.size(), 3u);
   for (int i = 0; i < 3; ++i) {
     EXPECT_EQ(m[i].iteration, static_cast<uint64_t>(i + 1));
     EXPECT_EQ(m[i].env_steps, static_cast<uint64_t>((i + 1) * 4 * 50));
@@ -412,6 +583,117 @@ TEST(LearnerProcessTest, TrainsCheckpointsAndResumesWithoutUsingASegmentTwice) {
         << "used twice";
     EXPECT_EQ(u.policy_version, static_cast<unsigned long long>(u.iteration - 1));  // lag 0
   }
+}
+
+// A learner whose batch waits publishes a heartbeat on the metrics topic, with every counter
+// and the reason; when an actor's segments keep failing for their policy (it follows weights
+// the learner does not have), it announces its weights again under a new learner session.
+TEST(LearnerProcessTest, AWaitingLearnerSaysWhyOnTheMetricsTopicAndAnnouncesItsWeightsAgain) {
+  const config::RunConfig c = SmallConfig();  // weights_wait_timeout_s 1
+  TempDir dir("waiting");
+  learner::Learner l(c.learn());
+  LearnerProcessOptions o = OptionsFromConfig(c, dir.path());
+  InMemoryChannel<dds::Segment> segments;
+  InMemoryChannel<dds::PolicyWeights> weights;
+  InMemoryChannel<dds::LearnerMetrics> metrics;
+  LearnerIo io;
+  io.segments = &segments;
+  io.weights = &weights;
+  io.metrics = &metrics;
+  io.segments_invalid = [] { return uint64_t{7}; };
+  for (uint64_t seq = 0; seq < 5; ++seq) {
+    dds::Segment s = HandSegment(0, seq, 2);
+    s.num_steps = 50;
+    s.obs.assign(50 * dds::kObsDim, 0.1);
+    s.actions.assign(50 * dds::kActDim, 0.0);
+    s.log_probs.assign(50, -1.0);  // not what the policy gives
+    s.rewards.assign(50, 0.0);
+    s.step_flags.assign(50, 0);
+    s.final_obs.clear();
+    s.episode_returns.clear();
+    s.episode_lengths.clear();
+    s.episode_success.clear();
+    ASSERT_TRUE(segments.Publish(s).ok());
+  }
+  std::atomic<bool> stop{false};
+  (void)spdlog::default_logger_raw();
+  Status result;
+  std::thread learner([&] { result = RunLearner(l, o, io, stop); });
+  std::vector<dds::LearnerMetrics> beats;
+  std::vector<dds::PolicyWeights> announced;
+  const bool seen = testing::WaitFor(
+      [&] {
+        (void)metrics.Take(&beats, 100, 0s);
+        (void)weights.Take(&announced, 100, 0s);
+        std::set<uint64_t> sessions;
+        for (const dds::PolicyWeights& w : announced) sessions.insert(w.learner_session);
+        return beats.size() >= 2 && sessions.size() >= 2;
+      },
+      testing::Scaled(30s));
+  stop = true;
+  learner.join();
+  ASSERT_TRUE(seen) << beats.size() << " heartbeats, " << announced.size() << " weights";
+  EXPECT_TRUE(result.ok()) << result.message();
+  for (const dds::LearnerMetrics& b : beats) {
+    EXPECT_EQ(b.wait_reason,
+              "waiting for segments of policy version 0: 5 segments dropped (log-prob mismatch "
+              "5), the last from actor 2; have 0/4");
+    EXPECT_EQ(b.iteration, 0u);
+    EXPECT_EQ(b.segments_logprob_mismatch, 5u);
+    EXPECT_EQ(b.segments_invalid, 7u);
+    EXPECT_EQ(b.segments_dropped, 12u);
+    EXPECT_GT(b.wait_s, 0);
+  }
+  // Every announcement is of the current policy, version 0.
+  for (const dds::PolicyWeights& w : announced) EXPECT_EQ(w.version, 0u);
+  EXPECT_FALSE(std::filesystem::exists(dir / "metrics.csv") &&
+               !testing::ReadCsv(dir / "metrics.csv").empty());  // heartbeats are no rows
+}
+
+// truav-monitor's table shows every reject counter of the learner and of each actor, and a stall
+// line: the learner's reason while it waits, or how long its metrics have not come.
+TEST(MonitorTest, TableShowsTheRejectCountersAndWhyTheLearnerWaits) {
+  monitor::MonitorView view(7, "run", 10);
+  const auto t0 = std::chrono::steady_clock::time_point{} + 1h;
+  dds::LearnerMetrics m;
+  m.iteration = 12;
+  m.segments_used = 48;
+  m.segments_invalid = 1;
+  m.segments_stale = 2;
+  m.segments_ahead = 3;
+  m.segments_duplicate = 4;
+  m.segments_seq_jump = 5;
+  m.segments_wrong_shape = 6;
+  m.segments_logprob_mismatch = 64;
+  m.segments_dropped = 85;
+  m.status_invalid = 8;
+  m.wait_reason = "waiting for segments of policy version 12: 64 segments dropped";
+  m.wait_s = 30;
+  view.OnMetrics(m, t0);
+  dds::ActorStatus a;
+  a.actor_id = 0;
+  a.weights_invalid = 1;
+  a.weights_undecodable = 500;
+  a.weights_not_newer = 3;
+  a.messages_rejected = 504;
+  a.segments_failed = 9;
+  view.OnStatus(a, t0);
+  const std::string table = view.Table(t0 + 2s);
+  for (const char* want :
+       {"segments used 48, dropped 85: invalid 1, stale 2, ahead 3, duplicate 4, seq jump 5, "
+        "wrong length 6, log-prob mismatch 64; status invalid 8",
+        "STALLED for 32 s: waiting for segments of policy version 12: 64 segments dropped",
+        "actor 0 refused weights: 1 invalid, 500 undecodable, 3 not newer", "rejected  failed",
+        "       504       9"}) {
+    EXPECT_NE(table.find(want), std::string::npos) << want << " not in\n" << table;
+  }
+  // An iteration's sample: no stall line, until the metrics stop coming.
+  m.wait_reason.clear();
+  m.wait_s = 0;
+  view.OnMetrics(m, t0);
+  EXPECT_EQ(view.Table(t0 + 2s).find("STALLED"), std::string::npos) << view.Table(t0 + 2s);
+  EXPECT_NE(view.Table(t0 + 40s).find("STALLED? no metrics for 40 s"), std::string::npos)
+      << view.Table(t0 + 40s);
 }
 
 // metrics.csv's training_time_s is the run's learner time over every process: a new learner's
