@@ -10,6 +10,7 @@
 
 #include <cstdio>
 #include <random>
+#include <thread>
 
 #include "common/dds/dds.h"
 #include "common/policy/policy_file.h"
@@ -43,9 +44,9 @@ size_t Count(const std::string& text, const std::string& what) {
 
 // A learner and one actor of tests/dist/small.pbtxt (4 segments of 50 steps per iteration, weights
 // wait 1 s), and this process as a participant of their domain.
-class Run {
+class LiveRun {
  public:
-  Run(int domain, const std::string& name, bool with_actor = true)
+  LiveRun(int domain, const std::string& name, bool with_actor = true)
       : domain_(domain), tag_(name + "_" + std::to_string(getpid())), dir_(name) {
     const std::string config = testing::WriteConfig(dir_, "dist { max_iterations: 1000000 }");
     EXPECT_TRUE(sup_.Start({"learner", testing::Learner(config, dir_.path(), domain, tag_),
@@ -58,7 +59,7 @@ class Run {
     }
     p_ = Join(domain, tag_);
   }
-  ~Run() {
+  ~LiveRun() {
     for (const char* name : {"learner", "actor", "monitor"}) (void)testing::Terminate(sup_, name);
   }
 
@@ -162,38 +163,79 @@ std::string Reversioned(const std::string& policy, uint64_t version) {
   return policy::EncodePolicy(policy::Policy::FromProto(state).value());
 }
 
-// One forged PolicyWeights of each kind: the observed session with the next version, or a version
-// far ahead (both adopted, as the actor cannot tell them from the learner's; the learner sees the
-// actor's segments go unused and announces its weights again under a new session), and the
-// learner's own bytes under a fresh session (adopted; the learner's next version wins).
+// Stops the learner process (SIGSTOP) while it lives, so that nothing newer than a forged
+// sample reaches the actor meanwhile; SIGCONT on destruction.
+class Frozen {
+ public:
+  explicit Frozen(pid_t pid) : pid_(pid) { EXPECT_EQ(::kill(pid_, SIGSTOP), 0); }
+  ~Frozen() { ::kill(pid_, SIGCONT); }
+  Frozen(const Frozen&) = delete;
+  Frozen& operator=(const Frozen&) = delete;
+
+ private:
+  pid_t pid_;
+};
+
+// One forged PolicyWeights of each kind, each surely adopted (the learner is stopped until the
+// actor has taken it, so no newer real sample competes): the observed session with the next
+// version, or a version far ahead (the learner sees the actor's segments go unused and announces
+// its weights again under a new session), and the learner's own bytes under a fresh session (the
+// learner's next version wins).
 TEST(WireFaultTest, OneForgedWeightsSampleOfEachKindCostsTheRunSecondsOnly) {
-  Run run(75, "forged");
+  LiveRun run(75, "forged");
   ASSERT_TRUE(WaitFor([&] { return run.Rows() >= 3; }, Scaled(60s))) << run.Log();
   std::mt19937_64 rng(std::random_device{}());
+  // What the learner published last, as a reader that has been listening all along saw it (a
+  // stopped learner cannot serve a new reader its latest sample).
+  auto wsub = dds::WeightsSubscriber::Create(run.participant());
+  ASSERT_TRUE(wsub.ok()) << wsub.message();
+  dds::PolicyWeights last;
+  auto latest = [&] {
+    std::vector<dds::PolicyWeights> got;
+    std::this_thread::sleep_for(300ms);  // anything in flight arrives
+    while (wsub.value()->Take(&got, 16, 100ms).ok() && !got.empty()) {
+      last = got.back();
+      got.clear();
+    }
+    return last;
+  };
+  ASSERT_TRUE(WaitFor([&] { return !latest().policy.empty(); }, Scaled(20s)));
   for (uint64_t ahead : {uint64_t{1}, uint64_t{1000}}) {
-    dds::PolicyWeights w = run.CurrentWeights();
-    w.version += ahead;
-    w.iteration = w.version;
-    w.policy = Reversioned(w.policy, w.version);
-    w.checksum = 0;
-    w.timestamp_ns = 0;
     const size_t announced = Count(run.Log(), "again under a new learner session");
-    run.PublishWeights(w);
+    {
+      Frozen frozen(run.sup().pid("learner"));
+      dds::PolicyWeights w = latest();
+      w.version += ahead;
+      w.iteration = w.version;
+      w.policy = Reversioned(w.policy, w.version);
+      w.checksum = 0;
+      w.timestamp_ns = 0;
+      run.PublishWeights(w);
+      ASSERT_TRUE(run.WaitForStatus(
+          [&](const dds::ActorStatus& s) { return s.policy_version == w.version; }))
+          << "the actor did not adopt the forged version " << w.version;
+    }
     ASSERT_TRUE(run.Advances(10, "forged weights, observed session, version +" +
                                      std::to_string(ahead)));
-    // Far ahead, the forgery is surely adopted and so seen to be undone (the next version may
-    // already have been published when it arrives, and is then refused).
-    if (ahead == 1000) {
-      EXPECT_GT(Count(run.Log(), "again under a new learner session"), announced) << run.Log();
-    }
+    EXPECT_GT(Count(run.Log(), "again under a new learner session"), announced) << run.Log();
   }
-  dds::PolicyWeights w = run.CurrentWeights();
-  w.learner_session = rng() | 1;
   const size_t sessions = Count(run.ActorLog(), "another learner session");
-  run.PublishWeights(w);
+  {
+    Frozen frozen(run.sup().pid("learner"));
+    dds::PolicyWeights w = latest();
+    w.learner_session = rng() | 1;
+    run.PublishWeights(w);
+    ASSERT_TRUE(WaitFor(
+        [&] { return Count(run.ActorLog(), "another learner session") > sessions; },
+        Scaled(20s)))
+        << "the actor did not adopt the fresh session:\n"
+        << run.ActorLog();
+  }
+  const size_t announced = Count(run.Log(), "again under a new learner session");
   ASSERT_TRUE(run.Advances(10, "the learner's weights under a fresh session"));
-  // Adopted, then left for the real learner again.
+  // Left for the learner's own session at its next version, with no announcement needed.
   EXPECT_GE(Count(run.ActorLog(), "another learner session"), sessions + 2) << run.ActorLog();
+  EXPECT_EQ(Count(run.Log(), "again under a new learner session"), announced) << run.Log();
   EXPECT_EQ(testing::Terminate(run.sup(), "learner"), 0);
 }
 
@@ -202,7 +244,7 @@ TEST(WireFaultTest, OneForgedWeightsSampleOfEachKindCostsTheRunSecondsOnly) {
 // not decode, and of exact replays of the current sample, leave the real sample to the actor and
 // buy no pile of stale segments.
 TEST(WireFaultTest, MutingSegmentsAndWeightsFloodsCostTheRunSecondsOnly) {
-  Run run(76, "floods");
+  LiveRun run(76, "floods");
   ASSERT_TRUE(WaitFor([&] { return run.Rows() >= 3; }, Scaled(60s))) << run.Log();
   {
     // One real segment of each of the actor's 4 instances, seen as any reader of the topic sees
@@ -265,7 +307,7 @@ TEST(WireFaultTest, MutingSegmentsAndWeightsFloodsCostTheRunSecondsOnly) {
 // are not the policy's) publishes its metrics every few seconds with every counter and the reason,
 // logs the reason as a warning once, and truav-monitor's table shows the counters and a stall line.
 TEST(WireFaultTest, AStalledLearnerSaysWhyOnTheMetricsTopicInItsLogAndInTheMonitor) {
-  Run run(77, "stalled", /*with_actor=*/false);
+  LiveRun run(77, "stalled", /*with_actor=*/false);
   ASSERT_TRUE(run.sup()
                   .Start({"monitor",
                           {TRUAV_MONITOR_BIN, "--domain", std::to_string(run.domain()), "--tag",
