@@ -126,8 +126,8 @@ class Actor {
 
   policy::Policy policy_;
   bool has_policy_ = false;
-  uint64_t session_ = 0;                // learner_session of the current policy
-  uint64_t checksum_ = 0;               // of the current policy's sample
+  uint64_t session_ = 0;   // learner_session of the current policy
+  uint64_t checksum_ = 0;  // of the current policy's sample
   struct Session {
     uint64_t id = 0;
     uint64_t newest = 0;  // the newest version of it adopted

@@ -72,8 +72,7 @@ int main(int argc, char** argv) {
     options.incarnation = (uint64_t{std::random_device{}()} << 32) | std::random_device{}();
   const dds::WeightsSubscriber* w = weights.value().get();
   actor::Actor a(actor::TrainingParams(config.value()), options, weights.value().get(),
-                 segments.value().get(), status.value().get(), &dds::SystemClock::Instance(),
-                 [w] {
+                 segments.value().get(), status.value().get(), &dds::SystemClock::Instance(), [w] {
                    const uint64_t payload = w->rejected(dds::RejectReason::kPayload);
                    return actor::TransportRejects{w->rejected_total() - payload, payload};
                  });

@@ -32,13 +32,12 @@ bool DdsExperienceSource::SeqFits(const dds::Segment& msg) {
     if (below < kSeqWindow && !st.used[below]) return true;
     const uint64_t n = ++counters_.duplicate;
     if (n <= 5 || n % 1000 == 0)
-      spdlog::warn(
-          "dropped duplicate segment: actor {} instance {} seq {} ({}; {} so far)", msg.actor_id,
-          msg.env_instance, msg.seq,
-          below < kSeqWindow ? "used already"
-                             : fmt::format("{} or more below the stream's last {}", kSeqWindow,
-                                           st.mark),
-          n);
+      spdlog::warn("dropped duplicate segment: actor {} instance {} seq {} ({}; {} so far)",
+                   msg.actor_id, msg.env_instance, msg.seq,
+                   below < kSeqWindow
+                       ? "used already"
+                       : fmt::format("{} or more below the stream's last {}", kSeqWindow, st.mark),
+                   n);
     return false;
   }
   if (msg.seq - st.mark > dds::kMaxSeqStep) {
@@ -47,8 +46,7 @@ bool DdsExperienceSource::SeqFits(const dds::Segment& msg) {
       spdlog::warn(
           "dropped segment of actor {} instance {}: seq {} jumps {} past the stream's "
           "last {} (at most {} allowed; {} so far)",
-          msg.actor_id, msg.env_instance, msg.seq, msg.seq - st.mark, st.mark, dds::kMaxSeqStep,
-          n);
+          msg.actor_id, msg.env_instance, msg.seq, msg.seq - st.mark, st.mark, dds::kMaxSeqStep, n);
     return false;
   }
   return true;
@@ -114,8 +112,8 @@ void DdsExperienceSource::ExplainWait(const GatherCounters& since, double waited
   const uint64_t dropped = c.dropped() - since.dropped();
   if (dropped == 0) {
     if (c.received == since.received) {
-      r->reason = fmt::format("no segment received for {:.0f} s; have {}/{}", waited_s, r->have,
-                              r->need);
+      r->reason =
+          fmt::format("no segment received for {:.0f} s; have {}/{}", waited_s, r->have, r->need);
       r->cause = "nothing received";
     } else {
       r->reason = fmt::format("{} segments received, none dropped; have {}/{}",

@@ -144,9 +144,9 @@ class DdsExperienceSource final : public learner::ExperienceSource {
   void ExplainWait(const GatherCounters& since, double waited_s, WaitReport* r) const;
 
   struct Stream {
-    uint64_t mark = 0;                  // the highest admitted seq
-    std::bitset<kSeqWindow> used;       // bit d: seq mark - d was admitted
-    uint64_t last_admitted = 0;         // admission counter, for eviction
+    uint64_t mark = 0;             // the highest admitted seq
+    std::bitset<kSeqWindow> used;  // bit d: seq mark - d was admitted
+    uint64_t last_admitted = 0;    // admission counter, for eviction
   };
   struct ActorTrack {
     // Segments dropped for their policy since the last admitted one, the first one's time and
@@ -167,7 +167,7 @@ class DdsExperienceSource final : public learner::ExperienceSource {
   std::map<StreamKey, Stream> streams_;
   uint64_t admitted_ = 0;
   std::map<uint32_t, ActorTrack> tracks_;
-  uint32_t last_dropped_actor_ = 0;  // the actor of the last dropped segment
+  uint32_t last_dropped_actor_ = 0;    // the actor of the last dropped segment
   std::deque<policy::Policy> recent_;  // the policies of the last max_policy_lag + 1 versions
   std::mt19937_64 pick_{std::random_device{}()};
   std::vector<double> check_obs_, check_act_, check_lp_;

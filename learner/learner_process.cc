@@ -291,13 +291,13 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
   dds::LearnerMetrics latest;
   latest.iteration = latest.policy_version = static_cast<uint64_t>(learner.iteration());
   latest.env_steps = static_cast<uint64_t>(learner.iteration() * batch_steps);
-  std::string stall_warned;  // the cause of this stall already warned about
+  std::string stall_warned;                     // the cause of this stall already warned about
   const DdsExperienceSource* gather = nullptr;  // source, once made
   std::function<void(bool)> announce_again;
   DdsExperienceSource source(io.segments, options.gather, &clock, &stop, [&](const WaitReport& r) {
     drain_status();
-    const std::string reason = fmt::format("waiting for segments of policy version {}: {}",
-                                           learner.iteration(), r.reason);
+    const std::string reason =
+        fmt::format("waiting for segments of policy version {}: {}", learner.iteration(), r.reason);
     dds::LearnerMetrics beat = latest;
     FillCounters(gather->counters(), io, &beat);
     beat.actors_alive = roster.Alive(clock.Now());

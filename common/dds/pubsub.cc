@@ -242,8 +242,8 @@ bool Subscriber<Msg>::Filter(const void* sample, void* arg) {
       const std::string_view bytes(reinterpret_cast<const char*>(c.policy._buffer),
                                    c.policy._length);
       if (std::optional<std::string> why = self->payload_check_(bytes, c.version)) {
-        self->CountRejection({RejectReason::kPayload, "version " + std::to_string(c.version) +
-                                                          ": " + std::move(*why)});
+        self->CountRejection({RejectReason::kPayload,
+                              "version " + std::to_string(c.version) + ": " + std::move(*why)});
         return false;
       }
     }

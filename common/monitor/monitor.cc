@@ -96,20 +96,21 @@ std::string MonitorView::Table(TimePoint now) const {
                   m.value_loss, m.entropy, m.approx_kl, m.clip_fraction, m.time_wait_s,
                   m.time_update_s, m.time_dds_s, Age(now, metrics_received_));
     out += line;
-    std::snprintf(line, sizeof line,
-                  "         segments used %llu, dropped %llu: invalid %llu, stale %llu, ahead %llu, "
-                  "duplicate %llu, seq jump %llu, wrong length %llu, log-prob mismatch %llu; "
-                  "status invalid %llu\n",
-                  static_cast<unsigned long long>(m.segments_used),
-                  static_cast<unsigned long long>(m.segments_dropped),
-                  static_cast<unsigned long long>(m.segments_invalid),
-                  static_cast<unsigned long long>(m.segments_stale),
-                  static_cast<unsigned long long>(m.segments_ahead),
-                  static_cast<unsigned long long>(m.segments_duplicate),
-                  static_cast<unsigned long long>(m.segments_seq_jump),
-                  static_cast<unsigned long long>(m.segments_wrong_shape),
-                  static_cast<unsigned long long>(m.segments_logprob_mismatch),
-                  static_cast<unsigned long long>(m.status_invalid));
+    std::snprintf(
+        line, sizeof line,
+        "         segments used %llu, dropped %llu: invalid %llu, stale %llu, ahead %llu, "
+        "duplicate %llu, seq jump %llu, wrong length %llu, log-prob mismatch %llu; "
+        "status invalid %llu\n",
+        static_cast<unsigned long long>(m.segments_used),
+        static_cast<unsigned long long>(m.segments_dropped),
+        static_cast<unsigned long long>(m.segments_invalid),
+        static_cast<unsigned long long>(m.segments_stale),
+        static_cast<unsigned long long>(m.segments_ahead),
+        static_cast<unsigned long long>(m.segments_duplicate),
+        static_cast<unsigned long long>(m.segments_seq_jump),
+        static_cast<unsigned long long>(m.segments_wrong_shape),
+        static_cast<unsigned long long>(m.segments_logprob_mismatch),
+        static_cast<unsigned long long>(m.status_invalid));
     out += line;
     const double age = Age(now, metrics_received_);
     if (!m.wait_reason.empty()) {

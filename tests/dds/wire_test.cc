@@ -247,13 +247,11 @@ TEST(WireTest, SequenceWithoutBufferAndZeroLengthEpisodeAreRefused) {
 }
 
 TEST(WireTest, EveryRejectReasonAndTopicHasItsName) {
-  const std::set<std::string> reasons = {RejectReasonName(RejectReason::kSchemaVersion),
-                                         RejectReasonName(RejectReason::kSizes),
-                                         RejectReasonName(RejectReason::kNonFinite),
-                                         RejectReasonName(RejectReason::kRunTag),
-                                         RejectReasonName(RejectReason::kChecksum),
-                                         RejectReasonName(RejectReason::kInvalidValue),
-                                         RejectReasonName(RejectReason::kPayload)};
+  const std::set<std::string> reasons = {
+      RejectReasonName(RejectReason::kSchemaVersion), RejectReasonName(RejectReason::kSizes),
+      RejectReasonName(RejectReason::kNonFinite),     RejectReasonName(RejectReason::kRunTag),
+      RejectReasonName(RejectReason::kChecksum),      RejectReasonName(RejectReason::kInvalidValue),
+      RejectReasonName(RejectReason::kPayload)};
   EXPECT_EQ(reasons.size(), static_cast<size_t>(kNumRejectReasons));
   EXPECT_EQ(reasons.count("unknown"), 0u);
   EXPECT_EQ(TopicName("r", TopicKind::kActorStatus), "truav/r/actor_status");

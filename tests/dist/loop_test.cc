@@ -411,9 +411,12 @@ TEST(GatherTest, AForgedSegmentFarAheadDoesNotShutTheRealStreamOut) {
   ASSERT_TRUE(ch.Publish(seg(6)).ok());
   EXPECT_EQ(next_seq(), 6u);
   EXPECT_EQ(src.counters().logprob_mismatch, 1u);
+  // The mark is still 6: 1031 jumps 1025 past it (it would be fine after 1029).
+  ASSERT_TRUE(ch.Publish(seg(7 + dds::kMaxSeqStep)).ok());
   // Admitted this time: the mark moves to 1030, the real 7 and 8 below it are still taken.
   ASSERT_TRUE(ch.Publish(seg(6 + dds::kMaxSeqStep)).ok());
   EXPECT_EQ(next_seq(), 6 + dds::kMaxSeqStep);
+  EXPECT_EQ(src.counters().seq_jump, 1u);
   ASSERT_TRUE(ch.Publish(seg(7)).ok());
   EXPECT_EQ(next_seq(), 7u);
   // Replays of used seqs, above or below the mark, and a seq too far below it are duplicates.
@@ -483,7 +486,8 @@ TEST(GatherTest, NamesActorsOffThePolicyAndSaysWhyABatchWaits) {
   reports.clear();
   EXPECT_FALSE(src.Collect(v3, &b).ok());
   ASSERT_FALSE(reports.empty());
-  EXPECT_EQ(reports.back().reason.rfind("no segment received for ", 0), 0u) << reports.back().reason;
+  EXPECT_EQ(reports.back().reason.rfind("no segment received for ", 0), 0u)
+      << reports.back().reason;
 }
 
 // The learner process with one actor in a thread, over in-memory channels.

@@ -211,12 +211,13 @@ TEST(WireFaultTest, OneForgedWeightsSampleOfEachKindCostsTheRunSecondsOnly) {
       w.checksum = 0;
       w.timestamp_ns = 0;
       run.PublishWeights(w);
-      ASSERT_TRUE(run.WaitForStatus(
-          [&](const dds::ActorStatus& s) { return s.policy_version == w.version; }))
-          << "the actor did not adopt the forged version " << w.version;
+      ASSERT_TRUE(run.WaitForStatus([&](const dds::ActorStatus& s) {
+        return s.policy_version == w.version;
+      })) << "the actor did not adopt the forged version "
+          << w.version;
     }
-    ASSERT_TRUE(run.Advances(10, "forged weights, observed session, version +" +
-                                     std::to_string(ahead)));
+    ASSERT_TRUE(
+        run.Advances(10, "forged weights, observed session, version +" + std::to_string(ahead)));
     EXPECT_GT(Count(run.Log(), "again under a new learner session"), announced) << run.Log();
   }
   const size_t sessions = Count(run.ActorLog(), "another learner session");
@@ -225,9 +226,8 @@ TEST(WireFaultTest, OneForgedWeightsSampleOfEachKindCostsTheRunSecondsOnly) {
     dds::PolicyWeights w = latest();
     w.learner_session = rng() | 1;
     run.PublishWeights(w);
-    ASSERT_TRUE(WaitFor(
-        [&] { return Count(run.ActorLog(), "another learner session") > sessions; },
-        Scaled(20s)))
+    ASSERT_TRUE(WaitFor([&] { return Count(run.ActorLog(), "another learner session") > sessions; },
+                        Scaled(20s)))
         << "the actor did not adopt the fresh session:\n"
         << run.ActorLog();
   }
