@@ -122,7 +122,7 @@ foreach(cfg IN LISTS TRUAV_CONFIG_FILES)
 endforeach()
 install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/truav/configs
         FILES_MATCHING PATTERN "*.pbtxt")
-install(TARGETS truav-learner truav-actor truav-launch truav-monitor truav-eval truav-export
+install(TARGETS truav-learner truav-actor truav-launch truav-monitor truav-eval truav-feasibility truav-export
                 truav-config
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

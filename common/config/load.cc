@@ -379,6 +379,7 @@ const Section kSections[] = {
     {"sim", SimRules},
     {"learn", LearnRules},
     {"dist", DistRules},
+    {"control", ControlRules},
 };
 
 Status CheckInertia(const RunConfig& c, const Locator& where) {
@@ -513,6 +514,14 @@ StatusOr<RunConfig> LoadRunConfig(const std::string& path,
   Status s = ValidateWith(merged, required, Locator(&chain));
   if (!s.ok()) return s;
   return merged;
+}
+
+StatusOr<ControlConfig> ControlSection(const RunConfig& config, const std::string& where) {
+  RunConfig c;
+  if (config.has_control()) *c.mutable_control() = config.control();
+  c.mutable_control();
+  ASSIGN_OR_RETURN(RunConfig up, UpgradeRunConfig(std::move(c), {"control"}, where));
+  return up.control();
 }
 
 std::string ToText(const RunConfig& config) {

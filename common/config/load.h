@@ -20,8 +20,9 @@
 namespace truav::config {
 
 // The config format version this build reads (1 to this) and writes. Version 2 added
-// RunConfig.format_version itself and learn.final_learning_rate_fraction.
-inline constexpr uint32_t kConfigFormatVersion = 2;
+// RunConfig.format_version itself and learn.final_learning_rate_fraction; version 3 the control
+// section (control.proto).
+inline constexpr uint32_t kConfigFormatVersion = 3;
 
 // Reads a RunConfig from a text-format file, following its `base` chain (paths relative to the
 // file that names them), and validates it. On failure the message names the file, the line and
@@ -54,6 +55,10 @@ Status ValidateRunConfig(const RunConfig& config, const std::vector<std::string>
 // sections present, sets format_version and validates as ValidateRunConfig does.
 StatusOr<RunConfig> UpgradeRunConfig(RunConfig config, const std::vector<std::string>& required,
                                      const std::string& where);
+
+// The control section of `config` with every field it leaves out at its schema default (all of
+// them when the section is left out), validated; an error naming `where` and the field.
+StatusOr<ControlConfig> ControlSection(const RunConfig& config, const std::string& where);
 
 // The whole config as text format, e.g. to store next to a run's results; its first line is
 // `format_version: <kConfigFormatVersion>` (a config in memory is of this build's version).

@@ -74,5 +74,7 @@ RuleSet SimRules();
 RuleSet LearnRules();
 // Rules of the dist section (dist_rules.cc).
 RuleSet DistRules();
+// Rules of the control section (control_rules.cc).
+RuleSet ControlRules();
 
 }  // namespace truav::config

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "common/config/load.h"
+#include "common/control/mpc_controller.h"
 #include "common/control/pid_controller.h"
 #include "common/eval/evaluate.h"
 #include "common/sim/tilt.h"
@@ -19,7 +20,9 @@ namespace truav::eval {
 namespace fs = std::filesystem;
 
 void AddEvalFlags(CLI::App& app, EvalArgs* a) {
-  app.add_option("--controller", a->controller, "Classical controller to evaluate: pid")
+  app.add_option("--controller", a->controller,
+                 "Classical controller to evaluate: pid, or mpc (model-predictive, options in the "
+                 "config's control.mpc)")
       ->capture_default_str();
   app.add_option("--policy", a->policy_path,
                  "Evaluate a trained policy instead: a policy file or a learner checkpoint")
@@ -61,8 +64,8 @@ Status ValidateEvalArgs(const EvalArgs& a) {
     if (!fs::is_regular_file(a.policy_path)) {
       return bad("--policy", "no such file '" + a.policy_path + "'");
     }
-  } else if (a.controller != "pid") {
-    return bad("--controller", "unknown controller '" + a.controller + "' (known: pid)");
+  } else if (a.controller != "pid" && a.controller != "mpc") {
+    return bad("--controller", "unknown controller '" + a.controller + "' (known: pid, mpc)");
   }
   if (a.config_path.empty()) return bad("--config", "must name a file");
   if (a.episodes < 1)
@@ -124,10 +127,15 @@ sim::Scenario ScenarioFromArgs(const EvalArgs& a) {
 
 StatusOr<std::unique_ptr<control::Controller>> MakeController(const EvalArgs& a,
                                                               const sim::SimParams& params,
+                                                              const config::ControlConfig& control,
                                                               int num_envs) {
   if (a.controller == "pid") {
     return std::unique_ptr<control::Controller>(
         std::make_unique<control::PidController>(params, control::PidGains{}, num_envs));
+  }
+  if (a.controller == "mpc") {
+    return std::unique_ptr<control::Controller>(std::make_unique<control::MpcController>(
+        params, control::MpcOptionsFromConfig(control.mpc()), num_envs));
   }
   if (a.controller == "policy") {
     return Status::InvalidArgument("--policy: this build of truav-eval cannot load policies");
@@ -158,6 +166,10 @@ Status RunEval(const EvalArgs& a, const ControllerFactory& factory) {
   if (Status s = ValidateEvalArgs(a); !s.ok()) return s;
   StatusOr<config::RunConfig> cfg = config::LoadRunConfig(a.config_path, {"sim"});
   if (!cfg.ok()) return cfg.status();
+  StatusOr<config::ControlConfig> control = config::ControlSection(cfg.value(), a.config_path);
+  if (!control.ok()) return control.status();
+  // config.pbtxt records the options the controllers flew with.
+  *cfg.value().mutable_control() = control.value();
   const sim::SimParams params = sim::MakeParams(cfg.value().sim(), ScenarioFromArgs(a));
 
   EvalOptions o;
@@ -166,7 +178,7 @@ Status RunEval(const EvalArgs& a, const ControllerFactory& factory) {
   o.initial = a.initial == "level" ? sim::InitialMode::kLevel : sim::InitialMode::kRandom;
   o.batch = a.batch;
   o.csv_episodes = a.csv_episodes;
-  auto controller = factory(a, params, BatchSize(o));
+  auto controller = factory(a, params, control.value(), BatchSize(o));
   if (!controller.ok()) return controller.status();
 
   const fs::path out(a.out_dir);

@@ -15,7 +15,7 @@
 namespace truav::eval {
 
 struct EvalArgs {
-  std::string controller = "pid";  // "pid", or "policy" (set by --policy)
+  std::string controller = "pid";  // "pid", "mpc", or "policy" (set by --policy)
   std::string policy_path;         // --policy: a policy file or a learner checkpoint
   std::string config_path = DataFilePath("configs/paper.pbtxt");  // a copy of configs/paper.pbtxt
   int episodes = 1000;
@@ -45,14 +45,18 @@ Status ValidateEvalArgs(const EvalArgs& args);
 // The scenario the flags select (tilt schedule already validated).
 sim::Scenario ScenarioFromArgs(const EvalArgs& args);
 
-// Builds the controller `args` names for `num_envs` instances, or an error.
+// Builds the controller `args` names for `num_envs` instances, or an error. `control` is the
+// config's control section with its defaults filled (config::ControlSection).
 using ControllerFactory = std::function<StatusOr<std::unique_ptr<control::Controller>>(
-    const EvalArgs& args, const sim::SimParams& params, int num_envs)>;
+    const EvalArgs& args, const sim::SimParams& params, const config::ControlConfig& control,
+    int num_envs)>;
 
-// The classical controllers of common/control ("pid"); an error for any other name. Learned
-// policies are built by the learner library's factory, which falls back to this one.
+// The classical controllers of common/control ("pid", "mpc" with control.mpc's options); an
+// error for any other name. Learned policies are built by the learner library's factory, which
+// falls back to this one.
 StatusOr<std::unique_ptr<control::Controller>> MakeController(const EvalArgs& args,
                                                               const sim::SimParams& params,
+                                                              const config::ControlConfig& control,
                                                               int num_envs);
 
 // Validates, loads the config, runs the evaluation and writes summary.json, config.pbtxt,

@@ -5,10 +5,10 @@
 
 namespace truav::eval {
 
-StatusOr<std::unique_ptr<control::Controller>> MakeEvalController(const EvalArgs& args,
-                                                                  const sim::SimParams& params,
-                                                                  int num_envs) {
-  if (args.controller != "policy") return MakeController(args, params, num_envs);
+StatusOr<std::unique_ptr<control::Controller>> MakeEvalController(
+    const EvalArgs& args, const sim::SimParams& params, const config::ControlConfig& control,
+    int num_envs) {
+  if (args.controller != "policy") return MakeController(args, params, control, num_envs);
   const std::string name = "policy " + args.policy_path;
   StatusOr<policy::Policy> policy = policy::LoadAnyPolicy(args.policy_path);
   if (!policy.ok()) return policy.status().WithPrefix("--policy");

@@ -11,8 +11,8 @@ namespace truav::eval {
 
 // A ControllerFactory. For a policy: an error starting "--policy: " that names the file and
 // what is wrong with it.
-StatusOr<std::unique_ptr<control::Controller>> MakeEvalController(const EvalArgs& args,
-                                                                  const sim::SimParams& params,
-                                                                  int num_envs);
+StatusOr<std::unique_ptr<control::Controller>> MakeEvalController(
+    const EvalArgs& args, const sim::SimParams& params, const config::ControlConfig& control,
+    int num_envs);
 
 }  // namespace truav::eval

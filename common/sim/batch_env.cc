@@ -1,6 +1,7 @@
 #include "common/sim/batch_env.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 #include "common/random/episode_rng.h"
@@ -106,6 +107,23 @@ State<double> BatchEnv::state(int i) const {
   State<double> s;
   for (int k = 0; k < kStateSize; ++k) s[k] = x_[k * cap_ + i];
   return s;
+}
+
+InstanceState BatchEnv::instance_state(int i) const {
+  InstanceState s;
+  s.x = state(i);
+  s.step = step_[i];
+  for (int m = 0; m < kActDim; ++m) s.prev_action[m] = prev_action_[m * cap_ + i];
+  return s;
+}
+
+void BatchEnv::SetInstanceState(int i, const InstanceState& s) {
+  assert(s.step >= 0 && s.step < p_.max_steps);
+  for (int k = 0; k < kStateSize; ++k) x_[k * cap_ + i] = s.x[k];
+  for (int m = 0; m < kActDim; ++m) prev_action_[m * cap_ + i] = s.prev_action[m];
+  step_[i] = s.step;
+  active_[i] = 1;
+  WriteObservation(i);
 }
 
 void BatchEnv::WriteObservation(int i) {

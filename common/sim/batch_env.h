@@ -26,6 +26,15 @@ struct Snapshot {
   std::array<double, 4> thrust_n{}, action{};  // actual thrust; last action taken (clipped)
 };
 
+// What an instance carries from one step to the next, apart from its episode's disturbances: a
+// copy continues the flight on another instance (or another env), e.g. for a model-predictive
+// controller's rollouts. The tilt follows from `step` on the receiving instance's schedule.
+struct InstanceState {
+  State<double> x{};                          // rigid body and motor thrusts (StateIndex)
+  int step = 0;                               // control steps taken in this episode
+  std::array<double, kActDim> prev_action{};  // last action taken (clipped)
+};
+
 // Filled by BatchEnv::Step for every instance, sized num_envs (row-major per instance).
 struct StepResult {
   std::vector<double> reward;        // Eq. 11 total
@@ -51,6 +60,12 @@ class BatchEnv {
   // Starts episode `episode_id` on instance i. Its initial state is a pure function of
   // (options.seed, episode_id), so the same id gives the same episode on any instance.
   void Reset(int i, uint64_t episode_id);
+  // Continues instance i from `s` (taken from instance_state of this env or another with the
+  // same max_steps): active again, its episode id and its disturbances' draws and streams
+  // unchanged. Requires 0 <= s.step < max_steps.
+  void SetInstanceState(int i, const InstanceState& s);
+  InstanceState instance_state(int i) const;
+
   // Instance i starts episode i; later auto-resets continue from num_envs upwards.
   void ResetAll();
 

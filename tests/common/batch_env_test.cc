@@ -334,3 +334,55 @@ TEST(BatchEnv, ActionChangeIsAgainstHoverFirstThenAgainstTheLastClippedAction) {
 
 }  // namespace
 }  // namespace truav::sim
+
+namespace truav::sim {
+namespace {
+
+// An instance's state copied onto another instance of another env (a different batch size, so a
+// different lane) continues the same flight: after more steps the two are the same bits, reward
+// included (its jitter term reads the previous action).
+TEST(BatchEnv, CopiedInstanceStateContinuesTheSameFlight) {
+  const SimParams p = testing::PaperParams();
+  BatchEnv a(p, {.num_envs = 3, .seed = 7, .auto_reset = false});
+  BatchEnv b(p, {.num_envs = 11, .seed = 99, .auto_reset = false});
+  StepResult ra, rb;
+  std::vector<double> act_a(3 * kActDim), act_b(11 * kActDim);
+  auto pattern = [](int t, int m) { return 0.6 + 0.3 * std::sin(0.7 * t + m); };
+  for (int t = 0; t < 37; ++t) {
+    for (int m = 0; m < kActDim; ++m) act_a[2 * kActDim + m] = pattern(t, m);
+    a.Step(act_a.data(), &ra);
+  }
+  b.SetInstanceState(9, a.instance_state(2));
+  EXPECT_EQ(b.snapshot(9).step, 37);
+  EXPECT_EQ(b.snapshot(9).tilt_rad, a.snapshot(2).tilt_rad);
+  for (int t = 37; t < 60; ++t) {
+    for (int m = 0; m < kActDim; ++m) {
+      act_a[2 * kActDim + m] = pattern(t, m);
+      act_b[9 * kActDim + m] = pattern(t, m);
+    }
+    a.Step(act_a.data(), &ra);
+    b.Step(act_b.data(), &rb);
+    ASSERT_EQ(ra.reward[2], rb.reward[9]) << "step " << t;
+  }
+  EXPECT_EQ(a.state(2), b.state(9));
+  EXPECT_EQ(0, std::memcmp(a.observations() + 2 * kObsDim, b.observations() + 9 * kObsDim,
+                           kObsDim * sizeof(double)));
+}
+
+// A finished (frozen) instance is active again once a state is set on it.
+TEST(BatchEnv, SettingAStateReactivatesAFrozenInstance) {
+  const SimParams p = testing::PaperParams();
+  BatchEnv env(p, {.num_envs = 1, .seed = 1, .auto_reset = false});
+  const InstanceState start = env.instance_state(0);
+  StepResult r;
+  const auto zero = Actions(1, -1.0);  // motors off: it falls
+  while (env.active(0)) env.Step(zero.data(), &r);
+  EXPECT_TRUE(r.terminated[0]);
+  env.SetInstanceState(0, start);
+  EXPECT_TRUE(env.active(0));
+  EXPECT_EQ(env.state(0), start.x);
+  EXPECT_EQ(env.snapshot(0).step, 0);
+}
+
+}  // namespace
+}  // namespace truav::sim

@@ -1,6 +1,6 @@
-// Every validation rule of the sim, learn and dist sections, pinned from one table: for each rule
-// a value just past its limit is refused, naming the field and the requirement, and the value at
-// the limit is accepted. A rule that no row refuses, or a field that no row accepts, fails
+// Every validation rule of the sim, learn, dist and control sections, pinned from one table: for
+// each rule a value just past its limit is refused, naming the field and the requirement, and the
+// value at the limit is accepted. A rule that no row refuses, or a field that no row accepts, fails
 // EveryRuleHasARefusingAndAnAcceptingRow, so a new rule needs its rows here.
 #include <google/protobuf/text_format.h>
 #include <gtest/gtest.h>
@@ -32,6 +32,11 @@ const std::string kNotTruav =
     "k_transition_success: 0 } }";
 const std::string kBigInertia =
     "sim { airframe { ixx_kg_m2: 10000 iyy_kg_m2: 10000 izz_kg_m2: 10000 } }";
+
+// For the control rows that relate two fields.
+const std::string kShortKnots = "control { mpc { knot_steps: 1 replan_steps: 1 } }";
+const std::string kLongHorizon = "control { mpc { horizon_steps: 1000 } }";
+const std::string kAllElite = "control { feasibility { elite_fraction: 1 } }";
 
 // Complete, valid disturbance parts, for the rows of their fields (a part that is given must give
 // every field).
@@ -271,6 +276,37 @@ const std::vector<Row>& Rows() {
       {"dist.stop_at_criterion.max_mean_abs_angle_deg", "0", "0.01"},
       // at least min_mean_speed_m_s (9)
       {"dist.stop_at_criterion.max_mean_speed_m_s", "8.99", "9"},
+      // control.mpc
+      {"control.mpc.samples", "1", "2"},
+      {"control.mpc.samples", "65537", "65536"},
+      {"control.mpc.horizon_steps", "0", "1", kShortKnots},
+      {"control.mpc.horizon_steps", "1001", "1000"},
+      {"control.mpc.iterations", "0", "1"},
+      {"control.mpc.iterations", "101", "100"},
+      {"control.mpc.temperature", "0", "0.001"},
+      {"control.mpc.temperature", "100.1", "100"},
+      {"control.mpc.noise_std", "0", "0.001"},
+      {"control.mpc.noise_std", "2.01", "2"},
+      {"control.mpc.knot_steps", "0", "1"},
+      {"control.mpc.knot_steps", "1001", "1000", kLongHorizon},
+      {"control.mpc.knot_steps", "41", "40"},  // <= horizon_steps (40)
+      {"control.mpc.replan_steps", "0", "1"},
+      {"control.mpc.replan_steps", "1001", "1000", kLongHorizon},
+      {"control.mpc.replan_steps", "41", "40"},  // <= horizon_steps (40)
+      // control.feasibility
+      {"control.feasibility.candidates", "1", "2", kAllElite},
+      {"control.feasibility.candidates", "65537", "65536"},
+      {"control.feasibility.knots", "1", "2"},
+      {"control.feasibility.knots", "100001", "100000"},
+      {"control.feasibility.max_iterations", "0", "1"},
+      {"control.feasibility.max_iterations", "100001", "100000"},
+      {"control.feasibility.elite_fraction", "0", "0.008"},
+      {"control.feasibility.elite_fraction", "1.01", "1"},
+      {"control.feasibility.elite_fraction", "0.0078", "0.0079"},  // x 256 candidates >= 2
+      {"control.feasibility.initial_std", "0", "0.005"},
+      {"control.feasibility.initial_std", "2.01", "2"},
+      {"control.feasibility.min_std", "0", "0.001"},
+      {"control.feasibility.min_std", "0.21", "0.2"},  // <= initial_std (0.2)
   };
   return rows;
 }
@@ -291,7 +327,13 @@ const RunConfig& Base() {
   static const RunConfig base = [] {
     StatusOr<RunConfig> c = LoadRunConfig("configs/default.pbtxt", {"sim", "learn", "dist"});
     EXPECT_TRUE(c.ok()) << c.message();
-    return c.ok() ? c.value() : RunConfig();
+    if (!c.ok()) return RunConfig();
+    // With the control section at its defaults, so that its rows are checked too.
+    StatusOr<ControlConfig> control = ControlSection(c.value(), "base");
+    EXPECT_TRUE(control.ok()) << control.message();
+    RunConfig base = c.value();
+    if (control.ok()) *base.mutable_control() = control.value();
+    return base;
   }();
   return base;
 }
@@ -308,7 +350,7 @@ Status With(const Row& row, const std::string& value) {
 
 std::vector<Rule> AllRules() {
   std::vector<Rule> all;
-  for (RuleSet (*set)() : {SimRules, LearnRules, DistRules}) {
+  for (RuleSet (*set)() : {SimRules, LearnRules, DistRules, ControlRules}) {
     const RuleSet r = set();
     all.insert(all.end(), r.rules().begin(), r.rules().end());
   }

@@ -503,6 +503,32 @@ TEST(ConfigSchema, EveryFieldAddedSinceVersion1HasItsVersionAndADefault) {
   }
   EXPECT_TRUE(added.count("format_version"));
   EXPECT_TRUE(added.count("learn.final_learning_rate_fraction"));
+  EXPECT_TRUE(added.count("control.mpc.samples"));
+}
+
+// The control section: left out, every option at the schema's default; given in part, the rest
+// at the defaults; validated either way.
+TEST(ConfigSchema, TheControlSectionFillsItsDefaults) {
+  auto none = ControlSection(RunConfig(), "none");
+  ASSERT_TRUE(none.ok()) << none.message();
+  EXPECT_EQ(none.value().mpc().samples(), 256);
+  EXPECT_EQ(none.value().mpc().horizon_steps(), 40);
+  EXPECT_EQ(none.value().feasibility().knots(), 20);
+  EXPECT_EQ(none.value().feasibility().candidates(), 256);
+  auto c = ParseRunConfig("format_version: 3\n" + ReadPaper() + "control { mpc { samples: 64 } }",
+                          "paper+control");
+  ASSERT_TRUE(c.ok()) << c.message();
+  auto part = ControlSection(c.value(), "paper+control");
+  ASSERT_TRUE(part.ok()) << part.message();
+  EXPECT_EQ(part.value().mpc().samples(), 64);
+  EXPECT_EQ(part.value().mpc().horizon_steps(), 40);
+  RunConfig bad;
+  bad.mutable_control()->mutable_mpc()->set_horizon_steps(2);
+  auto refused = ControlSection(bad, "bad");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("control.mpc.knot_steps: must be <= control.mpc.horizon_steps"),
+            std::string::npos)
+      << refused.message();
 }
 
 // Clears every field that has a default, recursively; returns how many were set.

@@ -337,6 +337,69 @@ TEST(RunEvalTest, WritesResultsAndRefusesToOverwrite) {
   EXPECT_EQ(again.message().rfind("--out:", 0), 0u);
 }
 
+// --controller mpc flies with the config's control.mpc options: one it refuses is named with its
+// file, field and limit, before anything is flown; the section itself needs format version 3.
+TEST(RunEvalTest, MpcOptionsComeFromTheConfigAndBadOnesAreRefused) {
+  const TempDir tmp("eval_mpc");
+  const std::string paper = fs::absolute("configs/paper.pbtxt").string();
+  const std::string bad = tmp / "bad.pbtxt";
+  std::ofstream(bad) << "format_version: 3\nbase: \"" << paper
+                     << "\"\ncontrol { mpc { samples: 1 } }\n";
+  EvalArgs a;
+  a.controller = "mpc";
+  a.config_path = bad;
+  a.out_dir = tmp / "out";
+  a.episodes = 1;
+  a.log_level = "warn";
+  Status s = RunEval(a);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find(bad + ":3:"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("control.mpc.samples: must be in [2, 65536] (got 1)"),
+            std::string::npos)
+      << s.message();
+  EXPECT_FALSE(fs::exists(fs::path(a.out_dir) / "summary.json"));
+  const std::string old = tmp / "old.pbtxt";
+  std::ofstream(old) << "format_version: 2\nbase: \"" << paper
+                     << "\"\ncontrol { mpc { samples: 64 } }\n";
+  a.config_path = old;
+  s = RunEval(a);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("control: added in config format version 3"), std::string::npos)
+      << s.message();
+  EvalArgs unknown;
+  unknown.controller = "mppi";
+  unknown.out_dir = tmp / "u";
+  s = ValidateEvalArgs(unknown);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("(known: pid, mpc)"), std::string::npos) << s.message();
+}
+
+// The options used are recorded in the results' config.pbtxt, the defaults filled.
+TEST(RunEvalTest, MpcRecordsTheOptionsItFlewWith) {
+  const TempDir tmp("eval_mpc_run");
+  const std::string cfg = tmp / "mpc.pbtxt";
+  std::ofstream(cfg) << "format_version: 3\nbase: \""
+                     << fs::absolute("configs/paper.pbtxt").string()
+                     << "\"\ncontrol { mpc { samples: 16 horizon_steps: 5 knot_steps: 5 } }\n";
+  EvalArgs a;
+  a.controller = "mpc";
+  a.config_path = cfg;
+  a.out_dir = tmp / "out";
+  a.episodes = 1;
+  a.initial = "level";
+  a.log_level = "warn";
+  ASSERT_TRUE(RunEval(a).ok());
+  auto written = config::LoadRunConfig((fs::path(a.out_dir) / "config.pbtxt").string());
+  ASSERT_TRUE(written.ok()) << written.message();
+  EXPECT_EQ(written.value().control().mpc().samples(), 16);
+  EXPECT_EQ(written.value().control().mpc().horizon_steps(), 5);
+  EXPECT_EQ(written.value().control().mpc().iterations(), 1);  // its default
+  std::ifstream f(fs::path(a.out_dir) / "summary.json");
+  std::stringstream json;
+  json << f.rdbuf();
+  EXPECT_NE(json.str().find("\"controller\": \"mpc\""), std::string::npos) << json.str();
+}
+
 // A CSV file with a header as rows of column -> text.
 std::vector<std::map<std::string, std::string>> ReadCsvFile(const fs::path& path) {
   std::ifstream in(path);
