@@ -16,7 +16,7 @@ constexpr double kRunningAttitudeScaleRad = 15.0 * 3.14159265358979323846 / 180.
 // Position errors are taken this far ahead at the current velocity (y + tau vy, z + tau vz): a
 // drift costs before it is a distance, and a correction counts while it starts.
 constexpr double kLookAheadS = 1.0;
-constexpr double kSpeedWeight = 1.0;           // shortfall below the speed profile (see below)
+constexpr double kSpeedWeight = 3.0;           // shortfall below the speed profile (see below)
 constexpr double kRateWeight = 0.01;           // per (rad/s)^2 of body rates
 constexpr double kHorizonEndWeight = 5.0;      // the running cost at the horizon's last step
 constexpr double kEpisodeEndWeight = 20.0;     // the errors at the episode's last step

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/eval/cli.h"
+#include "common/eval/episode_stats.h"
 
 namespace truav::eval {
 
