@@ -16,7 +16,7 @@ constexpr double kRunningAttitudeScaleRad = 15.0 * 3.14159265358979323846 / 180.
 // Position errors are taken this far ahead at the current velocity (y + tau vy, z + tau vz): a
 // drift costs before it is a distance, and a correction counts while it starts.
 constexpr double kLookAheadS = 1.0;
-constexpr double kSpeedWeight = 3.0;           // shortfall below the speed profile (see below)
+constexpr double kSpeedWeight = 10.0;          // shortfall below the speed profile (see below)
 constexpr double kRateWeight = 0.01;           // per (rad/s)^2 of body rates
 constexpr double kHorizonEndWeight = 5.0;      // the running cost at the horizon's last step
 constexpr double kEpisodeEndWeight = 20.0;     // the errors at the episode's last step
@@ -24,9 +24,10 @@ constexpr double kMissedBoundCost = 200.0;     // per success bound missed there
 constexpr double kCrashCost = 1e5;             // a crash ...
 constexpr double kCrashCostPerStepLeft = 1e3;  // ... and each step it leaves unflown
 // The forward speed the running cost asks for at a share s of the episode: the target speed x
-// s^1.5, about what a level start's transition reaches (the tilt schedule sets how fast the
-// rotors can pull); falling behind it late leaves too little wing lift once the rotors are down.
-constexpr double kSpeedProfileExponent = 1.5;
+// s^1, a steady ramp. A transition that falls behind it has too little wing lift once the rotors
+// are down and ends nose-down in the ground (every crash of the ramp s^1.5 with weight 3); the
+// tilt schedule, not the throttle, sets how fast it can follow early on.
+constexpr double kSpeedProfileExponent = 1.0;
 
 }  // namespace
 
