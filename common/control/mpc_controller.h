@@ -1,17 +1,21 @@
 // Sampling-based model-predictive control (MPPI, Williams et al. 2017) with truav's own batched
 // simulator as its model. Every `replan_steps` control steps it copies the instance's state onto
-// `samples` instances of a nominal BatchEnv (the config's simulator without sim.disturbances:
-// it never sees an episode's wind, draws or noise), rolls out as many throttle sequences of
+// `samples` instances of a nominal BatchEnv (the config's simulator, its steady wind included,
+// without sim.disturbances: it never sees an episode's turbulence, gusts, draws or noise), rolls
+// out as many throttle sequences of
 // `horizon_steps` from there (the current plan plus Gaussian noise at knots `knot_steps` apart,
 // linear in between), and moves the plan to the exponentially weighted mean of the candidates,
 // `iterations` times. It then flies the plan's first steps; the next plan starts from the old
 // one shifted by the steps flown (warm start).
 //
-// The cost (MpcCost) is the success criterion's (sim.success) measured in units of its bounds:
-// at every step the squared attitude, altitude, lateral and speed errors, each divided by its
-// bound, plus small velocity and rate terms; at the episode's last step (max_steps, where an
-// evaluation judges success) the same errors weighted heavily plus a fixed penalty for each bound
-// missed; a crash costs more than any flight. Near the end the horizon shrinks to the steps left.
+// The cost (MpcCost) is the success criterion's (sim.success), each error over a scale and
+// squared: at every step the attitude (over a looser scale than the bound), the altitude and
+// lateral errors 1 s ahead at the current velocity, the forward-speed shortfall below a steady
+// ramp to the target speed, and a small rate term; at the horizon's last step that running cost
+// again, weighted; at the episode's last step (max_steps, where an evaluation judges success) the
+// errors in units of the bounds, weighted heavily, plus a fixed penalty for each bound missed; a
+// crash costs more than any flight. Near the end the horizon shrinks to the steps left. The
+// constants, and how they were chosen, are in mpc_controller.cc and docs/mpc.md.
 #pragma once
 
 #include <array>
