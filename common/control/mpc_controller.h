@@ -2,11 +2,10 @@
 // simulator as its model. Every `replan_steps` control steps it copies the instance's state onto
 // `samples` instances of a nominal BatchEnv (the config's simulator, its steady wind included,
 // without sim.disturbances: it never sees an episode's turbulence, gusts, draws or noise), rolls
-// out as many throttle sequences of
-// `horizon_steps` from there (the current plan plus Gaussian noise at knots `knot_steps` apart,
-// linear in between), and moves the plan to the exponentially weighted mean of the candidates,
-// `iterations` times. It then flies the plan's first steps; the next plan starts from the old
-// one shifted by the steps flown (warm start).
+// out as many throttle sequences of `horizon_steps` from there (the current plan plus Gaussian
+// noise at knots `knot_steps` apart, linear in between), and moves the plan to the
+// exponentially weighted mean of the candidates, `iterations` times. It then flies the plan's
+// first steps; the next plan starts from the old one shifted by the steps flown (warm start).
 //
 // The cost (MpcCost) is the success criterion's (sim.success), each error over a scale and
 // squared: at every step the attitude (over a looser scale than the bound), the altitude and
