@@ -20,8 +20,9 @@
 namespace truav::config {
 
 // The config format version this build reads (1 to this) and writes. Version 2 added
-// RunConfig.format_version itself and learn.final_learning_rate_fraction; version 3 the hard
-// starts (learn.hard_start_*) and the KL-adaptive learning rate (learn.desired_kl,
+// RunConfig.format_version itself and learn.final_learning_rate_fraction; version 3 the control
+// section (control.proto), the hard starts and the start curriculum (learn.hard_start_*,
+// learn.start_curriculum_*) and the KL-adaptive learning rate (learn.desired_kl,
 // learning_rate_min, learning_rate_max).
 inline constexpr uint32_t kConfigFormatVersion = 3;
 
@@ -56,6 +57,10 @@ Status ValidateRunConfig(const RunConfig& config, const std::vector<std::string>
 // sections present, sets format_version and validates as ValidateRunConfig does.
 StatusOr<RunConfig> UpgradeRunConfig(RunConfig config, const std::vector<std::string>& required,
                                      const std::string& where);
+
+// The control section of `config` with every field it leaves out at its schema default (all of
+// them when the section is left out), validated; an error naming `where` and the field.
+StatusOr<ControlConfig> ControlSection(const RunConfig& config, const std::string& where);
 
 // The whole config as text format, e.g. to store next to a run's results; its first line is
 // `format_version: <kConfigFormatVersion>` (a config in memory is of this build's version).
