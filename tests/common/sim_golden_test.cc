@@ -1,11 +1,13 @@
 // The simulator with every disturbance off (absent, or present with zero strength) reproduces the
 // trajectories it produced before disturbances existed. tests/data/sim_golden_trajectories.txt
 // holds those trajectories, summed over the instances at every fifth step, recorded from that
-// simulator; every build compares with them within a tolerance far above the rounding
-// differences between instruction sets and compilers (measured: about 1e-13 relative between an
-// AVX-512 and an AVX2 build of this code) and far below any change of the model (a wind
-// 1e-6 m/s stronger is seen). Where the build's fingerprint has an exact digest recorded in
-// tests/data/sim_golden.txt, the trajectories must also match it bit for bit.
+// simulator (tests/data/README.md says how); every build compares with them within a relative
+// tolerance of 1e-9, far above the rounding differences between instruction sets (measured on
+// 2026-12-21: at most 1.1e-14 between this code built for AVX-512 and for AVX2) and far below a
+// change of the model (a wind 1e-6 m/s stronger deviates by 1.6e-5). Where the build's
+// fingerprint has exact digests recorded in tests/data/sim_golden.txt, the trajectories must
+// also match them bit for bit. Each test records the deviations it measured as properties
+// (--gtest_output=xml shows them).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -243,7 +245,7 @@ std::map<std::string, uint64_t> RecordedDigests() {
 }
 
 // Relative tolerance of every column, against the largest magnitude the column takes over the
-// case's trajectory; the episode counts must match exactly.
+// case's trajectory (see the top of the file); the episode counts must match exactly.
 constexpr double kRelTolerance = 1e-9;
 
 // The largest deviation of `run` from `recorded`, relative to each column's scale (infinity when
