@@ -62,7 +62,7 @@ TEST(ConfigToolTest, PrintsTheLoadersValuesOnePerLineInOrder) {
       << r.out;
   EXPECT_FALSE(std::getline(lines, extra)) << "more lines than --get options: " << r.out;
   EXPECT_EQ(seed, std::to_string(c.learn().seed()));
-  // compare/proposed.pbtxt sets neither: they come from its base chain (default.pbtxt).
+  // compare/proposed.pbtxt sets neither: they come from its base chain (compare/common.pbtxt).
   EXPECT_EQ(iters, "750");
   EXPECT_EQ(iters, std::to_string(c.dist().max_iterations()));
   EXPECT_EQ(keep, std::to_string(c.dist().keep_policy_every_iterations()));
