@@ -193,7 +193,11 @@ TEST(WireFaultTest, OneForgedWeightsSampleOfEachKindCostsTheRunSecondsOnly) {
   auto latest = [&] {
     std::vector<dds::PolicyWeights> got;
     std::this_thread::sleep_for(300ms);  // anything in flight arrives
-    while (wsub.value()->Take(&got, 16, 100ms).ok() && !got.empty()) {
+    // At most 2 s: a running learner of this small config publishes faster than the reader
+    // drains, and would keep the loop going for as long as it runs.
+    const auto until = std::chrono::steady_clock::now() + 2s;
+    while (std::chrono::steady_clock::now() < until && wsub.value()->Take(&got, 16, 100ms).ok() &&
+           !got.empty()) {
       last = got.back();
       got.clear();
     }
