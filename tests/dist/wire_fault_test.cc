@@ -43,12 +43,16 @@ size_t Count(const std::string& text, const std::string& what) {
 }
 
 // A learner and one actor of tests/dist/small.pbtxt (4 segments of 50 steps per iteration, weights
-// wait 1 s), and this process as a participant of their domain.
+// wait 1 s), and this process as a participant of their domain. The learning rate stays constant:
+// this run makes hundreds of iterations a second, and an annealed rate would reach 0 within
+// seconds, after which a forged copy of the current policy under the next version would be the
+// learner's own next policy and cost nothing.
 class LiveRun {
  public:
   LiveRun(int domain, const std::string& name, bool with_actor = true)
       : domain_(domain), tag_(name + "_" + std::to_string(getpid())), dir_(name) {
-    const std::string config = testing::WriteConfig(dir_, "dist { max_iterations: 1000000 }");
+    const std::string config = testing::WriteConfig(
+        dir_, "learn { anneal_learning_rate: false }\ndist { max_iterations: 1000000 }");
     EXPECT_TRUE(sup_.Start({"learner", testing::Learner(config, dir_.path(), domain, tag_),
                             dir_ / "learner.log", false})
                     .ok());
