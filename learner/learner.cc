@@ -207,7 +207,8 @@ LossStats Learner::MinibatchGradient() {
   return ls;
 }
 
-bool Learner::Step(const SegmentBatch& b, const int* idx, int n, UpdateStats* stats) {
+bool Learner::Step(const SegmentBatch& b, const int* idx, int n, UpdateStats* stats,
+                   double* lr_sum) {
   mb_.Resize(n);
   for (int i = 0; i < n; ++i) {
     const int k = idx[i];
@@ -243,8 +244,8 @@ bool Learner::Step(const SegmentBatch& b, const int* idx, int n, UpdateStats* st
     adaptive_lr_ =
         std::clamp(adaptive_lr_, config_.learning_rate_min(), config_.learning_rate_max());
     lr = adaptive_lr_;
-    stats->adapted_lr_sum += lr;
   }
+  *lr_sum += lr;
   stats->grad_norm += ClipGradNorm(grad_.data(), layout_.num_params, config_.max_grad_norm());
   adam_.Step(params_.data(), grad_.data(), lr);
   stats->loss.AddScaled(ls, 1.0);
@@ -273,6 +274,7 @@ StatusOr<UpdateStats> Learner::Update(const SegmentBatch& b) {
   const RewardScaler scaler_before = reward_scaler_;
   const double lr_before = adaptive_lr_;
   Prepare(b, &stats);
+  double lr_sum = 0;  // over the steps taken
   index_.resize(N);
   std::iota(index_.begin(), index_.end(), 0);
   for (int e = 0; e < epochs && !stats.stopped_early; ++e) {
@@ -280,7 +282,7 @@ StatusOr<UpdateStats> Learner::Update(const SegmentBatch& b) {
     if (plan.shuffle) rng_.Shuffle(index_);
     for (int m = 0; m < mbs; ++m) {
       const int* idx = index_.data() + static_cast<size_t>(m) * n;
-      if (!Step(b, idx, n, &stats)) break;
+      if (!Step(b, idx, n, &stats, &lr_sum)) break;
     }
   }
   if (stats.gradient_steps > 0) {
@@ -289,7 +291,7 @@ StatusOr<UpdateStats> Learner::Update(const SegmentBatch& b) {
     mean.AddScaled(stats.loss, 1.0 / g);
     stats.loss = mean;
     stats.grad_norm /= g;
-    if (config_.desired_kl() > 0) stats.learning_rate = stats.adapted_lr_sum / g;
+    if (config_.desired_kl() > 0) stats.learning_rate = lr_sum / g;
   }
   const char* bad = nullptr;
   if (!std::isfinite(stats.grad_norm)) bad = "gradient norm";

@@ -33,7 +33,6 @@ struct UpdateStats {
   int epochs = 0;                 // epochs started
   int gradient_steps = 0;
   bool stopped_early = false;  // target_kl reached
-  double adapted_lr_sum = 0;   // with desired_kl: the sum of the steps' rates
 };
 
 // Parameters and gradients aligned alike in every learner, so that Eigen's vectorised reductions
@@ -93,8 +92,9 @@ class Learner {
   // The loss and its gradient (into grad_) on mb_, over learn.update_threads threads.
   LossStats MinibatchGradient();
   // One gradient step on rows idx[0, n); returns false (no step) when the KL target is exceeded.
-  // With desired_kl > 0 it first adapts the rate to this minibatch's KL and steps with it.
-  bool Step(const SegmentBatch& b, const int* idx, int n, UpdateStats* stats);
+  // With desired_kl > 0 it first adapts the rate to this minibatch's KL and steps with it. Adds
+  // the rate it stepped with to *lr_sum.
+  bool Step(const SegmentBatch& b, const int* idx, int n, UpdateStats* stats, double* lr_sum);
 
   config::LearnConfig config_;
   std::shared_ptr<const Algorithm> algorithm_;  // immutable, shared by copies
