@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing and builds, trains on configs/default.pbtxt with the
 # learner plus actors over DDS on this machine (truav-launch; one actor per spare core), then
-# evaluates the final policy over 1000 episodes from Table 2's random initial states.
+# evaluates the run's policy over 1000 episodes from Table 2's random initial states: policy.bin,
+# the policy that met the criterion or else the best validated one (checkpoint.bin's without a
+# criterion).
 # The learner stops as soon as its policy meets the success criterion on a validation set
 # (dist.stop_at_criterion). Results in runs/<name>/: config.pbtxt, checkpoint.bin, metrics.csv,
-# validation.csv (every check), criterion.json (when it was met), policy.bin (that policy),
+# validation.csv (every check), criterion.json (the check that met it, or the last, and the best),
+# policy.bin (the policy that met it, or the best validated one),
 # training.png, logs/, policies/ (the policy every dist.keep_policy_every_iterations), eval/
 # (summary.json, steps.csv, plot.png). The last line says whether the controller meets the
 # criterion on the test set and how long training took to meet it.
@@ -26,8 +29,10 @@ mkdir -p "$ROOT/runs"
 echo "[run] training on $CONFIG into $RUN (Ctrl-C stops with a checkpoint)"
 "$ROOT/build/bin/truav-launch" --config "$CONFIG" --run-dir "$RUN" "$@"
 /usr/bin/python3 "$ROOT/deploy/plot_metrics.py" "$RUN/metrics.csv" "$RUN/training.png"
-echo "[run] evaluating the trained policy over 1000 episodes (test seed 0)"
-"$ROOT/build/bin/truav-eval" --policy "$RUN/checkpoint.bin" --config "$CONFIG" \
+POLICY="$RUN/policy.bin"
+[[ -e "$POLICY" ]] || POLICY="$RUN/checkpoint.bin"
+echo "[run] evaluating $(basename "$POLICY") over 1000 episodes (test seed 0)"
+"$ROOT/build/bin/truav-eval" --policy "$POLICY" --config "$CONFIG" \
   --episodes 1000 --seed 0 --out "$RUN/eval" --plot --log-level warn
 echo "[run] results in $RUN: metrics.csv, validation.csv, training.png, checkpoint.bin, policy.bin, criterion.json, logs/, eval/summary.json, eval/plot.png"
 /usr/bin/python3 "$ROOT/deploy/verdict.py" "$RUN"

@@ -76,6 +76,11 @@ def main():
     else:
         when = (f"training did NOT meet it on validation (last check at iteration "
                 f"{crit['iteration']}, {seconds:.0f} s{note})")
+        best = crit.get("best")
+        if best:
+            when += (f"; the policy tested is the best validated one, iteration "
+                     f"{best['iteration']} ({100 * best['validation']['success_rate']:.1f} % of "
+                     f"{best['validation']['episodes']} validation starts)")
     verdict = "MEETS" if test_ok else "does NOT meet"
     print(f"[run] the controller {verdict} the criterion ({bar}) on the test set; {when}")
 

@@ -17,6 +17,7 @@ struct CriterionResult {
   int episodes = 0;
   bool gave_up_early = false;
   double success_rate = 0;
+  int failures = 0;                                  // episodes that missed sim.success
   std::array<double, 3> mean_abs_final_angle_deg{};  // roll, pitch, yaw
   double mean_final_speed_m_s = 0;
   double seconds = 0;  // wall time of the check
@@ -28,7 +29,10 @@ class CriterionCheck {
   // the dist rules.
   CriterionCheck(const sim::SimParams& params, const config::StopAtCriterion& criterion);
 
-  CriterionResult Check(const policy::Policy& policy) const;
+  // The check gives up as soon as the criterion cannot hold any more and, with `to_beat` >= 0,
+  // the policy cannot beat a check that had `to_beat` failures either (a tie does not beat it):
+  // a completed check (gave_up_early false) is exact, so the best of them can be kept.
+  CriterionResult Check(const policy::Policy& policy, int to_beat = -1) const;
 
   const config::StopAtCriterion& criterion() const { return criterion_; }
 

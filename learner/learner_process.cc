@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <random>
@@ -111,25 +112,68 @@ struct CheckRecord {
 };
 
 // <run-dir>/criterion.json: whether the criterion was met, when, and with what (the check that
-// met it, or the last check when none did).
+// met it, or the last check when none did), and the best completed check, whose policy is
+// policy.bin when none met it.
 Status WriteCriterionJson(const std::filesystem::path& dir, const config::StopAtCriterion& c,
-                          const CheckRecord& check, double check_s, bool resumed) {
-  const CriterionResult& r = check.r;
-  const auto& a = r.mean_abs_final_angle_deg;
+                          const CheckRecord& check, const std::optional<CheckRecord>& best,
+                          double check_s, bool resumed) {
+  auto validation = [&c](const CriterionResult& r) {
+    const auto& a = r.mean_abs_final_angle_deg;
+    return fmt::format(
+        "{{\"seed\": {}, \"episodes\": {}, \"success_rate\": {:.6f}, \"failures\": {}, "
+        "\"mean_abs_final_roll_deg\": {:.4f}, \"mean_abs_final_pitch_deg\": {:.4f}, "
+        "\"mean_abs_final_yaw_deg\": {:.4f}, \"mean_final_speed_m_s\": {:.4f}}}",
+        c.seed(), r.episodes, r.success_rate, r.failures, a[0], a[1], a[2], r.mean_final_speed_m_s);
+  };
+  const std::string best_json =
+      best.has_value() ? fmt::format("{{\"iteration\": {}, \"env_steps\": {}, \"validation\": {}}}",
+                                     best->iteration, best->env_steps, validation(best->r))
+                       : std::string("null");
   const std::string json = fmt::format(
       "{{\n  \"met\": {},\n  \"iteration\": {},\n  \"env_steps\": {},\n"
       "  \"wall_time_s\": {:.3f},\n  \"training_time_s\": {:.3f},\n  \"resumed\": {},\n"
       "  \"check_time_s\": {:.3f},\n"
-      "  \"validation\": {{\"seed\": {}, \"episodes\": {}, \"success_rate\": {:.6f}, "
-      "\"mean_abs_final_roll_deg\": {:.4f}, \"mean_abs_final_pitch_deg\": {:.4f}, "
-      "\"mean_abs_final_yaw_deg\": {:.4f}, \"mean_final_speed_m_s\": {:.4f}}},\n"
+      "  \"validation\": {},\n"
+      "  \"best\": {},\n"
       "  \"criterion\": {{\"min_success_rate\": {}, \"max_mean_abs_angle_deg\": {}, "
       "\"min_mean_speed_m_s\": {}, \"max_mean_speed_m_s\": {}}}\n}}\n",
-      r.met, check.iteration, check.env_steps, check.wall_s, check.training_s, resumed, check_s,
-      c.seed(), r.episodes, r.success_rate, a[0], a[1], a[2], r.mean_final_speed_m_s,
-      c.min_success_rate(), c.max_mean_abs_angle_deg(), c.min_mean_speed_m_s(),
-      c.max_mean_speed_m_s());
+      check.r.met, check.iteration, check.env_steps, check.wall_s, check.training_s, resumed,
+      check_s, validation(check.r), best_json, c.min_success_rate(), c.max_mean_abs_angle_deg(),
+      c.min_mean_speed_m_s(), c.max_mean_speed_m_s());
   return WriteFileAtomically((dir / "criterion.json").string(), json);
+}
+
+// The completed check (not given up early) with the fewest failures in validation.csv (the
+// earliest of equals), or none: a resumed learner keeps policy.bin unless it does better.
+std::optional<CheckRecord> BestCompletedCheck(const std::filesystem::path& path) {
+  std::FILE* f = std::fopen(path.string().c_str(), "r");
+  if (f == nullptr) return std::nullopt;
+  std::optional<CheckRecord> best;
+  char line[512];
+  while (std::fgets(line, sizeof line, f) != nullptr) {
+    long long it = 0, steps = 0;
+    int episodes = 0, gave_up = 0, met = 0;
+    double wall = 0, success = 0, roll = 0, pitch = 0, yaw = 0, speed = 0, secs = 0;
+    if (std::sscanf(line, "%lld,%lld,%lf,%d,%d,%lf,%lf,%lf,%lf,%lf,%d,%lf", &it, &steps, &wall,
+                    &episodes, &gave_up, &success, &roll, &pitch, &yaw, &speed, &met,
+                    &secs) != 12 ||
+        gave_up != 0 || episodes <= 0) {
+      continue;  // the header, or a check that gave up
+    }
+    CheckRecord c;
+    c.r.met = met != 0;
+    c.r.episodes = episodes;
+    c.r.success_rate = success;
+    c.r.failures = static_cast<int>(std::lround((1.0 - success) * episodes));
+    c.r.mean_abs_final_angle_deg = {roll, pitch, yaw};
+    c.r.mean_final_speed_m_s = speed;
+    c.iteration = it;
+    c.env_steps = steps;
+    c.wall_s = wall;
+    if (!best.has_value() || c.r.failures < best->r.failures) best = c;
+  }
+  std::fclose(f);
+  return best;
 }
 
 }  // namespace
@@ -367,6 +411,11 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
   }
   double check_seconds = 0;
   std::optional<CheckRecord> last_check;
+  // The best completed check so far; its policy is policy.bin until one meets the criterion.
+  std::optional<CheckRecord> best;
+  if (options.criterion != nullptr && std::filesystem::exists(dir / "policy.bin")) {
+    best = BestCompletedCheck(dir / "validation.csv");
+  }
   while (result.ok() && !(last_check.has_value() && last_check->r.met)) {
     const int64_t it = learner.iteration();
     const double elapsed = Seconds(clock.Now() - start);
@@ -487,8 +536,11 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
     if (options.criterion != nullptr && options.criterion_every > 0 &&
         learner.iteration() % options.criterion_every == 0) {
       // The actors already run the new weights, so the check overlaps their next rollout.
-      last_check = CheckRecord{options.criterion->Check(learner.policy()), learner.iteration(),
-                               static_cast<int64_t>(m.env_steps), 0, 0};
+      last_check =
+          CheckRecord{options.criterion->Check(
+                          learner.policy(),
+                          best.has_value() ? best->r.failures : std::numeric_limits<int>::max()),
+                      learner.iteration(), static_cast<int64_t>(m.env_steps), 0, 0};
       const CriterionResult& r = last_check->r;
       check_seconds += r.seconds;
       const double wall_s = last_check->wall_s = Seconds(clock.Now() - start);
@@ -499,19 +551,24 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
                    wall_s, r.episodes, r.gave_up_early ? 1 : 0, r.success_rate, a[0], a[1], a[2],
                    r.mean_final_speed_m_s, r.met ? 1 : 0, r.seconds);
       std::fflush(validation);
+      const bool better = !r.gave_up_early && (!best.has_value() || r.failures < best->r.failures);
       spdlog::info(
           "validation at iteration {}: success {:.1f}% of {} episodes{} | mean |final "
-          "angle| {:.2f} / {:.2f} / {:.2f} deg | speed {:.2f} m/s | criterion {} | check "
+          "angle| {:.2f} / {:.2f} / {:.2f} deg | speed {:.2f} m/s | criterion {}{} | check "
           "{:.2f} s ({:.1f}% of the time so far)",
           learner.iteration(), 100 * r.success_rate, r.episodes,
-          r.gave_up_early ? " (gave up: too many failures)" : "", a[0], a[1], a[2],
-          r.mean_final_speed_m_s, r.met ? "MET" : "not met", r.seconds,
+          r.gave_up_early ? " (gave up: cannot meet the criterion or beat the best)" : "", a[0],
+          a[1], a[2], r.mean_final_speed_m_s, r.met ? "MET" : "not met",
+          better ? " | best so far" : "", r.seconds,
           wall_s > 0 ? 100 * check_seconds / wall_s : 0.0);
-      if (r.met) {
+      if (better || r.met) {
+        if (better) best = last_check;
         result = policy::SavePolicy(learner.policy(), (dir / "policy.bin").string());
         if (!result.ok()) break;
-        result = WriteCriterionJson(dir, options.criterion->criterion(), *last_check, check_seconds,
-                                    first_iteration > 0);
+      }
+      if (r.met) {
+        result = WriteCriterionJson(dir, options.criterion->criterion(), *last_check, best,
+                                    check_seconds, first_iteration > 0);
         if (!result.ok()) break;
         spdlog::info(
             "stop: the success criterion is met at iteration {} ({} env steps, {:.1f} s "
@@ -524,11 +581,19 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
     std::fclose(validation);
     const double total = Seconds(clock.Now() - start);
     if (last_check.has_value() && !last_check->r.met) {
-      Status w = WriteCriterionJson(dir, options.criterion->criterion(), *last_check, check_seconds,
-                                    first_iteration > 0);
+      Status w = WriteCriterionJson(dir, options.criterion->criterion(), *last_check, best,
+                                    check_seconds, first_iteration > 0);
       if (!w.ok()) spdlog::warn("{}", w.message());
-      spdlog::info("the success criterion was not met (last check at iteration {})",
-                   last_check->iteration);
+      if (best.has_value()) {
+        spdlog::info(
+            "the success criterion was not met (last check at iteration {}); {} is the best "
+            "validated policy: iteration {}, success {:.1f}% of {} validation episodes",
+            last_check->iteration, (dir / "policy.bin").string(), best->iteration,
+            100 * best->r.success_rate, best->r.episodes);
+      } else {
+        spdlog::info("the success criterion was not met (last check at iteration {})",
+                     last_check->iteration);
+      }
     }
     spdlog::info("criterion checks took {:.1f} s of {:.1f} s ({:.1f}%)", check_seconds, total,
                  total > 0 ? 100 * check_seconds / total : 0.0);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <spdlog/spdlog.h>
 
+#include <limits>
 #include <set>
 #include <thread>
 
@@ -15,6 +16,7 @@
 #include "common/sim/params.h"
 #include "dist_test_util.h"
 #include "learner/checkpoint.h"
+#include "learner/criterion.h"
 #include "learner/dds_experience_source.h"
 #include "learner/learner_process.h"
 #include "learner/metrics_csv.h"
@@ -992,30 +994,76 @@ TEST(LearnerProcessTest, StopsWhenThePolicyMeetsTheCriterion) {
   EXPECT_EQ(rows[0].at("episodes"), "8");
 }
 
-// A criterion an untrained policy cannot meet: every check gives up after the first failures
-// that rule it out, and the run goes on to its iteration limit; criterion.json says so.
-TEST(LearnerProcessTest, ChecksEveryKIterationsAndGoesOnWhileTheCriterionIsNotMet) {
+// A criterion an untrained policy cannot meet: the run goes on to its iteration limit and
+// criterion.json says so. The first check completes (there is no best yet) and its policy is
+// kept as policy.bin, the best validated one; a later check gives up once it cannot beat it
+// (a tie does not), and leaves policy.bin alone, in this process and in a resumed one.
+TEST(LearnerProcessTest, ChecksEveryKIterationsAndKeepsTheBestValidatedPolicy) {
   config::RunConfig c = SmallConfig();
   config::StopAtCriterion& k = *c.mutable_dist()->mutable_stop_at_criterion();
   k.set_every_iterations(2);
   k.set_episodes(50);
   k.set_min_success_rate(0.9);  // at most 5 failures
+  c.mutable_dist()->set_keep_policy_every_iterations(2);
   TempDir dir("criterion_not_met");
   LoopRig rig(c);
   learner::Learner l(c.learn());
   ASSERT_TRUE(rig.RunLearner(l, dir.path(), 5).ok());
   EXPECT_EQ(l.iteration(), 5);
-  EXPECT_FALSE(std::filesystem::exists(dir / "policy.bin"));
   const std::string json = testing::ReadText(dir / "criterion.json");  // the last check
   EXPECT_NE(json.find("\"met\": false,"), std::string::npos) << json;
   EXPECT_NE(json.find("\"iteration\": 4,"), std::string::npos) << json;
-  const auto rows = testing::ReadCsv(dir / "validation.csv");
+  EXPECT_NE(json.find("\"best\": {\"iteration\": 2,"), std::string::npos) << json;
+  auto rows = testing::ReadCsv(dir / "validation.csv");
   ASSERT_EQ(rows.size(), 2u);  // iterations 2 and 4
   for (const auto& row : rows) {
     EXPECT_EQ(row.at("met"), "0");
-    EXPECT_EQ(row.at("gave_up_early"), "1");
-    EXPECT_EQ(row.at("episodes"), "6");  // the sixth failure rules 90 % out
+    EXPECT_EQ(row.at("success_rate"), "0.000000");  // an untrained policy fails every start
   }
+  EXPECT_EQ(rows[0].at("gave_up_early"), "0");
+  EXPECT_EQ(rows[0].at("episodes"), "50");
+  const std::string kept = testing::ReadText(dir / "policy.bin");
+  EXPECT_EQ(kept, testing::ReadText(PolicySnapshotPath(dir.path(), 2)));
+  EXPECT_NE(kept, testing::ReadText(PolicySnapshotPath(dir.path(), 4)));
+
+  // A resumed learner reads the best from validation.csv: its checks (6, 8) cannot beat it.
+  StatusOr<learner::Learner> resumed = OpenLearner(c, dir.path(), true);
+  ASSERT_TRUE(resumed.ok()) << resumed.message();
+  LoopRig rig2(c);  // a new actor process: fresh environments, a new incarnation
+  rig2.rig.options.incarnation = 1000;
+  rig2.rig.a = std::make_unique<actor::Actor>(sim::MakeParams(c.sim()), rig2.rig.options,
+                                              &rig2.rig.weights, &rig2.rig.segments,
+                                              &rig2.rig.status, &dds::SystemClock::Instance());
+  ASSERT_TRUE(rig2.RunLearner(resumed.value(), dir.path(), 8).ok());
+  rows = testing::ReadCsv(dir / "validation.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(testing::ReadText(dir / "policy.bin"), kept);
+  EXPECT_NE(testing::ReadText(dir / "criterion.json").find("\"best\": {\"iteration\": 2,"),
+            std::string::npos);
+}
+
+// The check gives up at the failure that rules the criterion out, or, given a best to beat, at
+// the failure that also ties that best; without one it runs every episode.
+TEST(CriterionCheckTest, GivesUpOnlyWhenItCanNeitherMeetTheCriterionNorBeatTheBest) {
+  config::RunConfig c = SmallConfig();
+  config::StopAtCriterion k = c.dist().stop_at_criterion();
+  k.set_episodes(40);
+  k.set_seed(5);
+  k.set_min_success_rate(0.9);  // at most 4 failures
+  learner::CriterionCheck check(sim::MakeParams(c.sim()), k);
+  learner::Learner l(c.learn());  // untrained: fails every start
+  const learner::CriterionResult plain = check.Check(l.policy());
+  EXPECT_TRUE(plain.gave_up_early);
+  EXPECT_EQ(plain.episodes, 5);
+  EXPECT_EQ(plain.failures, 5);
+  const learner::CriterionResult beat = check.Check(l.policy(), 12);
+  EXPECT_TRUE(beat.gave_up_early);
+  EXPECT_EQ(beat.episodes, 12);
+  const learner::CriterionResult full = check.Check(l.policy(), std::numeric_limits<int>::max());
+  EXPECT_FALSE(full.gave_up_early);
+  EXPECT_EQ(full.episodes, 40);
+  EXPECT_EQ(full.failures, 40);
+  EXPECT_EQ(full.success_rate, 0);
 }
 
 }  // namespace
