@@ -85,6 +85,14 @@ double Learner::CurrentLearningRate() const {
   return lr * (f + (1.0 - f) * std::max(0.0, 1.0 - frac));
 }
 
+double Learner::CurrentGamma() const {
+  const int64_t n = config_.gamma_ramp_iterations();
+  if (n <= 0 || iteration_ >= n || config_.gamma() >= 1) return config_.gamma();
+  const double h0 = 1.0 / (1.0 - config_.gamma_initial()), h1 = 1.0 / (1.0 - config_.gamma());
+  const double h = h0 + (h1 - h0) * static_cast<double>(iteration_) / static_cast<double>(n);
+  return 1.0 - 1.0 / h;
+}
+
 void Learner::Values(const double* obs, int n, double* values) {
   policy::Mat<float> x(policy::kObsDim, n);
   normalizer_.Apply(obs, n, &x);
@@ -126,11 +134,12 @@ void Learner::Prepare(const SegmentBatch& b, UpdateStats* stats) {
   }
 
   reward_scaler_.Apply(b, &rewards_);
+  const double gamma = CurrentGamma();
   adv_.resize(N);
   ret_.resize(N);
   for (int s = 0; s < S; ++s) {
     const int o = s * T;
-    Gae(T, config_.gamma(), config_.gae_lambda(), rewards_.data() + o, values_.data() + o,
+    Gae(T, gamma, config_.gae_lambda(), rewards_.data() + o, values_.data() + o,
         b.terminated.data() + o, b.truncated.data() + o, boot_values_.data() + o, ws.output()(0, s),
         adv_.data() + o, ret_.data() + o);
   }

@@ -77,6 +77,9 @@ class Learner {
   // Update changes step by step), else learning_rate, with anneal_learning_rate annealed linearly
   // to final_learning_rate_fraction of it at total_iterations, and kept there.
   double CurrentLearningRate() const;
+  // The discount the next Update's advantages use: learn.gamma, or on learn.gamma_ramp_iterations
+  // the ramp's value at this iteration.
+  double CurrentGamma() const;
   // V(s) for n observations (row-major n x kObsDim) with the current normaliser.
   void Values(const double* obs, int n, double* values);
 

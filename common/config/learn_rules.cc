@@ -43,6 +43,15 @@ RuleSet LearnRules() {
   r.InRange("learn.hard_start_fraction", G(l.hard_start_fraction()), 0, 0.5);
   r.InRange("learn.hard_start_pool_size", G(l.hard_start_pool_size()), 1, 1e6);
   r.InRange("learn.hard_start_max_replays", G(l.hard_start_max_replays()), 1, 1000);
+  r.InRange("learn.gamma_ramp_iterations", G(l.gamma_ramp_iterations()), 0, 1e9);
+  r.Add(
+      "learn.gamma_initial", G(l.gamma_initial()),
+      [](const RunConfig& c) {
+        const LearnConfig& l = c.learn();
+        return l.gamma_initial() >= 0 && l.gamma_initial() < 1 &&
+               (l.gamma_ramp_iterations() == 0 || l.gamma_initial() <= l.gamma());
+      },
+      "must be in [0, 1), and at most learn.gamma when learn.gamma_ramp_iterations > 0");
   r.InRange("learn.start_curriculum_iterations", G(l.start_curriculum_iterations()), 0, 1e9);
   r.Add(
       "learn.start_curriculum_initial_scale", G(l.start_curriculum_initial_scale()),

@@ -251,6 +251,12 @@ const std::vector<Row>& Rows() {
       {"learn.start_curriculum_iterations", "1000000001", "1000000000"},
       {"learn.start_curriculum_initial_scale", "0", "1e-6"},
       {"learn.start_curriculum_initial_scale", "1.01", "1"},
+      {"learn.gamma_ramp_iterations", "-1", "0"},
+      {"learn.gamma_ramp_iterations", "1000000001", "1000000000"},
+      {"learn.gamma_initial", "-0.1", "0"},
+      {"learn.gamma_initial", "1", "0.999"},
+      // with a ramp, at most gamma
+      {"learn.gamma_initial", "0.951", "0.95", "learn { gamma: 0.95 gamma_ramp_iterations: 10 }"},
       {"learn.desired_kl", "-0.01", "0"},
       // only for PPO: A2C refuses any desired KL but 0
       {"learn.desired_kl", "0.01", "0", "learn { algorithm: ALGORITHM_A2C }"},

@@ -13,6 +13,8 @@ inline void SetLaterLearnDefaults(config::LearnConfig* l) {
   l->set_hard_start_max_replays(3);
   l->set_start_curriculum_iterations(0);
   l->set_start_curriculum_initial_scale(0.5);
+  l->set_gamma_ramp_iterations(0);
+  l->set_gamma_initial(0.99);
   l->set_desired_kl(0);
   l->set_learning_rate_min(1e-5);
   l->set_learning_rate_max(1e-2);

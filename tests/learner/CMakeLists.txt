@@ -5,6 +5,7 @@ if(TRUAV_BUILD_TESTS)
     checkpoint_test.cc
     compat_test.cc
     gae_test.cc
+    gamma_ramp_test.cc
     learner_gae_test.cc
     reward_scaler_test.cc
     gradient_test.cc
