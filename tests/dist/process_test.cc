@@ -138,7 +138,11 @@ TEST(DistProcessTest, LateActorReceivesTheCurrentWeightsAtOnce) {
   const int domain = 61;
   const std::string tag = "t201_" + std::to_string(getpid());
   TempDir dir("late");
-  const std::string config = testing::WriteConfig(dir, "dist { max_iterations: 100000 }");
+  // The learner publishes its weights again only after waiting weights_wait_timeout_s with
+  // nothing arriving: at 120 s, not within this test, so the late actor can only start from the
+  // sample the topic keeps for late joiners.
+  const std::string config =
+      testing::WriteConfig(dir, "dist { max_iterations: 100000 weights_wait_timeout_s: 120 }");
   proc::Supervisor sup;
   ASSERT_TRUE(sup.Start({"learner", testing::Learner(config, dir.path(), domain, tag),
                          dir / "learner.log", false})
