@@ -47,6 +47,9 @@ if(TRUAV_FUZZ)
 endif()
 option(TRUAV_BUILD_TESTS "Build the tests (tests/, GoogleTest)" ON)
 option(TRUAV_BUILD_BENCHMARKS "Build the benchmarks (tests/*/*_bench.cc, Google Benchmark)" ON)
+# The Python module truav (common/python, pybind11), built where pybind11 and the Python headers
+# are found.
+option(TRUAV_PYTHON "Build the Python module truav (needs pybind11-dev, python3-dev)" ON)
 # CI turns warnings into errors, so that the next real warning is seen.
 option(TRUAV_WERROR "Treat compiler warnings as errors" OFF)
 

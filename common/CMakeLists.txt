@@ -16,3 +16,4 @@ add_subdirectory(dds)      # truav_dds: the DDS transport shared by actor and le
 add_subdirectory(proc)     # truav_proc: process start-up and child supervision
 add_subdirectory(launch)   # truav_launch: truav-launch, one command for a whole run
 add_subdirectory(monitor)  # truav_monitor: truav-monitor, a run's live state
+add_subdirectory(python)   # truav_python: the Python module truav (TRUAV_PYTHON)

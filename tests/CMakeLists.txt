@@ -45,6 +45,7 @@ if(TRUAV_BUILD_TESTS)
   add_subdirectory(dist)
   add_subdirectory(fuzz)
   add_subdirectory(deploy)   # the experiment pipeline's Python library and data files
+  add_subdirectory(python)   # the Python module truav and the PyTorch peer
 endif()
 add_subdirectory(learner)
 add_subdirectory(policy)
