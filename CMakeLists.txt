@@ -50,6 +50,10 @@ option(TRUAV_BUILD_BENCHMARKS "Build the benchmarks (tests/*/*_bench.cc, Google 
 # The Python module truav (common/python, pybind11), built where pybind11 and the Python headers
 # are found.
 option(TRUAV_PYTHON "Build the Python module truav (needs pybind11-dev, python3-dev)" ON)
+if(TRUAV_PYTHON)
+  # The module links truav's static libraries into a shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 # CI turns warnings into errors, so that the next real warning is seen.
 option(TRUAV_WERROR "Treat compiler warnings as errors" OFF)
 

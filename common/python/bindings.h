@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 
 #include <mutex>
+#include <string>
 
 #include "common/policy/policy.h"
 
@@ -13,6 +14,7 @@ namespace truav::python {
 // calls take turns on `mu` (taken with the GIL released).
 struct PyPolicy {
   policy::Policy policy;
+  std::string path;  // the file it was loaded from
   std::mutex mu;
 };
 

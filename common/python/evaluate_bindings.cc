@@ -126,16 +126,18 @@ void BindEvaluate(py::module_& m) {
           // Copied: the evaluation flies a policy of its own; the caller's stays usable.
           PyPolicy& p = controller.cast<PyPolicy&>();
           std::shared_ptr<policy::Policy> held;
+          // truav-eval's name for a policy (common/eval/eval_factory.cc).
+          const std::string name = "policy " + p.path;
           {
             py::gil_scoped_release release;
             std::lock_guard<std::mutex> lock(p.mu);
             held = std::make_shared<policy::Policy>(p.policy);
           }
-          factory = [held](const eval::EvalArgs&, const sim::SimParams&,
-                           const config::ControlConfig&, int)
+          factory = [held, name](const eval::EvalArgs&, const sim::SimParams&,
+                                 const config::ControlConfig&, int)
               -> StatusOr<std::unique_ptr<control::Controller>> {
             return std::unique_ptr<control::Controller>(
-                std::make_unique<policy::PolicyController>(*held, "ppo"));
+                std::make_unique<policy::PolicyController>(*held, name));
           };
         } else if (PyCallable_Check(controller.ptr())) {
           // The caller's argument keeps the callable alive for the call; references to it are

@@ -1,6 +1,7 @@
 // truav.Rng, truav.Policy and truav.load_policy: a trained policy (common/policy/policy.h) from
 // Python, with the actions truav-eval (mean) and truav-actor (sample) compute.
 #include <pybind11/numpy.h>
+#include <pybind11/stl.h>
 
 #include <cmath>
 #include <cstring>
@@ -115,6 +116,7 @@ observation (actions then of shape (4,)); every value finite.
             return py::make_tuple(actions, log_prob);
           },
           py::arg("obs"), py::arg("rng"))
+      .def_property_readonly("path", [](const PyPolicy& p) { return p.path; })
       .def_property_readonly("version", [](const PyPolicy& p) { return p.policy.version(); })
       .def_property_readonly("log_std",
                              [](const PyPolicy& p) {
@@ -133,6 +135,7 @@ observation (actions then of shape (4,)); every value finite.
       [](const std::string& path) {
         auto p = std::make_unique<PyPolicy>();
         p->policy = ValueOrThrow(policy::LoadAnyPolicy(path), "load_policy");
+        p->path = path;
         return p;
       },
       py::arg("path"), R"doc(

@@ -89,9 +89,10 @@ class SampleTest(unittest.TestCase):
         # Where the mean is inside (-1, 1), the sample mean is the policy's mean (it is clipped
         # only outside).
         mean = policy.mean(obs)[0]
-        inside = np.abs(mean) < 1 - 4 * std
+        inside = np.abs(mean) < 1
+        self.assertTrue(inside.any())
         np.testing.assert_allclose(a.mean(axis=0)[inside], mean[inside],
-                                   atol=4 * std[inside].max() / math.sqrt(20000) * 3)
+                                   rtol=0, atol=5 * std.max() / math.sqrt(20000))
         # log-densities of a diagonal Gaussian around the unclipped mean.
         mu = a.mean(axis=0)
         z = (a[:5] - mu) / std

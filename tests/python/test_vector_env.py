@@ -27,9 +27,8 @@ class ApiTest(unittest.TestCase):
         self.assertEqual(env.action_space.shape, (5, 4))
         np.testing.assert_array_equal(env.single_action_space.low, -np.ones(4))
         np.testing.assert_array_equal(env.single_action_space.high, np.ones(4))
-        self.assertEqual(str(env.metadata["autoreset_mode"]).split(".")[-1].split(":")[0],
-                         "SAME_STEP" if not isinstance(env.metadata["autoreset_mode"], str)
-                         else "SameStep")
+        mode = env.metadata["autoreset_mode"]
+        self.assertEqual(getattr(mode, "value", mode), "SameStep")
         obs, info = env.reset()
         self.assertEqual((obs.shape, obs.dtype), ((5, 12), np.float64))
         np.testing.assert_array_equal(info["episode_id"], np.arange(5))
@@ -130,7 +129,6 @@ class AutoresetTest(unittest.TestCase):
         firsts = truav.VectorEnv(PAPER, 64, seed=4).reset()[0]  # episode k's first observation
         a = np.full((n, 4), HOVERISH)
         for _ in range(400):
-            prev = obs
             obs, reward, terminated, truncated, info = env.step(a)
             steps += 1
             done = terminated | truncated
@@ -153,7 +151,6 @@ class AutoresetTest(unittest.TestCase):
             not_done = ~done
             np.testing.assert_array_equal(info["episode_id"][not_done], ids[not_done])
             ids = info["episode_id"].copy()
-            del prev
         self.assertGreater(finished, n)  # several episodes ended on every instance
 
     def test_pid_flies_to_truncation(self):
@@ -200,13 +197,13 @@ class TruavEvalAgreementTest(unittest.TestCase):
         crashes = 0
         for k, (final, length, terminated) in got.items():
             row = finals[k]
-            self.assertEqual(length, int(row["length_steps"]), f"episode {k}")
+            self.assertEqual(length, int(row["steps"]), f"episode {k}")
             self.assertEqual(terminated, row["survived"] == "0", f"episode {k}")
             crashes += terminated
-            for col, value in (("final_roll_deg", math.degrees(final[5])),
-                               ("final_pitch_deg", math.degrees(final[6])),
-                               ("final_yaw_deg", math.degrees(final[7])),
-                               ("final_y_m", final[0]), ("final_z_m", final[1])):
+            for col, value in (("roll_deg", math.degrees(final[5])),
+                               ("pitch_deg", math.degrees(final[6])),
+                               ("yaw_deg", math.degrees(final[7])),
+                               ("y_m", final[0]), ("z_m", final[1])):
                 # finals.csv has 6 significant digits.
                 self.assertAlmostEqual(value, float(row[col]), delta=1e-5 * abs(value) + 1e-9,
                                        msg=f"episode {k} {col}")
@@ -268,7 +265,7 @@ class RefusedInputTest(unittest.TestCase):
                 self.env.step(np.zeros((3, 4), dtype))
         with self.assertRaisesRegex(TypeError, "dtype"):
             self.env.step([["a"] * 4] * 3)
-        with self.assertRaisesRegex(TypeError, "must be an array"):
+        with self.assertRaisesRegex(TypeError, "dtype object"):
             self.env.step(object())
         for bad, word in ((np.nan, "nan"), (np.inf, "infinite"), (-np.inf, "infinite")):
             a = np.zeros((3, 4))
