@@ -129,7 +129,7 @@ def gae(rewards, values, next_value, final_values, terminated, truncated, gamma,
         nxt = next_value if t == T - 1 else values[t + 1]
         nxt = np.where(truncated[t], final_values[t], nxt)
         nxt = np.where(terminated[t], 0.0, nxt)
-        cont = 1.0 - (terminated[t] | truncated[t])
+        cont = (~(terminated[t] | truncated[t])).astype(rewards.dtype)
         delta = rewards[t] + gamma * nxt - values[t]
         last = delta + gamma * lam * cont * last
         adv[t] = last
