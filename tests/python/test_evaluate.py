@@ -34,10 +34,15 @@ class EvaluateTest(unittest.TestCase):
 
     def test_a_loaded_policy_is_truav_evals(self):
         policy = truav.load_policy(POLICY)
-        got = truav.evaluate(policy, DEFAULT, episodes=50, seed=2, batch=7)
+        got = truav.evaluate(policy, DEFAULT, episodes=50, seed=2)
         self.assert_same_results(got, cli_summary(self, "--policy", POLICY, "--config", DEFAULT,
                                                   "--episodes", "50", "--seed", "2"))
         self.assertGreater(got["success_rate"], 0.8)  # the committed policy flies
+        # Another batch: the same episodes (the network's float rounding may differ in the last
+        # digits of the statistics, not in the outcomes).
+        other = truav.evaluate(policy, DEFAULT, episodes=50, seed=2, batch=7)
+        for k in ("successes", "terminated", "failed_attitude", "failed_altitude"):
+            self.assertEqual(other[k], got[k], k)
 
     def test_a_callable_flies_as_the_policy_it_calls(self):
         policy = truav.load_policy(POLICY)
