@@ -5,8 +5,10 @@ batch (BM_BatchEnvStep/<envs>/0/0 of truav_env_bench: configs/paper.pbtxt, no di
 
 Python steps `envs` environments with one fixed action array (episodes crash and reset as in
 training); the rounds alternate between Python and C++ so that both see the same machine, and
-the best round of each is reported (env steps per second). The last line says whether Python
-reaches 1M env steps/s and half the C++ figure. --json prints the figures as JSON.
+the best round of each is reported. Figures are env steps per second of CPU time of the stepping
+process (Google Benchmark's items_per_second is per CPU second), which a busy machine disturbs
+less than wall time; the wall-time figures are printed beside them. The last line says whether
+Python reaches 1M env steps/s and half the C++ figure. --json prints the figures as JSON.
 """
 import argparse
 import json
@@ -34,20 +36,21 @@ def find(relative):
 
 
 def python_rate(config, envs, seconds):
+    """(env steps per CPU second, per wall second) of stepping from Python."""
     env = truav.VectorEnv(config, envs, seed=1)
     env.reset()
     actions = np.full((envs, truav.ACT_DIM), 0.6)  # a little below hover: they sink and reset
     for _ in range(50):
         env.step(actions)
     steps = 0
-    t0 = time.perf_counter()
+    c0, t0 = time.process_time(), time.perf_counter()
     while True:
         for _ in range(100):
             env.step(actions)
         steps += 100
-        elapsed = time.perf_counter() - t0
-        if elapsed >= seconds:
-            return steps * envs / elapsed
+        cpu = time.process_time() - c0
+        if cpu >= seconds:
+            return steps * envs / cpu, steps * envs / (time.perf_counter() - t0)
 
 
 def cpp_rate(binary, share, envs, seconds):
@@ -58,7 +61,9 @@ def cpp_rate(binary, share, envs, seconds):
     runs = json.loads(out)["benchmarks"]
     if not runs:
         raise SystemExit(f"truav.bench: {binary} has no benchmark BM_BatchEnvStep/{envs}/0/0")
-    return runs[0]["items_per_second"]
+    r = runs[0]
+    scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[r["time_unit"]]
+    return r["items_per_second"], envs / (r["real_time"] * scale)
 
 
 def main(argv=None):
@@ -80,20 +85,24 @@ def main(argv=None):
         ap.error(f"--cpp-bench: not an executable {a.cpp_bench!r} (build it: cmake --build build "
                  "--target truav_env_bench)")
     share = os.path.dirname(os.path.dirname(a.config))
-    py, cpp = [], []
+    py, cpp, py_wall, cpp_wall = [], [], [], []
     for _ in range(a.rounds):
-        py.append(python_rate(a.config, a.envs, a.seconds))
-        cpp.append(cpp_rate(a.cpp_bench, share, a.envs, a.seconds))
+        p, pw = python_rate(a.config, a.envs, a.seconds)
+        c, cw = cpp_rate(a.cpp_bench, share, a.envs, a.seconds)
+        py.append(p), py_wall.append(pw), cpp.append(c), cpp_wall.append(cw)
     best_py, best_cpp = max(py), max(cpp)
     ok = best_py >= 1e6 and best_py >= 0.5 * best_cpp
     result = {"envs": a.envs, "python_steps_per_s": py, "cpp_steps_per_s": cpp,
+              "python_steps_per_wall_s": py_wall, "cpp_steps_per_wall_s": cpp_wall,
               "best_python": best_py, "best_cpp": best_cpp, "ratio": best_py / best_cpp,
               "meets_targets": ok}
     if a.json:
         print(json.dumps(result, indent=2))
     else:
-        for k, (p, c) in enumerate(zip(py, cpp)):
-            print(f"round {k + 1}: python {p / 1e6:.3f} M env steps/s, C++ {c / 1e6:.3f} M")
+        for k in range(a.rounds):
+            print(f"round {k + 1}: python {py[k] / 1e6:.3f} M env steps per CPU s "
+                  f"({py_wall[k] / 1e6:.3f} M per wall s), C++ {cpp[k] / 1e6:.3f} M "
+                  f"({cpp_wall[k] / 1e6:.3f} M)")
         print(f"best: python {best_py / 1e6:.3f} M env steps/s, C++ BM_BatchEnvStep/{a.envs} "
               f"{best_cpp / 1e6:.3f} M, ratio {best_py / best_cpp:.2f}: targets (>= 1 M, >= 0.5) "
               f"{'met' if ok else 'NOT met'}")
