@@ -56,7 +56,7 @@ truav = {"wall_time_s": launch_s, "iterations": int(last["iteration"]),
          "env_steps": int(last["env_steps"]), "test_success_rate": truav_eval["success_rate"],
          "criterion": ({"iteration": crit["iteration"], "wall_time_s": crit["training_time_s"],
                         "env_steps": crit["env_steps"]} if crit and crit["met"] else None)}
-torch = {"wall_time_s": peer["wall_time_s"], "iterations": peer["iterations"],
+torch = {"wall_time_s": peer["wall_time_s"], "cpu_time_s": peer["cpu_time_s"], "iterations": peer["iterations"],
          "env_steps": peer["env_steps"], "test_success_rate": peer["test"]["success_rate"],
          "criterion": peer["criterion"]}
 ratio = (torch["criterion"]["wall_time_s"] / truav["criterion"]["wall_time_s"]

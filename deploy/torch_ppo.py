@@ -22,7 +22,7 @@ dist.stop_at_criterion.every_iterations iterations, the check counted in the wal
 learner does). Then it evaluates that policy with truav.evaluate on --test-episodes of
 --test-seed (truav-eval's evaluation, the same starts) and writes into --out: metrics.csv (one row
 per iteration), validation.csv (every check), summary.json (the test evaluation), result.json
-(iterations, env steps, wall time, time to the criterion or null).
+(iterations, env steps, wall and CPU time, time to the criterion or null).
 
 Usage: PYTHONPATH=build/python python3 deploy/torch_ppo.py --config configs/default.pbtxt \\
            --out runs/torch-ppo [--seconds 240] [--iterations N] [--threads 2]
@@ -189,13 +189,13 @@ def train(config, out, seconds=0.0, iterations=0, threads=0, test_episodes=1000,
     logp_buf, rew_buf, val_buf, fval_buf = (np.zeros((T, n), np.float32) for _ in range(4))
     term_buf, trunc_buf = np.zeros((T, n), bool), np.zeros((T, n), bool)
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     raw, _ = env.reset(seed=seed)
     norm.update(raw)
     obs = norm.normalize(raw)
     metrics = open(os.path.join(out, "metrics.csv"), "w", newline="")
     mw = csv.writer(metrics)
-    mw.writerow(["iteration", "env_steps", "wall_time_s", "learning_rate", "mean_return",
+    mw.writerow(["iteration", "env_steps", "wall_time_s", "cpu_time_s", "learning_rate", "mean_return",
                  "episodes", "policy_loss", "value_loss", "approx_kl", "clip_fraction"])
     validation = open(os.path.join(out, "validation.csv"), "w", newline="")
     vw = csv.writer(validation)
@@ -274,7 +274,7 @@ def train(config, out, seconds=0.0, iterations=0, threads=0, test_episodes=1000,
             if stop:
                 break
         wall = time.perf_counter() - t0
-        mw.writerow([it, it * batch, f"{wall:.3f}", f"{lr:.6g}",
+        mw.writerow([it, it * batch, f"{wall:.3f}", f"{time.process_time() - c0:.3f}", f"{lr:.6g}",
                      f"{np.mean(returns):.4f}" if returns else "", len(returns),
                      f"{pg_loss.item():.6g}", f"{v_loss.item():.6g}", f"{approx_kl.item():.6g}",
                      f"{np.mean(clipfracs):.4f}"])
@@ -295,6 +295,7 @@ def train(config, out, seconds=0.0, iterations=0, threads=0, test_episodes=1000,
                 result["criterion"] = {"iteration": it, "wall_time_s": wall, "env_steps": it * batch}
                 break
     result["wall_time_s"] = time.perf_counter() - t0
+    result["cpu_time_s"] = time.process_time() - c0  # of every thread of this process
     metrics.close()
     validation.close()
     torch.save({"agent": agent.state_dict(), "obs_mean": norm.mean, "obs_var": norm.var},

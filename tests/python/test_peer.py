@@ -88,7 +88,8 @@ class SmokeTest(unittest.TestCase):
         _, again = self.run_peer(config)
         rows_again = read_csv(os.path.join(_, "metrics.csv"))
         for a, b in zip(rows, rows_again):
-            a.pop("wall_time_s"), b.pop("wall_time_s")
+            for clock in ("wall_time_s", "cpu_time_s"):
+                a.pop(clock), b.pop(clock)
             self.assertEqual(a, b)
 
 
