@@ -61,8 +61,12 @@ torch = {"wall_time_s": peer["wall_time_s"], "cpu_time_s": peer["cpu_time_s"], "
          "criterion": peer["criterion"]}
 ratio = (torch["criterion"]["wall_time_s"] / truav["criterion"]["wall_time_s"]
          if truav["criterion"] and torch["criterion"] else None)
+# Met by truav only: the peer's time is at least its whole run.
+at_least = (torch["wall_time_s"] / truav["criterion"]["wall_time_s"]
+            if truav["criterion"] and not torch["criterion"] else None)
 result = {"config": config, "test": {"seed": 0, "episodes": 1000}, "truav": truav,
-          "torch_ppo": torch, "time_to_criterion_ratio": ratio}
+          "torch_ppo": torch, "time_to_criterion_ratio": ratio,
+          "time_to_criterion_ratio_at_least": at_least}
 json.dump(result, open(os.path.join(out, "head_to_head.json"), "w"), indent=2)
 def when(c):
     return "not met" if c is None else f"{c['wall_time_s']:.0f} s (iteration {c['iteration']})"
@@ -72,8 +76,13 @@ for name, r in (("truav (truav-launch, DDS)", truav), ("PyTorch PPO peer", torch
     lines.append(f"| {name} | {r['wall_time_s']:.0f} s | {r['iterations']} | {r['env_steps']:,} | "
                  f"{100 * r['test_success_rate']:.1f} % | {when(r['criterion'])} |")
 lines.append("")
-lines.append("time to criterion, peer / truav: " + ("n/a (not met by both)" if ratio is None
-                                                    else f"{ratio:.1f}x"))
+if ratio is not None:
+    lines.append(f"time to criterion, peer / truav: {ratio:.1f}x")
+elif at_least is not None:
+    lines.append(f"time to criterion, peer / truav: more than {at_least:.1f}x (the peer did not "
+                 f"meet it in {torch['wall_time_s']:.0f} s)")
+else:
+    lines.append("time to criterion, peer / truav: not known (truav did not meet it)")
 open(os.path.join(out, "head_to_head.md"), "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))
 EOF
