@@ -18,8 +18,8 @@ struct PyPolicy {
   std::mutex mu;
 };
 
-void BindVectorEnv(pybind11::module_& m);   // vector_env.cc: VectorEnv, PidController
-void BindPolicy(pybind11::module_& m);      // policy_bindings.cc: Rng, Policy, load_policy
-void BindEvaluate(pybind11::module_& m);    // evaluate_bindings.cc: evaluate, check_config
+void BindVectorEnv(pybind11::module_& m);  // vector_env.cc: VectorEnv, PidController
+void BindPolicy(pybind11::module_& m);     // policy_bindings.cc: Rng, Policy, load_policy
+void BindEvaluate(pybind11::module_& m);   // evaluate_bindings.cc: evaluate, check_config
 
 }  // namespace truav::python

@@ -29,9 +29,9 @@ StatusOr<config::RunConfig> LoadConfigArg(const std::string& config,
 
 void ThrowStatus(const Status& status, const std::string& where) {
   const std::string message = where.empty() ? status.message() : where + ": " + status.message();
-  PyErr_SetString(status.code() == StatusCode::kNotFound ? PyExc_FileNotFoundError
-                                                         : PyExc_ValueError,
-                  message.c_str());
+  PyErr_SetString(
+      status.code() == StatusCode::kNotFound ? PyExc_FileNotFoundError : PyExc_ValueError,
+      message.c_str());
   throw py::error_already_set();
 }
 

@@ -42,20 +42,19 @@ class CallableController : public control::Controller {
     py::array raw = py::array::ensure(result);
     const std::string where = "evaluate: the controller's actions";
     if (!raw || raw.dtype().kind() != 'f') {
-      throw py::type_error(where + " must be a floating point array of shape (" +
-                           std::to_string(n) + ", 4) (got " +
-                           (raw ? "dtype " + std::string(py::str(raw.dtype()))
-                                : std::string(py::str(py::type::handle_of(result).attr(
-                                      "__name__")))) +
-                           ")");
+      throw py::type_error(
+          where + " must be a floating point array of shape (" + std::to_string(n) + ", 4) (got " +
+          (raw ? "dtype " + std::string(py::str(raw.dtype()))
+               : std::string(py::str(py::type::handle_of(result).attr("__name__")))) +
+          ")");
     }
     if (raw.ndim() != 2 || raw.shape(0) != n || raw.shape(1) != sim::kActDim) {
       std::string shape;
       for (py::ssize_t d = 0; d < raw.ndim(); ++d) {
         shape += (d ? ", " : "") + std::to_string(raw.shape(d));
       }
-      throw py::value_error(where + " have shape (" + shape + "), expected (" +
-                            std::to_string(n) + ", " + std::to_string(sim::kActDim) + ")");
+      throw py::value_error(where + " have shape (" + shape + "), expected (" + std::to_string(n) +
+                            ", " + std::to_string(sim::kActDim) + ")");
     }
     auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
     const double* p = a.data();
@@ -134,8 +133,8 @@ void BindEvaluate(py::module_& m) {
             held = std::make_shared<policy::Policy>(p.policy);
           }
           factory = [held, name](const eval::EvalArgs&, const sim::SimParams&,
-                                 const config::ControlConfig&, int)
-              -> StatusOr<std::unique_ptr<control::Controller>> {
+                                 const config::ControlConfig&,
+                                 int) -> StatusOr<std::unique_ptr<control::Controller>> {
             return std::unique_ptr<control::Controller>(
                 std::make_unique<policy::PolicyController>(*held, name));
           };

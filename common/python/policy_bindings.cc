@@ -38,8 +38,8 @@ py::array_t<double> ObsArg(const py::object& obs, const std::string& where, bool
       shape += (d ? ", " : "") + std::to_string(raw.shape(d));
     }
     throw py::value_error(where + ": obs have shape (" + shape + "), expected (n, " +
-                          std::to_string(sim::kObsDim) + ") or (" +
-                          std::to_string(sim::kObsDim) + ",)");
+                          std::to_string(sim::kObsDim) + ") or (" + std::to_string(sim::kObsDim) +
+                          ",)");
   }
   auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
   const double* p = a.data();

@@ -97,8 +97,7 @@ py::tuple VectorEnv::Step(const py::object& actions) {
   if (!raw) {
     throw py::type_error(std::string(where) + ": actions must be an array of shape (" +
                          std::to_string(num_envs_) + ", 4) (got " +
-                         std::string(py::str(py::type::handle_of(actions).attr("__name__"))) +
-                         ")");
+                         std::string(py::str(py::type::handle_of(actions).attr("__name__"))) + ")");
   }
   if (raw.dtype().kind() != 'f' || (raw.dtype().itemsize() != 8 && raw.dtype().itemsize() != 4)) {
     throw py::type_error(std::string(where) + ": actions have dtype " +
@@ -115,9 +114,8 @@ py::tuple VectorEnv::Step(const py::object& actions) {
   const size_t count = static_cast<size_t>(num_envs_) * sim::kActDim;
   for (size_t k = 0; k < count; ++k) {
     if (!std::isfinite(act[k])) {
-      throw py::value_error(std::string(where) + ": actions[" +
-                            std::to_string(k / sim::kActDim) + ", " +
-                            std::to_string(k % sim::kActDim) + "] is " +
+      throw py::value_error(std::string(where) + ": actions[" + std::to_string(k / sim::kActDim) +
+                            ", " + std::to_string(k % sim::kActDim) + "] is " +
                             (std::isnan(act[k]) ? "nan" : "infinite") +
                             ": actions must be finite (values outside [-1, 1] are clipped)");
     }
@@ -176,7 +174,8 @@ void VectorEnv::Close() {
 }
 
 PidController::PidController(VectorEnv* env)
-    : env_(env), pid_(env->params(), control::PidGains{}, env->num_envs()),
+    : env_(env),
+      pid_(env->params(), control::PidGains{}, env->num_envs()),
       episode_(env->num_envs(), 0) {}
 
 py::array_t<double> PidController::Act() {

@@ -59,13 +59,13 @@ class VectorEnv {
   // The lock, taken with the GIL released (so that no thread waits for it holding the GIL).
   std::unique_lock<std::mutex> Lock();
   void CheckOpen(const char* where) const;  // lock held
-  void Rebuild(uint64_t seed);  // lock held
-  pybind11::tuple Observation();  // (obs, info) of the current state; lock held, GIL held
+  void Rebuild(uint64_t seed);              // lock held
+  pybind11::tuple Observation();            // (obs, info) of the current state; lock held, GIL held
 
   sim::SimParams params_;
   int num_envs_;
-  uint64_t seed_;      // the seed the current episodes were drawn with
-  uint64_t seeded_;    // the seed of the constructor or of the last reset(seed=s)
+  uint64_t seed_;        // the seed the current episodes were drawn with
+  uint64_t seeded_;      // the seed of the constructor or of the last reset(seed=s)
   uint64_t resets_ = 0;  // reset() calls without a seed since seeded_ was set
   bool closed_ = false;
   uint64_t generation_ = 0;
