@@ -553,14 +553,15 @@ int ClearDefaulted(google::protobuf::Message* m) {
 // Every default parses and passes the rules: the config of every section and every disturbance
 // part (configs/robust_full.pbtxt), each defaulted field left out, upgrades to a valid config whose
 // fields hold the schema's defaults. robust_full bases default.pbtxt, which sets
-// learn.hard_start_fraction (schema default 0): it is reset to 0 first, so that every defaulted
-// field holds its default.
+// learn.hard_start_fraction and hard_start_max_replays (schema defaults 0 and 3): they are reset
+// first, so that every defaulted field holds its default.
 TEST(ConfigSchema, EveryDefaultParsesAndPassesTheRules) {
   auto loaded = LoadRunConfig("configs/robust_full.pbtxt", {"sim", "learn", "dist"});
   ASSERT_TRUE(loaded.ok()) << loaded.message();
   RunConfig full = loaded.value();
   ASSERT_TRUE(full.sim().disturbances().has_randomisation());
   full.mutable_learn()->set_hard_start_fraction(0);
+  full.mutable_learn()->set_hard_start_max_replays(3);
   RunConfig cleared = full;
   ASSERT_GE(ClearDefaulted(&cleared), 1);
   EXPECT_FALSE(ValidateRunConfig(cleared, {"sim", "learn", "dist"}, "cleared").ok());
