@@ -9,7 +9,7 @@
 // -2 k ly c + (k^2 - ly^2) s never vanishes on [0, pi/2]); My fixes R - c F; what remains is one
 // scalar, F, that sets the force in the body x-z plane along the line Fx = s F, Fz = 2 c F + My/lx.
 //
-// Priority when the motors cannot give everything (MODEL.md): pitch moment first, then roll and
+// Priority when the motors cannot give all (docs/model.md): pitch moment first, then roll and
 // yaw (scaled together, keeping their ratio), and F last, chosen by weighted least squares of the
 // (Fx, Fz) request and clipped to the interval the motor limits leave. So saturation gives up
 // forward force and collective thrust, never the moments, while moments are feasible at all.

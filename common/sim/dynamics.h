@@ -1,7 +1,7 @@
 // The tilt-rotor's equations of motion (paper Eq. 1-5), written once as templates over T = double
 // (one instance) or T = Packet (kLanes instances in SIMD registers).
 //
-// Frames (../shared/MODEL.md): world W is x forward, y left, z up; body B is FLU. The attitude is
+// Frames (docs/model.md): world W is x forward, y left, z up; body B is FLU. The attitude is
 // the unit quaternion q_WB (body to world). Positive pitch (rotation about +y_B) is nose DOWN.
 // Aerodynamic coefficients use the usual FRD convention; AeroWrench converts at its boundary.
 #pragma once

@@ -42,7 +42,7 @@ struct RewardInput {
   T transition_end;
 };
 
-// Squared norms throughout (MODEL.md). f(i_t) = 1 + 0.5 i_t / pi for REWARD_PROPOSED and
+// Squared norms throughout (docs/model.md). f(i_t) = 1 + 0.5 i_t / pi for REWARD_PROPOSED and
 // REWARD_TRUAV, 1 for REWARD_STANDARD, which also drops the c_da term. The action terms see the
 // throttle u = (a + 1) / 2 in [0, 1]^4 (u = 0 is no thrust), not the raw a. The hold terms are
 // REWARD_TRUAV's own and 0 for the other variants.

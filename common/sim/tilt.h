@@ -1,4 +1,4 @@
-// Tilt schedules of Eq. 12 with MODEL.md's corrections, scaled so that each reaches pi/2 at
+// Tilt schedules of Eq. 12 with docs/model.md's corrections, scaled so that each reaches pi/2 at
 // `duration_s` (4 s in the paper, where the printed constants apply exactly), clamped to [0, pi/2].
 #pragma once
 

@@ -109,7 +109,7 @@ TEST(BatchEnv, EachTerminationBoundEndsTheEpisodeOnItsOwn) {
     std::array<double, 4> action;
     std::function<bool(const double* obs)> crossed;
   };
-  const double hover = 2 * 0.83 - 1;  // about hover throttle (MODEL.md: 1.2 W of thrust)
+  const double hover = 2 * 0.83 - 1;  // about hover throttle (docs/model.md: 1.2 W)
   const std::vector<Case> cases = {
       {"z_max",
        [](config::Bounds* b) { b->set_z_max_m(5.3); },

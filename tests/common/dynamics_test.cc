@@ -1,4 +1,4 @@
-// The equations of motion against the paper's equations and MODEL.md's numbers.
+// The equations of motion against the paper's equations and docs/model.md's numbers.
 #include "common/sim/dynamics.h"
 
 #include <gtest/gtest.h>
@@ -109,7 +109,7 @@ TEST(AeroWrench, PitchStiffnessRestores) {
 }
 
 TEST(AeroWrench, LevelCruiseAt10MetresPerSecondMatchesModelTrim) {
-  // MODEL.md: Q S = 30.6 N; wing alpha 6 deg gives CL = 0.57, lift 17.4 N = 0.89 W, Cm about 0,
+  // docs/model.md: Q S = 30.6 N; wing alpha 6 deg gives CL = 0.57, lift 17.4 N = 0.89 W, Cm ~0,
   // drag about 1.6 N.
   const SimParams p = PaperParams();
   const Wrench<double> w = AeroWrench<double>(p, 10.0, 0.0, 0.0, 0, 0, 0);
@@ -125,7 +125,7 @@ TEST(AeroWrench, LevelCruiseAt10MetresPerSecondMatchesModelTrim) {
 }
 
 TEST(AeroWrench, StallCapsLiftNearFourteenDegrees) {
-  // MODEL.md: CL_max about 1.07 at 14 deg (wing alpha), stall speed 7.7 m/s.
+  // docs/model.md: CL_max about 1.07 at 14 deg (wing alpha), stall speed 7.7 m/s.
   const SimParams p = PaperParams();
   const double V = 10, qs = 0.5 * 1.225 * V * V * p.aero.wing_area_m2();
   double best_cl = 0, best_alpha = 0;
@@ -175,7 +175,7 @@ TEST(Atan2, MatchesLibmEverywhere) {
   for (int l = 0; l < kLanes; ++l) EXPECT_NEAR(r[l], std::atan2(y[l], x[l]), 2e-13);
 }
 
-// The motor lag T' = (cmd - T) / tau with MODEL.md's tau = 0.033 s: a step in the command gives
+// The motor lag T' = (cmd - T) / tau with docs/model.md's tau = 0.033 s: a command step gives
 // T(t) = cmd (1 - exp(-t / tau)), as the integrator steps it (RK4 at the control substep).
 TEST(MotorLag, StepResponseIsFirstOrderWithTheModelsTimeConstant) {
   const SimParams p = PaperParams();
@@ -246,7 +246,7 @@ TEST(Wind, AerodynamicsSeeTheAirRelativeVelocity) {
 }
 
 // The lateral derivatives at one state, against hand values: V = 10 m/s, sideslip 0.1 rad, no
-// rates, Q S = 0.5 * 1.225 * 10^2 * 0.5 = 30.625 N, b = 1.6 m, and MODEL.md's CY_beta -0.2,
+// rates, Q S = 0.5 * 1.225 * 10^2 * 0.5 = 30.625 N, b = 1.6 m, and docs/model.md's CY_beta -0.2,
 // Cl_beta -0.06, Cn_beta 0.03, Cn_r -0.06. In FRD: Y = Q S CY_beta beta, L = Q S b Cl_beta beta,
 // N = Q S b Cn_beta beta (+ Q S b^2 / (2 V) Cn_r r); FLU flips y and z.
 TEST(AeroWrench, SideslipDerivativesMatchHandValues) {
@@ -318,7 +318,7 @@ TEST(Euler, RoundTripsThroughQuaternion) {
   EXPECT_LT(R.r20, 0.0);
 }
 
-// R_WB of MODEL.md's ZYX convention, R = Rz(yaw) Ry(pitch) Rx(roll), written out by hand (not
+// R_WB of docs/model.md's ZYX convention, R = Rz(yaw) Ry(pitch) Rx(roll), written out by hand (not
 // through the code under test): single rotations by 90 deg, a yaw-then-pitch pair that an XYZ
 // order would get wrong, and a general case against the closed form.
 TEST(Euler, RotationMatchesTheZyxConventionWrittenOut) {

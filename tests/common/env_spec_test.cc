@@ -51,7 +51,7 @@ TEST(Observation, AHandBuiltStateGivesEq10) {
   for (int k = 0; k < kObsDim; ++k) EXPECT_NEAR(o[k], expected[k], 1e-12) << "component " << k;
 }
 
-// R_WB of ZYX Euler angles, written out (MODEL.md: R = Rz(yaw) Ry(pitch) Rx(roll)).
+// R_WB of ZYX Euler angles, written out (docs/model.md: R = Rz(yaw) Ry(pitch) Rx(roll)).
 std::array<double, 9> Zyx(double roll, double pitch, double yaw) {
   const double cf = std::cos(roll), sf = std::sin(roll), ct = std::cos(pitch), st = std::sin(pitch),
                cp = std::cos(yaw), sp = std::sin(yaw);

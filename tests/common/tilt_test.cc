@@ -1,4 +1,4 @@
-// Tilt schedules of Eq. 12 (with MODEL.md's corrections).
+// Tilt schedules of Eq. 12 (with docs/model.md's corrections).
 #include "common/sim/tilt.h"
 
 #include <gtest/gtest.h>
@@ -28,7 +28,7 @@ TEST(Tilt, EveryScheduleIsMonotoneFromZeroToHalfPiAtFourSeconds) {
   }
 }
 
-// Eq. 12 as corrected in MODEL.md, at several times, against values computed by hand:
+// Eq. 12 as corrected in docs/model.md, at several times, against values computed by hand:
 // linear 0.125 pi t, power 0.1984 t^1.5, sine 0.5 pi sin(0.125 pi t), quadratic 0.03125 pi t^2,
 // each clamped to [0, pi/2] (power passes pi/2 just before 4 s: 0.1984 * 8 = 1.5872).
 TEST(Tilt, Eq12AtSeveralTimesMatchesHandValues) {
