@@ -3,7 +3,8 @@
 test set, and how long did training take to meet it on the validation set?
 
 Reads RUN/criterion.json (written by the learner, dist.stop_at_criterion) and RUN/eval/summary.json
-(truav-eval on the test seed). Prints the test result, then one last line with the verdict.
+(truav-eval on the test seed, which judges the same criterion and writes its verdict there:
+this script does not judge again). Prints the test result, then one last line with the verdict.
 Exit 0 whether or not the criterion is met (and when the run had no criterion: no
 criterion.json); 1 when a file is malformed or eval/summary.json is missing.
 
@@ -53,16 +54,10 @@ def main():
               "dist.stop_at_criterion.every_iterations 0 (no criterion.json)")
         return
     try:
-        c = crit["criterion"]
+        test_ok, bar = stats.test_verdict(summary)
     except KeyError as e:
-        sys.exit(f"{crit_path}: lacks {e}")
-    try:
-        bar = (f">= {100 * c['min_success_rate']:g} % success, mean |final angle| < "
-               f"{c['max_mean_abs_angle_deg']:g} deg, mean speed in [{c['min_mean_speed_m_s']:g}, "
-               f"{c['max_mean_speed_m_s']:g}] m/s")
-        test_ok = stats.meets_test_criterion(success, angles, speed, c)
-    except KeyError as e:
-        sys.exit(f"{crit_path}: criterion lacks {e}")
+        sys.exit(f"{run}/eval/summary.json: no criterion verdict (lacks {e}): evaluate with the "
+                 "run's config.pbtxt, whose dist section holds the criterion")
     # training_time_s: the learner time over every process of the run; a criterion.json written
     # before the learner recorded it has only this process's wall time.
     if "training_time_s" in crit:

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "common/eval/criterion.h"
 #include "common/eval/episode_stats.h"
 #include "common/eval/evaluate.h"
 #include "common/policy/policy_controller.h"
@@ -42,14 +43,7 @@ CriterionResult CriterionCheck::Check(const policy::Policy& policy, int to_beat)
   r.mean_abs_final_angle_deg = {sum.final_roll_deg().mean_abs(), sum.final_pitch_deg().mean_abs(),
                                 sum.final_yaw_deg().mean_abs()};
   r.mean_final_speed_m_s = sum.final_speed_m_s().mean();
-  bool angles_ok = true;
-  for (double a : r.mean_abs_final_angle_deg) {
-    angles_ok = angles_ok && a < criterion_.max_mean_abs_angle_deg();
-  }
-  r.met = !r.gave_up_early && r.episodes > 0 &&
-          r.success_rate >= criterion_.min_success_rate() - 1e-12 && angles_ok &&
-          r.mean_final_speed_m_s >= criterion_.min_mean_speed_m_s() &&
-          r.mean_final_speed_m_s <= criterion_.max_mean_speed_m_s();
+  r.met = !r.gave_up_early && eval::JudgeCriterion(sum, criterion_).met();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

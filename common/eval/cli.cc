@@ -13,6 +13,7 @@
 #include "common/config/load.h"
 #include "common/control/mpc_controller.h"
 #include "common/control/pid_controller.h"
+#include "common/eval/criterion.h"
 #include "common/eval/evaluate.h"
 #include "common/sim/tilt.h"
 
@@ -225,6 +226,9 @@ Status RunEval(const EvalArgs& a, const ControllerFactory& factory) {
   summary.set_wheelbase_scale(a.wheelbase_scale);
   summary.set_wall_time_s(wall_s);
   summary.set_episodes_per_s(records.size() / std::max(wall_s, 1e-9));
+  if (cfg.value().has_dist()) {
+    *summary.mutable_criterion() = JudgeCriterion(summary, cfg.value().dist().stop_at_criterion());
+  }
 
   google::protobuf::util::JsonPrintOptions json;
   json.add_whitespace = true;

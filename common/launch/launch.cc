@@ -133,19 +133,12 @@ int RunLaunch(const LaunchOptions& o) {
     spdlog::error("{}: cannot create: {}", logs.string(), ec.message());
     return 1;
   }
-  const bool has_checkpoint = fs::exists((fs::path(o.run_dir) / "checkpoint.bin").string(), ec);
-  if (o.resume != has_checkpoint) {
-    spdlog::error("{}: {}", (fs::path(o.run_dir) / "checkpoint.bin").string(),
-                  o.resume ? "--resume given but there is no checkpoint"
-                           : "the run directory already has a checkpoint; pass --resume to "
-                             "continue it or use a new run directory");
-    return 1;
-  }
   const std::string init_from =
       o.init_from.empty() ? "" : fs::absolute(o.init_from, ec).lexically_normal().string();
-  if (o.resume || !init_from.empty()) {
-    // Refuse a checkpoint the learner would refuse (and --resume with --init-from) before
-    // anything in the run dir changes: the learner program checks it (--check touches nothing).
+  {
+    // Refuse what the learner would refuse (a checkpoint to resume that is missing or unreadable,
+    // a checkpoint already there without --resume, --resume with --init-from) before anything in
+    // the run dir changes: the learner program decides (--check touches nothing).
     const std::string learner_bin =
         o.learner_bin.empty() ? DefaultExecutable("truav-learner") : o.learner_bin;
     std::vector<std::string> argv{learner_bin, "--check", "--config",    o.config_path,
@@ -155,7 +148,7 @@ int RunLaunch(const LaunchOptions& o) {
     StatusOr<int> checked = proc::RunToCompletion(argv);
     if (!checked.ok() || checked.value() != 0) {
       spdlog::error("{}: the learner refuses to {} this run{}", o.run_dir,
-                    o.resume ? "resume" : "warm-start",
+                    o.resume ? "resume" : (init_from.empty() ? "start" : "warm-start"),
                     checked.ok() ? " (see its message above)" : ": " + checked.message());
       return 1;
     }

@@ -10,6 +10,27 @@
 namespace truav::policy {
 namespace {
 
+// What the header says of each observation entry, in the order of sim::ObsIndex.
+constexpr const char* kObsLines[] = {
+    "y      position across the track, W, m (the target line is y = 0)",
+    "z      altitude, W, m (trained for a target of 5 m)",
+    "u      velocity along body x (forward), B, m/s",
+    "v      velocity along body y (left), B, m/s",
+    "w      velocity along body z (up), B, m/s",
+    "roll   ZYX Euler angles of B in W, rad: R_WB = Rz(yaw) Ry(pitch) Rx(roll);",
+    "pitch    pitch is positive NOSE DOWN (a rotation about +y, which points left)",
+    "yaw      yaw relative to the transition direction",
+    "p      body rate about body x, rad/s",
+    "q      body rate about body y (left), rad/s",
+    "r      body rate about body z (up), rad/s",
+    "i_t    tilt of the front rotors, rad: 0 thrust up (copter) .. pi/2 forward",
+};
+static_assert(sizeof kObsLines / sizeof kObsLines[0] == kObsDim && sim::kObsY == 0 &&
+                  sim::kObsZ == 1 && sim::kObsU == 2 && sim::kObsV == 3 && sim::kObsW == 4 &&
+                  sim::kObsRoll == 5 && sim::kObsPitch == 6 && sim::kObsYaw == 7 &&
+                  sim::kObsP == 8 && sim::kObsQ == 9 && sim::kObsR == 10 && sim::kObsTilt == 11,
+              "the exported header describes every observation entry in sim::ObsIndex's order");
+
 // A float literal that reads back as exactly v.
 std::string F(float v) {
   char buf[32];
@@ -61,22 +82,18 @@ StatusOr<std::string> ExportHeader(const Policy& policy, const ExportInfo& info)
     << info.name_space
     << "::Throttles(obs, throttle);\n"
        "//\n"
-       "// obs[12], in this order, SI units. Frames: world W with x along the transition\n"
-       "// direction (forward), y left, z up; body B with x forward, y left, z up (FLU).\n"
-       "//   obs[0]  y      position across the track, W, m (the target line is y = 0)\n"
-       "//   obs[1]  z      altitude, W, m (trained for a target of 5 m)\n"
-       "//   obs[2]  u      velocity along body x (forward), B, m/s\n"
-       "//   obs[3]  v      velocity along body y (left), B, m/s\n"
-       "//   obs[4]  w      velocity along body z (up), B, m/s\n"
-       "//   obs[5]  roll   ZYX Euler angles of B in W, rad: R_WB = Rz(yaw) Ry(pitch) Rx(roll);\n"
-       "//   obs[6]  pitch    pitch is positive NOSE DOWN (a rotation about +y, which points "
-       "left)\n"
-       "//   obs[7]  yaw      yaw relative to the transition direction\n"
-       "//   obs[8]  p      body rate about body x, rad/s\n"
-       "//   obs[9]  q      body rate about body y (left), rad/s\n"
-       "//   obs[10] r      body rate about body z (up), rad/s\n"
-       "//   obs[11] i_t    tilt of the front rotors, rad: 0 thrust up (copter) .. pi/2 forward\n"
-       "// From PX4's NED world and FRD body, with the transition heading as north: y = -(east\n"
+       "// obs["
+    << kObsDim
+    << "], in this order, SI units. Frames: world W with x along the transition\n"
+       "// direction (forward), y left, z up; body B with x forward, y left, z up (FLU).\n";
+  for (int i = 0; i < kObsDim; ++i) {
+    char index[8];
+    std::snprintf(index, sizeof index, "[%d]", i);
+    char line[160];
+    std::snprintf(line, sizeof line, "//   obs%-4s %s\n", index, kObsLines[i]);
+    o << line;
+  }
+  o << "// From PX4's NED world and FRD body, with the transition heading as north: y = -(east\n"
        "// offset), z = -down, (u, v, w) = (u, -v, -w) of FRD, roll = roll, pitch = -pitch,\n"
        "// yaw = -(yaw - heading), (p, q, r) = (p, -q, -r) of FRD.\n"
        "//\n"
@@ -96,8 +113,12 @@ StatusOr<std::string> ExportHeader(const Policy& policy, const ExportInfo& info)
        "namespace "
     << info.name_space
     << " {\n\n"
-       "inline constexpr int kObsDim = 12;\n"
-       "inline constexpr int kMotors = 4;\n\n"
+       "inline constexpr int kObsDim = "
+    << kObsDim
+    << ";\n"
+       "inline constexpr int kMotors = "
+    << kActDim
+    << ";\n\n"
        "// Observation normaliser: x = clamp((obs - kObsShift) * kObsScale, -kObsClip, "
        "kObsClip).\n";
   Array(o, "kObsShift", norm.shift().data(), kObsDim);

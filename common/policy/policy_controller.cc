@@ -4,9 +4,6 @@
 
 namespace truav::policy {
 
-static_assert(kObsDim == sim::kObsDim && kActDim == sim::kActDim,
-              "the policy acts on the environment's observation and action");
-
 PolicyController::PolicyController(Policy policy, std::string name)
     : policy_(std::move(policy)), name_(std::move(name)) {}
 

@@ -19,11 +19,6 @@ Vec3<T> BodyToWorld(const Rotation<T>& R, const T& x, const T& y, const T& z) {
 
 }  // namespace
 
-std::array<double, kObsDim> Observe(const State<double>& x, double tilt_rad) {
-  const Vec3<double> e = EulerFromQuaternion(x[kQw], x[kQx], x[kQy], x[kQz]);
-  return {x[kPy], x[kPz], x[kVx], x[kVy], x[kVz], e.x, e.y, e.z, x[kWx], x[kWy], x[kWz], tilt_rad};
-}
-
 BatchEnv::BatchEnv(const SimParams& params, const Options& options)
     : p_(params),
       opt_(options),
@@ -252,9 +247,8 @@ void BatchEnv::StepPacket(int base, const double* actions, StepResult* out) {
       out->reward_terms[static_cast<size_t>(i) * kRewardTerms + t] = terms[t][l];
       total += terms[t][l];
     }
-    double obs[kObsDim] = {x[kPy][l], x[kPz][l],     x[kVx][l],     x[kVy][l],
-                           x[kVz][l], in.euler.x[l], in.euler.y[l], in.euler.z[l],
-                           x[kWx][l], x[kWy][l],     x[kWz][l],     tilt_now[l]};
+    double obs[kObsDim];
+    sim::WriteObservation(x, in.euler, tilt_now, l, obs);
     dist_.Observe(i, obs, /*first=*/false);
     std::copy(obs, obs + kObsDim, obs_.begin() + static_cast<size_t>(i) * kObsDim);
 

@@ -8,6 +8,7 @@
 
 #include "common/sim/disturbances.h"
 #include "common/sim/dynamics.h"
+#include "common/sim/observation.h"
 #include "common/sim/reward.h"
 #include "common/sim/start_pool.h"
 
@@ -100,7 +101,6 @@ class BatchEnv {
   const StartPool& start_pool() const { return pool_; }
 
  private:
-  int Lanes() const { return cap_; }
   void StepPacket(int base, const double* actions, StepResult* out);
   void WriteObservation(int i);
   // Index of instance i's tilt table entry k (the table of its schedule).
@@ -127,8 +127,5 @@ class BatchEnv {
   std::vector<size_t> tilt_offset_;
   Disturbances dist_;
 };
-
-// The observation (Eq. 10) of a state at tilt i_t.
-std::array<double, kObsDim> Observe(const State<double>& x, double tilt_rad);
 
 }  // namespace truav::sim

@@ -12,6 +12,7 @@
 
 #include "common/random/episode_rng.h"
 #include "common/sim/dynamics.h"
+#include "common/sim/observation.h"
 
 namespace truav::sim {
 
@@ -26,9 +27,6 @@ enum Stream : uint64_t {
   kStreamTurbulence = 5,   // per step
   kStreamSensorNoise = 6,  // per step
 };
-
-inline constexpr int kObsDim = 12;  // (y, z, u, v, w, roll, pitch, yaw, p, q, r, i_t), Eq. 10
-inline constexpr int kActDim = 4;   // throttle of r1..r4
 
 // One Dryden component sampled at the control step: x' = Phi x + L n (n ~ N(0, I)), y = c . x,
 // the exact discretisation of the shaping filter, scaled so that var(y) = sigma^2. `p0` is the

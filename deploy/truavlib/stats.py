@@ -177,15 +177,15 @@ def meets_success_bar(success_rate, angles_deg, min_success=0.99, max_deg=2.0):
     return success_rate >= min_success and max(angles_deg) < max_deg
 
 
-def meets_test_criterion(success_rate, angles_deg, speed, criterion):
-    """deploy/verdict.py's test-set check against the learner's criterion (criterion.json):
-    success >= min_success_rate, every mean |final angle| < max_mean_abs_angle_deg and the mean
-    final speed within [min_mean_speed_m_s, max_mean_speed_m_s]. The success rate is compared
-    with a tolerance of 1e-12 (a rate printed and read back)."""
-    c = criterion
-    return (success_rate >= c["min_success_rate"] - 1e-12
-            and all(a < c["max_mean_abs_angle_deg"] for a in angles_deg)
-            and c["min_mean_speed_m_s"] <= speed <= c["max_mean_speed_m_s"])
+def test_verdict(summary):
+    """deploy/verdict.py's test-set verdict: (met, the bar in words) as truav-eval judged the run's
+    criterion (dist.stop_at_criterion) and wrote it into summary.json's "criterion". KeyError when
+    summary.json has no verdict (its config had no dist section)."""
+    c = summary["criterion"]
+    bar = (f">= {100 * c['min_success_rate']:g} % success, mean |final angle| < "
+           f"{c['max_mean_abs_angle_deg']:g} deg, mean speed in [{c['min_mean_speed_m_s']:g}, "
+           f"{c['max_mean_speed_m_s']:g}] m/s")
+    return bool(c["met"]), bar
 
 
 ROBUST_NOMINAL_SUCCESS = 0.99

@@ -92,14 +92,18 @@ class BarsTest(unittest.TestCase):
         self.assertFalse(stats.meets_success_bar(1.0, [0.1, 2.0, 0.1]))  # strictly below 2
         self.assertTrue(stats.meets_success_bar(0.95, [2.5, 0, 0], min_success=0.95, max_deg=3))
 
-    def test_test_set_criterion_of_verdict_py(self):
-        c = {"min_success_rate": 0.99, "max_mean_abs_angle_deg": 2, "min_mean_speed_m_s": 8,
-             "max_mean_speed_m_s": 12}
-        self.assertTrue(stats.meets_test_criterion(0.99 - 1e-13, [1, 1, 1], 8.0, c))
-        self.assertFalse(stats.meets_test_criterion(0.9899, [1, 1, 1], 10.0, c))
-        self.assertFalse(stats.meets_test_criterion(1.0, [1, 2, 1], 10.0, c))
-        self.assertFalse(stats.meets_test_criterion(1.0, [1, 1, 1], 12.01, c))
-        self.assertTrue(stats.meets_test_criterion(1.0, [1, 1, 1], 12.0, c))
+    def test_test_set_verdict_is_truav_evals(self):
+        bar = {"min_success_rate": 0.99, "max_mean_abs_angle_deg": 2, "min_mean_speed_m_s": 8,
+               "max_mean_speed_m_s": 12}
+        # The numbers would pass the bar: the verdict is the one summary.json carries.
+        summary = {"success_rate": 1.0, "criterion": dict(bar, met=False)}
+        met, text = stats.test_verdict(summary)
+        self.assertFalse(met)
+        self.assertEqual(text, ">= 99 % success, mean |final angle| < 2 deg, mean speed in [8, 12] m/s")
+        summary["criterion"]["met"] = True
+        self.assertTrue(stats.test_verdict(summary)[0])
+        with self.assertRaises(KeyError):
+            stats.test_verdict({"success_rate": 1.0})
 
     def test_robustness_bar_is_stricter_for_the_nominal_task(self):
         self.assertTrue(stats.meets_robustness_bar("mass_1.3", 0.95, [2.9, 1, 1]))
