@@ -6,7 +6,7 @@
 // strings, checked at compile time:
 //
 //   return Status::InvalidArgument("{}: learn.gamma must be in (0, 1] (got {})", path, gamma);
-//   RETURN_IF_ERROR(SaveConfig(config, path));
+//   RETURN_IF_ERROR(WriteFileAtomically(path, text));
 //   ASSIGN_OR_RETURN(Policy policy, LoadPolicy(path));
 #pragma once
 
@@ -61,10 +61,6 @@ class [[nodiscard]] Status {
   template <class... Args>
   static Status Internal(fmt::format_string<Args...> f, Args&&... args) {
     return Status(StatusCode::kInternal, fmt::format(f, std::forward<Args>(args)...));
-  }
-  // An error of `code` (not kOk) with a message built elsewhere.
-  static Status FromCode(StatusCode code, std::string message) {
-    return Status(code == StatusCode::kOk ? StatusCode::kInternal : code, std::move(message));
   }
 
   bool ok() const { return code_ == StatusCode::kOk; }

@@ -1,12 +1,16 @@
 // Typed DDS writers and readers for truav's four topics, with the same QoS on both sides:
 //
-//   topic                      reliability  durability       history           resources
-//   truav/<tag>/weights        reliable     transient-local  writer keep-last 1, reader
-//                                                            keep-last kWeightsReaderDepth
-//   truav/<tag>/segments       reliable     volatile         writer keep-last N, reader keep-all,
-//   bounded (options) truav/<tag>/actor_status   reliable     transient-local  keep-last 1/key   -
-//   (key actor_id) truav/<tag>/learner_metrics reliable    transient-local  keep-last 1/key   -
-//   (key run_tag)
+// clang-format off
+//   topic                        reliability durability      history
+//   truav/<tag>/weights          reliable    transient-local writer keep-last 1,
+//                                                            reader keep-last kWeightsReaderDepth
+//   truav/<tag>/segments         reliable    volatile        writer keep-last N (max_samples),
+//                                                            reader keep-all up to max_samples
+//   truav/<tag>/actor_status     reliable    transient-local keep-last 1 per key (actor_id);
+//                                                            reader: history_depth per key
+//   truav/<tag>/learner_metrics  reliable    transient-local keep-last 1 per key (run_tag);
+//                                                            reader: history_depth per key
+// clang-format on
 //
 // Weights: a late-joining actor receives the current policy at once. Segments: nothing is lost
 // while the learner keeps up; a writer never blocks on a reader that does not read (a stalled

@@ -21,12 +21,8 @@ namespace truav::proc {
 namespace {
 
 std::atomic<bool> g_stop{false};
-volatile sig_atomic_t g_signal = 0;
 
-void OnStopSignal(int sig) {
-  g_signal = sig;
-  g_stop.store(true);
-}
+void OnStopSignal(int) { g_stop.store(true); }
 
 }  // namespace
 
@@ -55,8 +51,6 @@ const std::atomic<bool>& InstallStopSignals() {
   sigaction(SIGTERM, &sa, nullptr);
   return g_stop;
 }
-
-int StopSignalNumber() { return g_signal; }
 
 StatusOr<RunIdentity> ResolveRun(const config::DistConfig& dist, std::optional<int> domain_flag,
                                  std::optional<std::string> tag_flag) {

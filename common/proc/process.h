@@ -22,11 +22,9 @@ int Fail(const std::string& message);
 // Sets spdlog's level from "trace", "debug", "info", "warn", "error" or "off"; error otherwise.
 Status SetLogLevel(const std::string& level);
 
-// Installs SIGINT and SIGTERM handlers that set the returned flag (and remember the signal).
-// The flag lives for the whole program. Call once, from main.
+// Installs SIGINT and SIGTERM handlers that set the returned flag. The flag lives for the whole
+// program. Call once, from main.
 const std::atomic<bool>& InstallStopSignals();
-// The signal that set the flag (0 if none yet).
-int StopSignalNumber();
 
 // The DDS domain and run tag of a run.
 struct RunIdentity {
