@@ -16,10 +16,10 @@ packages+=(${TRUAV_EXTRA_PACKAGES:-})
 "$ROOT/deploy/install_packages.sh" "${packages[@]}"
 
 # TRUAV_BUILD_DIR and TRUAV_CMAKE_ARGS (deploy/test.sh --sanitize sets both) choose another
-# build folder and configuration; the default is build/, Release.
+# build folder and configuration; the default is build/, Release. The arguments apply on every
+# call, to a folder configured before too, and those of an earlier call that are not given again
+# go back to their defaults (deploy/configure.sh).
 BUILD="${TRUAV_BUILD_DIR:-$ROOT/build}"
-if [[ ! -f "$BUILD/CMakeCache.txt" ]]; then
-  # shellcheck disable=SC2086
-  cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release ${TRUAV_CMAKE_ARGS:-}
-fi
+# shellcheck disable=SC2086
+"$ROOT/deploy/configure.sh" "$ROOT" "$BUILD" ${TRUAV_CMAKE_ARGS:-}
 cmake --build "$BUILD" -j "$(nproc)"
