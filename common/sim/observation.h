@@ -12,19 +12,19 @@ namespace truav::sim {
 
 // Index of each quantity in an observation (SI units; W is the world, B the body frame, FLU).
 enum ObsIndex : int {
-  kObsY = 0,   // y, position across the track in W (m)
-  kObsZ,       // z, altitude in W (m)
-  kObsU,       // u, velocity along body x in B (m/s)
-  kObsV,       // v, velocity along body y in B (m/s)
-  kObsW,       // w, velocity along body z in B (m/s)
-  kObsRoll,    // phi, ZYX Euler angles of B in W (rad); pitch is positive nose down
-  kObsPitch,   // theta
-  kObsYaw,     // psi
-  kObsP,       // p, body rates in B (rad/s)
-  kObsQ,       // q
-  kObsR,       // r
-  kObsTilt,    // i_t, tilt of the front rotors (rad): 0 thrust up .. pi/2 thrust forward
-  kObsDim      // the size of an observation
+  kObsY = 0,  // y, position across the track in W (m)
+  kObsZ,      // z, altitude in W (m)
+  kObsU,      // u, velocity along body x in B (m/s)
+  kObsV,      // v, velocity along body y in B (m/s)
+  kObsW,      // w, velocity along body z in B (m/s)
+  kObsRoll,   // phi, ZYX Euler angles of B in W (rad); pitch is positive nose down
+  kObsPitch,  // theta
+  kObsYaw,    // psi
+  kObsP,      // p, body rates in B (rad/s)
+  kObsQ,      // q
+  kObsR,      // r
+  kObsTilt,   // i_t, tilt of the front rotors (rad): 0 thrust up .. pi/2 thrust forward
+  kObsDim     // the size of an observation
 };
 inline constexpr int kActDim = 4;  // a_1..a_4 in [-1, 1], the throttles of r1..r4
 
@@ -54,8 +54,7 @@ void WriteObservation(const State<T>& x, const Vec3<T>& euler_rad, const T& tilt
 // The observation of a scalar state at tilt i_t.
 inline std::array<double, kObsDim> Observe(const State<double>& x, double tilt_rad) {
   std::array<double, kObsDim> obs;
-  WriteObservation(x, EulerFromQuaternion(x[kQw], x[kQx], x[kQy], x[kQz]), tilt_rad, 0,
-                   obs.data());
+  WriteObservation(x, EulerFromQuaternion(x[kQw], x[kQx], x[kQy], x[kQz]), tilt_rad, 0, obs.data());
   return obs;
 }
 
