@@ -247,8 +247,20 @@ std::string PolicySnapshotPath(const std::string& run_dir, int64_t iteration) {
   return (std::filesystem::path(run_dir) / "policies" / name).string();
 }
 
+Status RefuseOverDds(const config::LearnConfig& learn) {
+  if (learn.scale_rewards()) {
+    return Status::InvalidArgument(
+        "learn.scale_rewards: not supported with actors over DDS: the reward scaler keeps a "
+        "running return per batch row, and a batch of segments from actors is filled in arrival "
+        "order, so a row does not continue the stream of the row before it; set it to false (an "
+        "in-process run, whose row s is environment s, supports it)");
+  }
+  return Status::Ok();
+}
+
 StatusOr<learner::Learner> OpenLearner(const config::RunConfig& config, const std::string& run_dir,
                                        bool resume, const std::string& init_from) {
+  RETURN_IF_ERROR(RefuseOverDds(config.learn()));
   const std::string path = CheckpointPath(run_dir);
   std::error_code ec;
   const bool exists = std::filesystem::exists(path, ec);
@@ -281,6 +293,7 @@ StatusOr<learner::Learner> OpenLearner(const config::RunConfig& config, const st
 
 Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& options,
                   const LearnerIo& io, const std::atomic<bool>& stop) {
+  RETURN_IF_ERROR(RefuseOverDds(learner.config()));
   const dds::Clock& clock = io.clock ? *io.clock : dds::SystemClock::Instance();
   const std::filesystem::path dir(options.run_dir);
   // A resumed learner redoes the iterations after its checkpoint: their old rows go.

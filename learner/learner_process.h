@@ -80,11 +80,15 @@ std::string CheckpointPath(const std::string& run_dir);
 // <run-dir>/policies/policy-NNNNNNN.bin, the policy kept at `iteration` (7 digits, zero-padded).
 std::string PolicySnapshotPath(const std::string& run_dir, int64_t iteration);
 
+// Refuses the learn options the distributed learner cannot honour: learn.scale_rewards (a batch
+// from actors comes in arrival order, not stream by stream). OpenLearner and RunLearner call it.
+Status RefuseOverDds(const config::LearnConfig& learn);
+
 // The learner a run starts with: with resume, the one in <run-dir>/checkpoint.bin (which must
 // exist, load without error and match config.learn's networks; it is never modified on error);
 // without, a new one from config.learn, refusing a run dir that already has a checkpoint. With
 // `init_from` (a learner checkpoint; only without resume) the new learner is a warm start from
-// it (Learner::WarmStart).
+// it (Learner::WarmStart). Refuses what RefuseOverDds refuses.
 StatusOr<learner::Learner> OpenLearner(const config::RunConfig& config, const std::string& run_dir,
                                        bool resume, const std::string& init_from = "");
 

@@ -522,6 +522,26 @@ struct LoopRig {
   uint64_t segments_invalid = 0;  // what the transport's validation reports
 };
 
+// A batch from actors comes in arrival order, so learn.scale_rewards (a running return per
+// batch row) would mix streams: the distributed learner refuses it before it writes anything.
+TEST(LearnerProcessTest, RefusesScaledRewardsBeforeWritingAnything) {
+  config::RunConfig c = SmallConfig();
+  c.mutable_learn()->set_scale_rewards(true);
+  TempDir dir("scaled");
+  StatusOr<learner::Learner> opened = OpenLearner(c, dir.path(), false);
+  ASSERT_FALSE(opened.ok());
+  EXPECT_EQ(opened.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(opened.message().rfind("learn.scale_rewards: not supported with actors over DDS", 0),
+            0u)
+      << opened.message();
+  learner::Learner l(c.learn());
+  LoopRig rig(c);
+  const Status s = rig.RunLearner(l, dir.path(), 2);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument) << s.message();
+  EXPECT_EQ(l.iteration(), 0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "metrics.csv"));
+}
+
 TEST(LearnerProcessTest, TrainsCheckpointsAndResumesWithoutUsingASegmentTwice) {
   const config::RunConfig c = SmallConfig();
   TempDir dir("loop");
