@@ -205,8 +205,16 @@ StatusOr<Policy> Policy::FromProto(const learn::PolicyState& p) {
                                    kActDim);
   }
   std::vector<float> log_std(p.log_std().begin(), p.log_std().end());
-  for (float v : log_std) {
-    if (!std::isfinite(v)) return Status::InvalidArgument("policy.log_std: non-finite value");
+  for (size_t j = 0; j < log_std.size(); ++j) {
+    if (!std::isfinite(log_std[j])) {
+      return Status::InvalidArgument("policy.log_std[{}]: non-finite value", j);
+    }
+    if (std::abs(log_std[j]) > kMaxAbsLogStd) {
+      return Status::InvalidArgument(
+          "policy.log_std[{}]: {} is outside [-{}, {}] (the std would overflow or vanish in "
+          "float)",
+          j, log_std[j], kMaxAbsLogStd, kMaxAbsLogStd);
+    }
   }
   ASSIGN_OR_RETURN(ObsNormalizer norm, NormalizerFromProto(p.normalizer(), kObsDim, "policy"));
   // Finite actions for every observation: the normaliser clips (else observations of a physical

@@ -15,6 +15,11 @@
 
 namespace truav::policy {
 
+// The largest |log_std| a policy may have: sigma in [2e-9, 4.9e8]. Beyond about 88, exp
+// overflows float and every action drawn is infinite; a trained policy stays within a few units
+// of learn.initial_log_std (in [-5, 2]).
+inline constexpr float kMaxAbsLogStd = 20;
+
 class Policy {
  public:
   Policy() = default;
@@ -44,7 +49,8 @@ class Policy {
   uint64_t version() const { return version_; }
 
   learn::PolicyState ToProto() const;
-  // Refuses wrong dimensions, inconsistent sizes and non-finite values, naming the field.
+  // Refuses wrong dimensions, inconsistent sizes, non-finite values and a log_std beyond
+  // +-kMaxAbsLogStd, naming the field.
   static StatusOr<Policy> FromProto(const learn::PolicyState& proto);
 
  private:

@@ -127,6 +127,31 @@ TEST(Policy, LogProbIsTheGaussianDensityOfTheUnclippedSample) {
   EXPECT_GT(max_diff, 1e-2);
 }
 
+// A log_std beyond +-kMaxAbsLogStd is refused where a policy is loaded: at 89 exp overflows
+// float and every action drawn would be infinite. At the bound itself actions stay finite.
+TEST(Policy, FromProtoRefusesALogStdBeyondTheBound) {
+  const learn::PolicyState good = Learner(PaperLearn()).policy().ToProto();
+  for (float v : {89.0f, -45.0f, 20.01f, -20.01f}) {
+    learn::PolicyState p = good;
+    p.set_log_std(2, v);
+    StatusOr<policy::Policy> r = policy::Policy::FromProto(p);
+    ASSERT_FALSE(r.ok()) << v;
+    EXPECT_EQ(r.message().rfind("policy.log_std[2]: ", 0), 0u) << r.message();
+    EXPECT_NE(r.message().find("is outside [-20, 20]"), std::string::npos) << r.message();
+  }
+  for (float v : {20.0f, -20.0f}) {
+    learn::PolicyState p = good;
+    for (int j = 0; j < policy::kActDim; ++j) p.set_log_std(j, v);
+    StatusOr<policy::Policy> r = policy::Policy::FromProto(p);
+    ASSERT_TRUE(r.ok()) << r.message();
+    std::vector<double> obs(8 * policy::kObsDim, 0.5), a(8 * policy::kActDim), lp(8);
+    random::Rng rng(3);
+    r.value().Act(obs.data(), 8, rng, a.data(), lp.data());
+    for (double x : a) EXPECT_TRUE(std::isfinite(x)) << v;
+    for (double x : lp) EXPECT_TRUE(std::isfinite(x)) << v;
+  }
+}
+
 // The deterministic action is the network's output clipped to [-1, 1]: an output layer whose
 // biases are (3, -2.5, 0.4, -0.7) and whose weights are 0 gives (1, -1, 0.4, -0.7) for any
 // observation, twice the same.
