@@ -74,6 +74,16 @@ std::string DefaultExecutable(const std::string& name) {
 }
 
 int RunLaunch(const LaunchOptions& o) {
+  // The flags first: the run dir is used below (its name gives the run tag).
+  if (o.run_dir.empty()) {
+    spdlog::error("--run-dir: must not be empty (it would write into the current directory)");
+    return 1;
+  }
+  if (o.actors < 0 || o.actors > kMaxActors) {
+    spdlog::error("--actors: must be in [1, {}], or 0 for one per spare core (got {})", kMaxActors,
+                  o.actors);
+    return 1;
+  }
   StatusOr<config::RunConfig> config =
       config::LoadRunConfig(o.config_path, {"sim", "learn", "dist"});
   if (!config.ok()) {
@@ -103,14 +113,6 @@ int RunLaunch(const LaunchOptions& o) {
   // that truav-monitor --run-dir and a resume from that config find it.
   config.value().mutable_dist()->set_domain_id(run.value().domain_id);
   config.value().mutable_dist()->set_run_tag(run.value().run_tag);
-  if (o.run_dir.empty()) {
-    spdlog::error("--run-dir: must not be empty (it would write into the current directory)");
-    return 1;
-  }
-  if (o.actors < 0) {
-    spdlog::error("--actors: must be >= 1 (got {})", o.actors);
-    return 1;
-  }
   const int actors = o.actors > 0 ? o.actors : DefaultActorCount();
   {
     // Each actor makes envs_per_actor segments per policy version; an iteration uses num_envs.

@@ -9,10 +9,12 @@
 
 namespace truav::launch {
 
+inline constexpr int kMaxActors = 256;
+
 struct LaunchOptions {
   std::string config_path;
   std::string run_dir;
-  int actors = 0;                  // 0 = DefaultActorCount()
+  int actors = 0;                  // in [0, kMaxActors]; 0 = DefaultActorCount()
   std::optional<int> domain;       // overrides dist.domain_id
   std::optional<std::string> tag;  // overrides dist.run_tag
   bool resume = false;

@@ -19,8 +19,8 @@ int main(int argc, char** argv) {
   app.add_option("--config", o.config_path, "run config (.pbtxt)")->required();
   app.add_option("--run-dir", o.run_dir, "run directory (config.pbtxt, checkpoint, metrics, logs)")
       ->required();
-  app.add_option("--actors", o.actors, "actor processes (default: cores - 1, at least 1)")
-      ->check(CLI::Range(1, 256));
+  app.add_option("--actors", o.actors, "actor processes (default or 0: cores - 1, at least 1)")
+      ->check(CLI::Range(0, truav::launch::kMaxActors));
   app.add_option("--domain", o.domain, "DDS domain id (overrides dist.domain_id)");
   app.add_option("--tag", o.tag, "run tag (overrides dist.run_tag)");
   app.add_flag("--resume", o.resume, "continue from <run-dir>/checkpoint.bin");

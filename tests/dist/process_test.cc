@@ -366,8 +366,9 @@ TEST(DistProcessTest, LaunchRefusesBadArgumentsAndExitsWithTheLearnersCode) {
   std::vector<std::string> negative = LaunchArgs(config, dir / "neg", 68, tag);
   negative[6] = "-2";
   EXPECT_NE(run_launch("negative", negative), 0);
-  EXPECT_NE(testing::ReadText(dir / "negative.log").find("--actors: Value -2 not in range 1 to"),
-            std::string::npos)
+  EXPECT_NE(
+      testing::ReadText(dir / "negative.log").find("--actors: Value -2 not in range 0 to 256"),
+      std::string::npos)
       << testing::ReadText(dir / "negative.log");
   EXPECT_FALSE(std::filesystem::exists(dir / "neg"));
   std::vector<std::string> words = LaunchArgs(config, dir / "words", 68, tag);
@@ -381,6 +382,12 @@ TEST(DistProcessTest, LaunchRefusesBadArgumentsAndExitsWithTheLearnersCode) {
   EXPECT_NE(testing::ReadText(dir / "empty.log").find("--run-dir: must not be empty"),
             std::string::npos)
       << testing::ReadText(dir / "empty.log");
+  // The run dir is checked before anything reads the config (or derives a tag from the dir).
+  std::vector<std::string> empty_and_missing = LaunchArgs(dir / "missing.pbtxt", "", 68, tag);
+  EXPECT_EQ(run_launch("empty_missing", empty_and_missing), 1);
+  EXPECT_NE(testing::ReadText(dir / "empty_missing.log").find("--run-dir: must not be empty"),
+            std::string::npos)
+      << testing::ReadText(dir / "empty_missing.log");
 
   // A learner killed under the launcher: the launcher's exit code is 128 + SIGKILL.
   const std::string run = dir / "run";
