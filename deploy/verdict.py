@@ -2,7 +2,8 @@
 """The main job's verdict: does the trained controller of a run meet the success criterion on the
 test set, and how long did training take to meet it on the validation set?
 
-Reads RUN/criterion.json (written by the learner, dist.stop_at_criterion) and RUN/eval/summary.json
+First lists the results the run directory holds (policy.bin and criterion.json only exist when
+training met the criterion). Reads RUN/criterion.json (written by the learner, dist.stop_at_criterion) and RUN/eval/summary.json
 (truav-eval on the test seed, which judges the same criterion and writes its verdict there:
 this script does not judge again). Prints the test result, then one last line with the verdict.
 Exit 0 whether or not the criterion is met (and when the run had no criterion: no
@@ -19,6 +20,17 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from truavlib import stats  # noqa: E402
 
 
+# What deploy/run.sh leaves in a run directory, in the order the last message lists them.
+RESULT_FILES = ("metrics.csv", "validation.csv", "training.png", "checkpoint.bin", "policy.bin",
+                "criterion.json", "logs/", "eval/summary.json", "eval/plot.png")
+
+
+def results_line(run):
+    """'[run] results in RUN: ...' naming only the result files that exist in RUN."""
+    have = [f for f in RESULT_FILES if os.path.exists(os.path.join(run, f))]
+    return f"[run] results in {run}: {', '.join(have) if have else 'none'}"
+
+
 def load(path):
     try:
         with open(path) as f:
@@ -33,6 +45,7 @@ def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
     run = sys.argv[1]
+    print(results_line(run))
     summary = load(os.path.join(run, "eval", "summary.json"))
     crit_path = os.path.join(run, "criterion.json")
     crit = load(crit_path) if os.path.exists(crit_path) else None
