@@ -22,7 +22,7 @@ dds::Duration FromSeconds(double s) {
 
 sim::SimParams TrainingParams(const config::RunConfig& config) {
   sim::SimParams p = sim::MakeParams(config.sim());
-  if (config.dist().train_episode_steps() > 0) p.max_steps = config.dist().train_episode_steps();
+  if (config.dist().train_episode_steps() > 0) p.step_limit = config.dist().train_episode_steps();
   return p;
 }
 
@@ -220,12 +220,12 @@ void Actor::Rollout() {
                              result_.final_obs.begin() + static_cast<size_t>(s) * kObsDim,
                              result_.final_obs.begin() + static_cast<size_t>(s + 1) * kObsDim);
         }
-        // Success = the episode reached its step limit without a crash.
-        const bool success = result_.truncated[s] != 0;
+        // Survived = the episode reached its step limit without a crash.
+        const bool survived = result_.truncated[s] != 0;
         m.episode_returns.push_back(episode_return_[s]);
         m.episode_lengths.push_back(episode_length_[s]);
-        m.episode_success.push_back(success ? 1 : 0);
-        recent_.push_back({episode_return_[s], episode_length_[s], success});
+        m.episode_success.push_back(survived ? 1 : 0);
+        recent_.push_back({episode_return_[s], episode_length_[s], survived});
         if (recent_.size() > static_cast<size_t>(options_.return_window)) recent_.pop_front();
         ++counters_.episodes;
         episode_return_[s] = 0;
@@ -285,13 +285,13 @@ void Actor::PublishStatus() {
   st.policy_version = has_policy_ ? policy_.version() : 0;
   st.return_count = static_cast<uint32_t>(recent_.size());
   if (!recent_.empty()) {
-    double sum = 0, sq = 0, len = 0, ok = 0;
+    double sum = 0, sq = 0, len = 0, survived = 0;
     st.return_min = st.return_max = recent_.front().ret;
     for (const Episode& e : recent_) {
       sum += e.ret;
       sq += e.ret * e.ret;
       len += e.length;
-      ok += e.success ? 1 : 0;
+      survived += e.survived ? 1 : 0;
       st.return_min = std::min(st.return_min, e.ret);
       st.return_max = std::max(st.return_max, e.ret);
     }
@@ -299,7 +299,7 @@ void Actor::PublishStatus() {
     st.return_mean = sum / k;
     st.return_std = std::sqrt(std::max(0.0, sq / k - st.return_mean * st.return_mean));
     st.episode_length_mean = len / k;
-    st.success_rate = ok / k;
+    st.survival_rate = survived / k;
   }
   const TransportRejects transport = rejected_messages_ ? rejected_messages_() : TransportRejects{};
   st.weights_invalid = transport.invalid;

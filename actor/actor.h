@@ -155,7 +155,7 @@ class Actor {
   struct Episode {
     double ret;
     uint32_t length;
-    bool success;
+    bool survived;  // reached its step limit without a crash
   };
   std::deque<Episode> recent_;
   std::chrono::steady_clock::time_point last_status_{};

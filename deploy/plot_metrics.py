@@ -35,7 +35,7 @@ def main():
     panels = [
         ("return_mean", "mean episode return"),
         ("episode_length_mean", "mean episode length (steps)"),
-        ("success_rate", "training episodes that survive"),
+        ("survival_rate", "training episodes that survive"),
         ("approx_kl", "approx. KL of the update"),
         ("explained_variance", "explained variance of V"),
         ("env_steps_per_s", "env steps / s"),

@@ -324,9 +324,9 @@ def fig5(ctx):
             t = ctx.metrics(f"{m}_s{s}")
             for i in range(len(t["iteration"])):
                 data.append([m, s, int(t["iteration"][i]), t["return_mean"][i],
-                             t["episode_length_mean"][i], t["success_rate"][i]])
+                             t["episode_length_mean"][i], t["survival_rate"][i]])
             its.append(t["iteration"]), rets.append(t["return_mean"]), lens.append(t["episode_length_mean"])
-            surv_it.setdefault(m, []).append(stats.first_reaching(t["iteration"], t["success_rate"], survive))
+            surv_it.setdefault(m, []).append(stats.first_reaching(t["iteration"], t["survival_rate"], survive))
         n = min(len(x) for x in its)
         it = its[0][:n]
         R = np.array([r[:n] for r in rets])
@@ -342,7 +342,7 @@ def fig5(ctx):
     paper = ctx.metrics("paper_s1")
     for i in range(len(paper["iteration"])):
         data.append(["paper", 1, int(paper["iteration"][i]), paper["return_mean"][i],
-                     paper["episode_length_mean"][i], paper["success_rate"][i]])
+                     paper["episode_length_mean"][i], paper["survival_rate"][i]])
     axs[1, 0].plot(paper["iteration"], paper["return_mean"], color="k", lw=1)
     axs[1, 1].plot(paper["iteration"], paper["episode_length_mean"], color="k", lw=1)
     for ax, t in zip(axs.flat, ["(a) mean return, compare/* (band: seed min-max)",
@@ -355,9 +355,9 @@ def fig5(ctx):
     axs[0, 0].legend(fontsize=8)
     fig.tight_layout()
     ctx.write_data("fig5_convergence.csv", data,
-                   ["run", "seed", "iteration", "return_mean", "episode_length_mean", "success_rate"])
+                   ["run", "seed", "iteration", "return_mean", "episode_length_mean", "survival_rate"])
     ctx.savefig(fig, "fig5_convergence.png")
-    surv_it["paper"] = [stats.first_reaching(paper["iteration"], paper["success_rate"], survive)]
+    surv_it["paper"] = [stats.first_reaching(paper["iteration"], paper["survival_rate"], survive)]
     rows.append(["paper.pbtxt", 1, ms([stats.last_share(paper["return_mean"], share)]),
                  ms([stats.last_share(paper["episode_length_mean"], share)]),
                  "never" if math.isnan(surv_it["paper"][0]) else ms(surv_it["paper"])])
@@ -370,18 +370,18 @@ def fig5(ctx):
        "iterations, for every seed. Episode lengths are not comparable between the two: compare/* "
        "train on 300-step episodes, paper.pbtxt on 200.")
     md()
-    shares = [stats.last_share(ctx.metrics(f"proposed_s{s}")["success_rate"], share) for s in P["seeds"]]
+    shares = [stats.last_share(ctx.metrics(f"proposed_s{s}")["survival_rate"], share) for s in P["seeds"]]
     last = int(paper["iteration"][-1])
     at = ctx.claims.param("fig5_paper_1500", "iteration")
     share_at = None
     if last >= at:
         i = int(np.searchsorted(paper["iteration"], at))
-        share_at = float(paper["success_rate"][max(0, i - 10):i + 1].mean())
+        share_at = float(paper["survival_rate"][max(0, i - 10):i + 1].mean())
     ctx.judge("fig5", {
         "min_surviving_share": min(shares), "shares": str(['%.3f' % x for x in shares]),
         "first": ms(surv_it["proposed"]), "last_iteration": last, "share_at_iteration": share_at,
         "last_length": float(paper["episode_length_mean"][-1]),
-        "last_share": float(paper["success_rate"][-1])})
+        "last_share": float(paper["survival_rate"][-1])})
 
 
 def ckpt_table(ctx, group, run_label, ckpts, title, fname):

@@ -25,8 +25,8 @@ struct CriterionResult {
 
 class CriterionCheck {
  public:
-  // `params`: the evaluation task (sim.max_steps episodes, Table 2's starts); `criterion` passed
-  // the dist rules.
+  // `params`: the evaluation task (episodes of params.step_limit steps, Table 2's starts);
+  // `criterion` passed the dist rules.
   CriterionCheck(const sim::SimParams& params, const config::StopAtCriterion& criterion);
 
   // The check gives up as soon as the criterion cannot hold any more and, with `to_beat` >= 0,

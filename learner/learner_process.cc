@@ -58,7 +58,7 @@ void EpisodeStats(const learner::SegmentBatch& b, dds::LearnerMetrics* m) {
   m->return_mean = sum / n;
   m->return_std = std::sqrt(std::max(0.0, sq / n - m->return_mean * m->return_mean));
   m->episode_length_mean = len / n;
-  m->success_rate = survived / n;
+  m->survival_rate = survived / n;
 }
 
 // The cumulative counters of the learner's metrics, as of now.
@@ -539,8 +539,8 @@ Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& option
         "iter {}{} | steps {} | return {:.3f} | length {:.1f} | survived {:.0f}% crashed "
         "{:.0f}% ({} episodes) | {:.0f} steps/s | elapsed {} | remaining {} | wait "
         "{:.0f}% update {:.0f}% dds {:.2f}% | actors {} | dropped {}",
-        m.iteration, of, m.env_steps, m.return_mean, m.episode_length_mean, 100 * m.success_rate,
-        m.episodes ? 100 * (1 - m.success_rate) : 0.0, m.episodes, m.env_steps_per_s,
+        m.iteration, of, m.env_steps, m.return_mean, m.episode_length_mean, 100 * m.survival_rate,
+        m.episodes ? 100 * (1 - m.survival_rate) : 0.0, m.episodes, m.env_steps_per_s,
         Hms(m.wall_time_s), Hms(remaining), 100 * m.time_wait_s / wall,
         100 * m.time_update_s / wall, 100 * m.time_dds_s / wall, m.actors_alive,
         m.segments_dropped - dropped_before);

@@ -12,7 +12,7 @@ namespace truav::learner {
 
 std::string MetricsCsv::Header() {
   return "iteration,env_steps,policy_version,episodes,return_mean,return_std,return_min,"
-         "return_max,episode_length_mean,success_rate,policy_loss,value_loss,entropy,approx_kl,"
+         "return_max,episode_length_mean,survival_rate,policy_loss,value_loss,entropy,approx_kl,"
          "clip_fraction,explained_variance,learning_rate,env_steps_per_s,time_wait_s,"
          "time_update_s,time_dds_s,wall_time_s,training_time_s,actors_alive,segments_used,"
          "segments_dropped,timestamp_ns";
@@ -52,12 +52,24 @@ Status TruncateCsvAfterIteration(const std::string& path, int64_t iteration) {
   return WriteFileAtomically(path, kept);
 }
 
+std::string MetricsCsv::HeaderBeforeSurvivalRate() {
+  std::string h = Header();
+  const std::string now = ",survival_rate,";
+  h.replace(h.find(now), now.size(), ",success_rate,");
+  return h;
+}
+
 StatusOr<MetricsCsv> MetricsCsv::Open(const std::string& path, int64_t keep_through_iteration) {
   {
     // Checked before anything is dropped: a refused file is left as it was.
     std::ifstream in(path);
     std::string header;
-    if (in && std::getline(in, header) && !header.empty() && header != Header()) {
+    if (in && std::getline(in, header) && header == HeaderBeforeSurvivalRate()) {
+      // The same columns under the old name of survival_rate: renamed, rows kept.
+      std::string rest((std::istreambuf_iterator<char>(in)), {});
+      in.close();
+      RETURN_IF_ERROR(WriteFileAtomically(path, Header() + "\n" + rest));
+    } else if (!header.empty() && header != Header()) {
       return Status::InvalidArgument(
           "{}: its header is not this learner's ({}); it was written by another version: move it "
           "aside to resume",
@@ -87,7 +99,7 @@ Status MetricsCsv::Append(const dds::LearnerMetrics& m, double training_time_s) 
       ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
       "%.9g,%.9g,%u,%" PRIu64 ",%" PRIu64 ",%" PRId64 "\n",
       m.iteration, m.env_steps, m.policy_version, m.episodes, m.return_mean, m.return_std,
-      m.return_min, m.return_max, m.episode_length_mean, m.success_rate, m.policy_loss,
+      m.return_min, m.return_max, m.episode_length_mean, m.survival_rate, m.policy_loss,
       m.value_loss, m.entropy, m.approx_kl, m.clip_fraction, m.explained_variance, m.learning_rate,
       m.env_steps_per_s, m.time_wait_s, m.time_update_s, m.time_dds_s, m.wall_time_s,
       training_time_s, m.actors_alive, m.segments_used, m.segments_dropped, m.timestamp_ns);

@@ -3,7 +3,8 @@
 // time, is not). The header is written when the file is new or empty; an existing file (a resumed
 // run) is appended to, after the rows of the iterations the resumed learner will redo have been
 // dropped, and must have this header (a file written by an older learner, without
-// training_time_s, is refused rather than given rows of another width).
+// training_time_s, is refused rather than given rows of another width; one whose only difference
+// is survival_rate's old name, success_rate, is renamed).
 #pragma once
 
 #include <cstdint>
@@ -37,6 +38,9 @@ class MetricsCsv {
   Status Append(const dds::LearnerMetrics& m, double training_time_s);
   // The header line (without '\n').
   static std::string Header();
+  // The header of learners that named survival_rate success_rate: such a file is accepted, its
+  // header rewritten to Header().
+  static std::string HeaderBeforeSurvivalRate();
 
  private:
   MetricsCsv(std::string path, FILE* f) : path_(std::move(path)), f_(f) {}

@@ -76,7 +76,7 @@ FlightEnd MeasureEnd(const sim::SimParams& p, const sim::Snapshot& last, bool cr
                 std::max(0.0, target.speed_m_s() - vx) / speed_room});
   if (!std::isfinite(e.worst_fraction)) e.worst_fraction = 1e9;
   const sim::SuccessMisses<double> miss = sim::MissedSuccessBounds(c, target, euler, y, z, vx);
-  e.success = !crashed && last.step >= p.max_steps && miss.any() == 0.0;
+  e.success = !crashed && last.step >= p.step_limit && miss.any() == 0.0;
   return e;
 }
 
@@ -91,7 +91,7 @@ FlightEnd Replay(const sim::SimParams& params, uint64_t seed, sim::InitialMode i
   env.Reset(0, episode_id);
   sim::StepResult r;
   bool crashed = false;
-  for (int t = 0; t < params.max_steps && env.active(0); ++t) {
+  for (int t = 0; t < params.step_limit && env.active(0); ++t) {
     env.Step(&actions[static_cast<size_t>(t) * sim::kActDim], &r);
     crashed = crashed || r.terminated[0];
   }
@@ -113,7 +113,7 @@ FeasibilitySearch::~FeasibilitySearch() = default;
 
 void FeasibilitySearch::Sequence(const std::vector<double>& base, const double* z,
                                  double* out) const {
-  const int T = p_.max_steps, K = o_.knots, A = sim::kActDim;
+  const int T = p_.step_limit, K = o_.knots, A = sim::kActDim;
   for (int t = 0; t < T; ++t) {
     // Knot j sits at step j (T - 1) / (K - 1).
     const double u = T > 1 ? static_cast<double>(t) * (K - 1) / (T - 1) : 0.0;
@@ -128,7 +128,7 @@ void FeasibilitySearch::Sequence(const std::vector<double>& base, const double* 
 
 FeasibilityResult FeasibilitySearch::Search(uint64_t episode_id,
                                             const std::vector<double>& initial_actions) {
-  const int n = o_.candidates, T = p_.max_steps, A = sim::kActDim, D = o_.knots * A;
+  const int n = o_.candidates, T = p_.step_limit, A = sim::kActDim, D = o_.knots * A;
   const size_t len = static_cast<size_t>(T) * A;
   FeasibilityResult res;
   res.episode_id = episode_id;

@@ -70,7 +70,7 @@ MpcCost::Errors MpcCost::Measure(const sim::BatchEnv& env, int i, int step) cons
   e.attitude = angle2 / sq(kRunningAttitudeScaleRad);
   e.altitude = sq((z + kLookAheadS * vz - target.z_m()) / c.z_max_dev_m());
   e.lateral = sq((y + kLookAheadS * vy - target.y_m()) / c.y_max_abs_m());
-  const double share = std::min(1.0, static_cast<double>(step) / p_.max_steps);
+  const double share = std::min(1.0, static_cast<double>(step) / p_.step_limit);
   const double v_ref = target.speed_m_s() * std::pow(share, kSpeedProfileExponent);
   e.speed = sq(std::max(0.0, v_ref - vx) / speed_room);
   e.rates = o[8] * o[8] + o[9] * o[9] + o[10] * o[10];
@@ -85,7 +85,7 @@ double MpcCost::Running(const sim::BatchEnv& env, int i, int step) const {
 }
 
 double MpcCost::EpisodeEnd(const sim::BatchEnv& env, int i) const {
-  const Errors e = Measure(env, i, p_.max_steps);
+  const Errors e = Measure(env, i, p_.step_limit);
   return kEpisodeEndWeight * (e.attitude_end + e.altitude_end + e.lateral_end + e.speed_end) +
          kMissedBoundCost * e.missed;
 }
@@ -178,7 +178,7 @@ std::array<double, sim::kActDim> MpcController::ActOne(int i, uint64_t episode_i
 void MpcController::Plan(int i, uint64_t episode_id, const sim::InstanceState& start) {
   std::vector<double>& plan = plan_[i];
   const int n = o_.samples, A = sim::kActDim;
-  const int h = std::min(o_.horizon_steps, p_.max_steps - start.step);
+  const int h = std::min(o_.horizon_steps, p_.step_limit - start.step);
   if (h <= 0) return;
   const int ks = o_.knot_steps;
   const int knots = (h - 1) / ks + 2;  // knot j at step j * ks; the last at or beyond h - 1
@@ -217,7 +217,7 @@ void MpcController::Plan(int i, uint64_t episode_id, const sim::InstanceState& s
       for (int k = 0; k < n; ++k) {
         if (!was_active_[k]) continue;
         if (result_.terminated[k]) {
-          cost_sum_[k] += cost_.Crash(p_.max_steps - start.step - t - 1);
+          cost_sum_[k] += cost_.Crash(p_.step_limit - start.step - t - 1);
           continue;
         }
         const double running = cost_.Running(*model_, k, start.step + t + 1);

@@ -20,7 +20,8 @@ inline constexpr int kActDim = sim::kActDim;   // == truav_msg_ACT_DIM
 
 // Segment::step_flags values (at most one per step).
 inline constexpr uint8_t kStepTerminated = 1;  // terminal state: no bootstrap
-inline constexpr uint8_t kStepTruncated = 2;   // cut at max_steps alive: bootstrap from final_obs
+inline constexpr uint8_t kStepTruncated =
+    2;  // cut at the step limit alive: bootstrap from final_obs
 
 // Limits a receiver enforces beyond the IDL (a sample over them is rejected as kSizes).
 inline constexpr uint32_t kMaxSegmentSteps = 65536;
@@ -75,7 +76,9 @@ struct ActorStatus {
   uint32_t return_count = 0;  // episodes in the return window; 0 = no statistics yet
   double return_mean = 0, return_std = 0, return_min = 0, return_max = 0;
   double episode_length_mean = 0;
-  double success_rate = 0;
+  // Share of those episodes that survived to their step limit (not crashed); on the wire as
+  // success_rate (idl/truav_msgs.idl).
+  double survival_rate = 0;
   uint64_t messages_rejected = 0;  // weights_invalid + weights_undecodable + weights_not_newer
   int64_t timestamp_ns = 0;
   uint64_t weights_invalid = 0, weights_undecodable = 0, weights_not_newer = 0;
@@ -92,7 +95,9 @@ struct LearnerMetrics {
   uint64_t episodes = 0;
   double return_mean = 0, return_std = 0, return_min = 0, return_max = 0;
   double episode_length_mean = 0;
-  double success_rate = 0;
+  // Share of the batch's ended episodes that survived to their step limit (not crashed); on the
+  // wire as success_rate (idl/truav_msgs.idl).
+  double survival_rate = 0;
   double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
   double explained_variance = 0;
   double learning_rate = 0;

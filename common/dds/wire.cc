@@ -295,8 +295,7 @@ void Wire<PolicyWeights>::FromWire(const C& c, PolicyWeights* m) {
   X(return_std)                 \
   X(return_min)                 \
   X(return_max)                 \
-  X(episode_length_mean)        \
-  X(success_rate)
+  X(episode_length_mean)
 #define TRUAV_STATUS_OTHERS(X) \
   X(actor_id)                  \
   X(pid)                       \
@@ -325,6 +324,7 @@ void Wire<ActorStatus>::ToWire(const ActorStatus& m, std::string_view run_tag, i
   TRUAV_STATUS_DOUBLES(X)
   TRUAV_STATUS_OTHERS(X)
 #undef X
+  c->success_rate = m.survival_rate;  // the wire keeps the old name
   c->timestamp_ns = m.timestamp_ns != 0 ? m.timestamp_ns : now_ns;
 }
 
@@ -335,6 +335,7 @@ std::optional<Rejection> Wire<ActorStatus>::Validate(const C& c, std::string_vie
   if (auto r = CheckFinite(#f, c.f)) return r;
   TRUAV_STATUS_DOUBLES(X)
 #undef X
+  if (auto r = CheckFinite("success_rate", c.success_rate)) return r;
   if (c.env_steps_per_s < 0) return Reject(RejectReason::kInvalidValue, "env_steps_per_s < 0");
   if (c.success_rate < 0 || c.success_rate > 1)
     return Reject(RejectReason::kInvalidValue, "success_rate outside [0, 1]");
@@ -347,6 +348,7 @@ void Wire<ActorStatus>::FromWire(const C& c, ActorStatus* m) {
   TRUAV_STATUS_DOUBLES(X)
   TRUAV_STATUS_OTHERS(X)
 #undef X
+  m->survival_rate = c.success_rate;
   m->timestamp_ns = c.timestamp_ns;
 }
 
@@ -360,7 +362,6 @@ void Wire<ActorStatus>::FromWire(const C& c, ActorStatus* m) {
   X(return_min)                  \
   X(return_max)                  \
   X(episode_length_mean)         \
-  X(success_rate)                \
   X(policy_loss)                 \
   X(value_loss)                  \
   X(entropy)                     \
@@ -404,6 +405,7 @@ void Wire<LearnerMetrics>::ToWire(const LearnerMetrics& m, std::string_view run_
   TRUAV_METRICS_DOUBLES(X)
   TRUAV_METRICS_OTHERS(X)
 #undef X
+  c->success_rate = m.survival_rate;  // the wire keeps the old name
   c->timestamp_ns = m.timestamp_ns != 0 ? m.timestamp_ns : now_ns;
 }
 
@@ -413,6 +415,7 @@ std::optional<Rejection> Wire<LearnerMetrics>::Validate(const C& c, std::string_
   if (auto r = CheckFinite(#f, c.f)) return r;
   TRUAV_METRICS_DOUBLES(X)
 #undef X
+  if (auto r = CheckFinite("success_rate", c.success_rate)) return r;
   if (!ReadString(c.wait_reason)) return Reject(RejectReason::kSizes, "wait_reason not terminated");
   if (c.wait_s < 0) return Reject(RejectReason::kInvalidValue, "wait_s < 0");
   return std::nullopt;
@@ -424,6 +427,7 @@ void Wire<LearnerMetrics>::FromWire(const C& c, LearnerMetrics* m) {
   TRUAV_METRICS_DOUBLES(X)
   TRUAV_METRICS_OTHERS(X)
 #undef X
+  m->survival_rate = c.success_rate;
   m->timestamp_ns = c.timestamp_ns;
 }
 

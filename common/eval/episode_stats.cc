@@ -49,12 +49,12 @@ EpisodeRecord EpisodeAccumulator::Finish(uint64_t episode_id, bool terminated,
   r.episode_id = episode_id;
   r.terminated = terminated;
   r.length_steps = steps_;
-  r.success = IsSuccess(p.success, p.episode.target(), p.max_steps, terminated, last_);
+  r.success = IsSuccess(p.success, p.episode.target(), p.step_limit, terminated, last_);
   for (int k = 0; k < 3; ++k) {
     r.final_euler_rad[k] = last_.euler_rad[k];
     r.final_position_m[k] = last_.position_W[k];
   }
-  if (!terminated && last_.step >= p.max_steps) {
+  if (!terminated && last_.step >= p.step_limit) {
     const sim::SuccessMisses<double> m = Misses(p.success, p.episode.target(), last_);
     r.failed_attitude = m.attitude != 0;
     r.failed_altitude = m.altitude != 0;

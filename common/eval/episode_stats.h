@@ -13,9 +13,9 @@ namespace truav::eval {
 // What one finished episode contributes to a summary. Angles in rad, SI units.
 struct EpisodeRecord {
   uint64_t episode_id = 0;
-  bool terminated = false;  // crashed or left the bounds before max_steps
+  bool terminated = false;  // crashed or left the bounds before step_limit
   bool success = false;     // under the config's criterion (IsSuccess)
-  // Survived max_steps but missed this bound of the criterion at the last step.
+  // Survived step_limit steps but missed this bound of the criterion at the last step.
   bool failed_attitude = false, failed_altitude = false, failed_lateral = false,
        failed_speed = false;
   bool non_finite = false;  // the simulation went non-finite (ended as a crash)

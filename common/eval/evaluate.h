@@ -24,7 +24,7 @@ struct EvalOptions {
   std::function<bool(int, int)> stop_early;
 };
 
-// Runs episodes 0 .. episodes-1, each from its initial state until termination or max_steps,
+// Runs episodes 0 .. episodes-1, each from its initial state until termination or step_limit,
 // with `controller` (built for min(batch, episodes) instances). Writes the CSV header and rows to
 // `csv` when it is not null, and adds every step of every episode to `steps` when it is not null.
 // Returns one record per episode, ordered by episode id (fewer than `episodes` only when

@@ -104,7 +104,7 @@ StatusOr<std::vector<uint64_t>> FailedEpisodes(const std::string& path) {
 std::vector<Flown> FlyRecorded(const sim::SimParams& params, control::Controller& controller,
                                uint64_t seed, sim::InitialMode initial,
                                const std::vector<uint64_t>& ids, int batch) {
-  const int T = params.max_steps, A = sim::kActDim;
+  const int T = params.step_limit, A = sim::kActDim;
   std::vector<Flown> flown(ids.size());
   if (ids.empty()) return flown;
   sim::BatchEnv::Options o;
@@ -189,7 +189,7 @@ Status RunFeasibility(const FeasibilityArgs& a, const ControllerFactory& factory
   const sim::SimParams params = sim::MakeParams(cfg.sim(), ScenarioFromArgs(a.eval));
   const control::FeasibilityOptions options =
       control::FeasibilityOptionsFromConfig(control.feasibility());
-  if (Status s = control::ValidateFeasibilityOptions(options, params.max_steps); !s.ok()) {
+  if (Status s = control::ValidateFeasibilityOptions(options, params.step_limit); !s.ok()) {
     return s.WithPrefix(a.eval.config_path + ": control.feasibility");
   }
   const sim::InitialMode initial =
@@ -239,7 +239,7 @@ Status RunFeasibility(const FeasibilityArgs& a, const ControllerFactory& factory
     saved += r.saved;
     table << FeasibilityCsvRow(r, seconds) << '\n';
     if (r.saved) {
-      for (int t = 0; t < params.max_steps; ++t) {
+      for (int t = 0; t < params.step_limit; ++t) {
         const double* s = &r.actions[static_cast<size_t>(t) * sim::kActDim];
         char buf[160];
         std::snprintf(buf, sizeof buf, "%llu,%d,%.17g,%.17g,%.17g,%.17g\n",

@@ -92,7 +92,7 @@ std::string MonitorView::Table(TimePoint now) const {
                   "wait %.2f s update %.2f s dds %.4f s; %.0f s ago\n",
                   static_cast<unsigned long long>(m.iteration),
                   static_cast<unsigned long long>(m.env_steps), m.return_mean, m.return_std,
-                  m.episode_length_mean, 100 * m.success_rate, m.env_steps_per_s, m.policy_loss,
+                  m.episode_length_mean, 100 * m.survival_rate, m.env_steps_per_s, m.policy_loss,
                   m.value_loss, m.entropy, m.approx_kl, m.clip_fraction, m.time_wait_s,
                   m.time_update_s, m.time_dds_s, Age(now, metrics_received_));
     out += line;
@@ -140,7 +140,7 @@ std::string MonitorView::Table(TimePoint now) const {
                   s.actor_id, Alive(a, now) ? "yes" : "no", s.host.c_str(), s.pid, s.num_envs,
                   s.env_steps_per_s, static_cast<unsigned long long>(s.policy_version), lag,
                   static_cast<unsigned long long>(s.episodes), s.return_mean, s.episode_length_mean,
-                  100 * s.success_rate, static_cast<unsigned long long>(s.messages_rejected),
+                  100 * s.survival_rate, static_cast<unsigned long long>(s.messages_rejected),
                   static_cast<unsigned long long>(s.segments_failed));
     out += line;
   }
@@ -161,7 +161,7 @@ std::string MonitorView::Table(TimePoint now) const {
 // {"domain_id", "run_tag", "participants": [{"role", "id", "pid", "host"}],
 //  "actors_alive", "env_steps_per_s", "actors": [{"actor_id", "alive", "age_s", "host", "pid",
 //  "num_envs", "env_steps_per_s", "env_steps", "episodes", "segments_sent", "policy_version",
-//  "policy_lag", "return_mean", "return_std", "episode_length_mean", "success_rate",
+//  "policy_lag", "return_mean", "return_std", "episode_length_mean", "survival_rate",
 //  "messages_rejected"}], "learner": null | {metrics fields..., "age_s"}}
 std::string MonitorView::Json(TimePoint now) const {
   pb::Struct root;
@@ -202,7 +202,7 @@ std::string MonitorView::Json(TimePoint now) const {
     Put(s, "return_mean", st.return_mean);
     Put(s, "return_std", st.return_std);
     Put(s, "episode_length_mean", st.episode_length_mean);
-    Put(s, "success_rate", st.success_rate);
+    Put(s, "survival_rate", st.survival_rate);
     Put(s, "messages_rejected", static_cast<double>(st.messages_rejected));
     Put(s, "weights_invalid", static_cast<double>(st.weights_invalid));
     Put(s, "weights_undecodable", static_cast<double>(st.weights_undecodable));
@@ -223,7 +223,7 @@ std::string MonitorView::Json(TimePoint now) const {
     Put(s, "return_min", m.return_min);
     Put(s, "return_max", m.return_max);
     Put(s, "episode_length_mean", m.episode_length_mean);
-    Put(s, "success_rate", m.success_rate);
+    Put(s, "survival_rate", m.survival_rate);
     Put(s, "policy_loss", m.policy_loss);
     Put(s, "value_loss", m.value_loss);
     Put(s, "entropy", m.entropy);

@@ -34,7 +34,7 @@ BatchEnv::BatchEnv(const SimParams& params, const Options& options)
   missed_.assign(cap_, 0);
   obs_.assign(static_cast<size_t>(n_) * kObsDim, 0.0);
   const int halves = 2 * p_.substeps;
-  const size_t len = static_cast<size_t>(p_.max_steps) * halves + 1;
+  const size_t len = static_cast<size_t>(p_.step_limit) * halves + 1;
   tilt_len_ = len;
   tilt_offset_.assign(cap_, 0);
   // With random schedules, the tables of Eq. 12's four in the order of EpisodeDraw's index.
@@ -122,7 +122,7 @@ InstanceState BatchEnv::instance_state(int i) const {
 }
 
 void BatchEnv::SetInstanceState(int i, const InstanceState& s) {
-  assert(s.step >= 0 && s.step < p_.max_steps);
+  assert(s.step >= 0 && s.step < p_.step_limit);
   for (int k = 0; k < kStateSize; ++k) x_[k * cap_ + i] = s.x[k];
   for (int m = 0; m < kActDim; ++m) prev_action_[m * cap_ + i] = s.prev_action[m];
   step_[i] = s.step;
@@ -269,7 +269,7 @@ void BatchEnv::StepPacket(int base, const double* actions, StepResult* out) {
     }
     out->reward[i] = finite ? total : 0.0;
     out->terminated[i] = crashed;
-    out->truncated[i] = !crashed && step_[i] >= p_.max_steps;
+    out->truncated[i] = !crashed && step_[i] >= p_.step_limit;
     if (crashed || out->truncated[i]) {
       std::copy(obs, obs + kObsDim, out->final_obs.begin() + static_cast<size_t>(i) * kObsDim);
       if (opt_.auto_reset) {

@@ -42,7 +42,7 @@ struct StepResult {
   std::vector<double> reward;        // Eq. 11 total
   std::vector<double> reward_terms;  // num_envs x kRewardTerms
   std::vector<uint8_t> terminated;   // crashed / left the bounds / non-finite: no bootstrap
-  std::vector<uint8_t> truncated;    // reached max_steps alive: bootstrap from final_obs
+  std::vector<uint8_t> truncated;    // reached step_limit alive: bootstrap from final_obs
   std::vector<double> final_obs;     // num_envs x kObsDim; the last observation where done
 };
 
@@ -63,8 +63,8 @@ class BatchEnv {
   // (options.seed, episode_id), so the same id gives the same episode on any instance.
   void Reset(int i, uint64_t episode_id);
   // Continues instance i from `s` (taken from instance_state of this env or another with the
-  // same max_steps): active again, its episode id and its disturbances' draws and streams
-  // unchanged. Requires 0 <= s.step < max_steps.
+  // same step_limit): active again, its episode id and its disturbances' draws and streams
+  // unchanged. Requires 0 <= s.step < step_limit.
   void SetInstanceState(int i, const InstanceState& s);
   InstanceState instance_state(int i) const;
 

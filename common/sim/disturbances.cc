@@ -226,7 +226,7 @@ Disturbances::Disturbances(const SimParams& p, int lanes)
 }
 
 void Disturbances::Reset(int i, uint64_t seed, uint64_t episode_id) {
-  const double episode_s = p_.max_steps * p_.dt_s;
+  const double episode_s = p_.step_limit * p_.dt_s;
   const std::array<double, 12> aero = NominalAero(p_.aero);
   // Randomisation: always every draw, in this order, so that ranges do not shift the streams.
   if (d_.has_randomisation()) {

@@ -30,7 +30,7 @@ SimParams MakeParams(const config::SimConfig& sim, const Scenario& scenario) {
   p.cos_incidence = std::cos(sim.aero().wing_incidence_rad());
   p.dt_s = sim.integration().control_step_s();
   p.substeps = sim.integration().substeps();
-  p.max_steps = sim.episode().max_steps();
+  p.step_limit = sim.episode().max_steps();
   p.tilt_schedule = scenario.tilt_schedule != config::TILT_SCHEDULE_UNSPECIFIED
                         ? scenario.tilt_schedule
                         : sim.episode().tilt_schedule();

@@ -33,8 +33,11 @@ struct SimParams {
   // Integration.
   double dt_s;
   int substeps;
-  // Episode.
-  int max_steps;
+  // Episode. step_limit: the steps after which BatchEnv truncates an episode (the horizon it
+  // runs). MakeParams sets it to sim.episode.max_steps, the end of the transition where success
+  // is judged; a training run may set another (dist.train_episode_steps), which leaves
+  // episode.max_steps() (the transition's end) as it is.
+  int step_limit;
   config::TiltSchedule tilt_schedule;
   double tilt_duration_s;
   Eigen::Vector3d wind_W_m_s;

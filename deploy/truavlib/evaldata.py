@@ -54,13 +54,19 @@ def read_table(path, need=(), text=()):
     return out
 
 
-METRICS_NEED = ("iteration", "return_mean", "episode_length_mean", "success_rate")
+METRICS_NEED = ("iteration", "return_mean", "episode_length_mean", "survival_rate")
 
 
 def read_metrics(path, need=METRICS_NEED):
     """A learner metrics.csv, the last row of every iteration kept (a resumed learner may have
-    repeated the iterations after its last checkpoint), in iteration order."""
-    t = read_table(path, need)
+    repeated the iterations after its last checkpoint), in iteration order. survival_rate (the
+    share of the iteration's episodes that survived) is read under its old name, success_rate,
+    from a file written before it was renamed."""
+    t = read_table(path, [c for c in need if c != "survival_rate"])
+    if "survival_rate" not in t and "success_rate" in t:
+        t["survival_rate"] = t.pop("success_rate")
+    if "survival_rate" in need and "survival_rate" not in t:
+        raise DataError(f"{path}: column 'survival_rate' missing")
     idx = np.array(stats.keep_last_per_iteration(t["iteration"]), dtype=int)
     return {k: v[idx] for k, v in t.items()}
 

@@ -145,12 +145,12 @@ TEST(BatchEnv, EachTerminationBoundEndsTheEpisodeOnItsOwn) {
                  {.num_envs = 1, .seed = 1, .auto_reset = false, .initial = InitialMode::kLevel});
     StepResult r;
     int steps = 0;
-    while (env.active(0) && steps < p.max_steps) {
+    while (env.active(0) && steps < p.step_limit) {
       env.Step(c.action.data(), &r);
       ++steps;
     }
     EXPECT_TRUE(r.terminated[0]) << c.name << " bound never ended the episode";
-    EXPECT_LT(steps, p.max_steps) << c.name;
+    EXPECT_LT(steps, p.step_limit) << c.name;
     EXPECT_TRUE(c.crossed(r.final_obs.data())) << c.name << ": ended without crossing it";
     if (std::string(c.name) != "roll/pitch") {  // not ended by the widened attitude bound
       EXPECT_LT(std::abs(r.final_obs[5]), 1.5) << c.name;

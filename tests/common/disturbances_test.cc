@@ -258,7 +258,7 @@ TEST(DisturbedEnv, RandomisedParametersStayInTheirRangesAndUseThem) {
   const int n = 4000;
   BatchEnv env(p, {.num_envs = n, .seed = 9});
   const double m0 = p.mass_kg, lx0 = p.lx_m, ly0 = p.ly_m, tau0 = p.motor_tau_s;
-  const double episode_s = p.max_steps * p.dt_s;
+  const double episode_s = p.step_limit * p.dt_s;
   std::set<config::TiltSchedule> schedules;
   double lo_mass = 1e9, hi_mass = 0, lo_wb = 1e9, hi_wb = 0;
   int failures = 0, gusts = 0;
@@ -309,7 +309,7 @@ TEST(DisturbedEnv, RandomisedParametersStayInTheirRangesAndUseThem) {
       ASSERT_GE(e.failure_efficiency, 0.5);
       ASSERT_LE(e.failure_efficiency, 1.0);
       ASSERT_GE(e.failure_step, 0);
-      ASSERT_LT(e.failure_step, p.max_steps);
+      ASSERT_LT(e.failure_step, p.step_limit);
     }
     if (e.gust) {
       ++gusts;
@@ -455,7 +455,7 @@ TEST(DisturbedEnv, ActuatorsFailQuantiseAndScatter) {
     const std::vector<double> a(kActDim, 0.2);
     const double cmd = 1.2 * 0.5 * p.max_thrust_n;
     StepResult r;
-    for (int t = 0; t < p.max_steps && env.active(0); ++t) {
+    for (int t = 0; t < p.step_limit && env.active(0); ++t) {
       env.Step(a.data(), &r);
       const Snapshot s = env.snapshot(0);
       for (int m = 0; m < 4; ++m) {

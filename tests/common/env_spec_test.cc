@@ -152,7 +152,7 @@ SimParams TransitionSuccessParams(double speed_min_m_s) {
   b->set_roll_pitch_max_abs_rad(10.0);
   b->set_body_rate_max_rad_s(1e6);
   SimParams p = MakeParams(sim);
-  p.max_steps = 260;
+  p.step_limit = 260;
   return p;
 }
 

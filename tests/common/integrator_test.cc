@@ -66,7 +66,7 @@ std::vector<Eigen::Vector3d> Fly(int substeps, int num_envs) {
   BatchEnv env(p, {.num_envs = num_envs, .seed = 7, .auto_reset = false});
   StepResult r;
   std::vector<double> a(static_cast<size_t>(num_envs) * kActDim);
-  for (int t = 0; t < p.max_steps; ++t) {
+  for (int t = 0; t < p.step_limit; ++t) {
     for (int i = 0; i < num_envs; ++i) {
       for (int m = 0; m < kActDim; ++m) {
         a[i * kActDim + m] = p.hover_action() + 0.3 * std::sin(0.05 * t * (m + 1) + i);
@@ -76,7 +76,7 @@ std::vector<Eigen::Vector3d> Fly(int substeps, int num_envs) {
   }
   std::vector<Eigen::Vector3d> out;
   for (int i = 0; i < num_envs; ++i) {
-    EXPECT_EQ(env.snapshot(i).step, p.max_steps);
+    EXPECT_EQ(env.snapshot(i).step, p.step_limit);
     out.push_back(env.snapshot(i).position_W);
   }
   return out;

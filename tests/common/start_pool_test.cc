@@ -192,7 +192,7 @@ TEST(StartCurriculum, TheScaleShrinksEveryInitialRange) {
 // flight meets it, and nothing enters.
 TEST(BatchEnvHardStarts, MissingTheCriterionAtTheTransitionEndCountsAsFailed) {
   SimParams p = testing::PaperParams();
-  p.max_steps = p.episode.max_steps() + 10;  // training episodes run past the transition
+  p.step_limit = p.episode.max_steps() + 10;  // training episodes run past the transition
   auto* b = p.episode.mutable_bounds();
   b->set_z_min_m(-1e9);
   b->set_z_max_m(1e9);
@@ -208,7 +208,7 @@ TEST(BatchEnvHardStarts, MissingTheCriterionAtTheTransitionEndCountsAsFailed) {
     env.SetHardStarts(o);
     StepResult r;
     int crashed = 0;
-    for (int t = 0; t < q.max_steps; ++t) {
+    for (int t = 0; t < q.step_limit; ++t) {
       env.Step(hover.data(), &r);
       for (int i = 0; i < n; ++i) crashed += r.terminated[i];
     }

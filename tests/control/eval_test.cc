@@ -503,7 +503,7 @@ TEST(RunEvalTest, FinalsAndStepAggregatesAgreeWithTheFullStepsCsv) {
   for (const auto& r : steps) episodes[std::stoi(r.at("episode"))][std::stoi(r.at("step"))] = r;
   ASSERT_EQ(episodes.size(), 30u);
   ASSERT_EQ(finals.size(), 30u);
-  const int max_steps = PaperParams().max_steps;
+  const int max_steps = PaperParams().step_limit;
   int successes = 0, crashes = 0, survivors = 0, missed_attitude = 0, missed_speed = 0,
       missed_altitude = 0;
   for (size_t e = 0; e < finals.size(); ++e) {
@@ -616,7 +616,7 @@ TEST(RunEvalTest, TablesCoverEveryEpisodeWithoutStepsCsv) {
   const auto finals = ReadCsvFile(out / "finals.csv");
   const auto agg = ReadCsvFile(out / "steps_agg.csv");
   ASSERT_EQ(finals.size(), 9u);
-  const int max_steps = PaperParams().max_steps;
+  const int max_steps = PaperParams().step_limit;
   ASSERT_EQ(agg.size(), static_cast<size_t>(max_steps));
   // The level start is the same episode nine times: every step has all nine, no spread.
   for (const auto& r : agg) {

@@ -45,7 +45,7 @@ eval::Flown FirstPidFailure(const sim::SimParams& p) {
 TEST(FeasibilityTest, SavesAStartThePidFailsWithASequenceThatReplays) {
   const sim::SimParams p = Params();
   const eval::Flown pid = FirstPidFailure(p);
-  ASSERT_EQ(pid.actions.size(), static_cast<size_t>(p.max_steps) * sim::kActDim);
+  ASSERT_EQ(pid.actions.size(), static_cast<size_t>(p.step_limit) * sim::kActDim);
   const FlightEnd pid_replay =
       Replay(p, 0, sim::InitialMode::kRandom, pid.record.episode_id, pid.actions);
   EXPECT_FALSE(pid_replay.success);
@@ -61,7 +61,7 @@ TEST(FeasibilityTest, SavesAStartThePidFailsWithASequenceThatReplays) {
   const FlightEnd replay = Replay(p, 0, sim::InitialMode::kRandom, r.episode_id, r.actions);
   EXPECT_TRUE(replay.success);
   EXPECT_FALSE(replay.crashed);
-  EXPECT_EQ(replay.steps, p.max_steps);
+  EXPECT_EQ(replay.steps, p.step_limit);
   EXPECT_LE(replay.worst_fraction, 1.0);
   EXPECT_GE(replay.attitude_margin_rad, 0.0);
   EXPECT_GE(replay.altitude_margin_m, 0.0);
@@ -73,7 +73,7 @@ TEST(FeasibilityTest, SavesAStartThePidFailsWithASequenceThatReplays) {
 TEST(FeasibilityTest, MarginsAreTheRoomLeftToEachBound) {
   const sim::SimParams p = Params();
   sim::Snapshot s;
-  s.step = p.max_steps;
+  s.step = p.step_limit;
   s.euler_rad = {1.0 * kDeg, -4.0 * kDeg, 2.0 * kDeg};
   s.position_W = {30.0, -0.25, 5.5};
   s.velocity_W = {9.0, 0.0, 0.0};
@@ -90,7 +90,7 @@ TEST(FeasibilityTest, MarginsAreTheRoomLeftToEachBound) {
   EXPECT_NEAR(slow.worst_fraction, 1.25, 1e-12);  // 2.5 m/s short of 10, of a room of 2
   EXPECT_FALSE(MeasureEnd(p, s, true).success);
   s.velocity_W.x() = 9.0;
-  s.step = p.max_steps - 1;
+  s.step = p.step_limit - 1;
   EXPECT_FALSE(MeasureEnd(p, s, false).success);
 }
 

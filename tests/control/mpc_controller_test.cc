@@ -103,7 +103,7 @@ TEST(MpcCostTest, RanksCrashesAndMissedBoundsAboveSuccess) {
   sim::BatchEnv env(
       p, {.num_envs = 2, .seed = 0, .auto_reset = false, .initial = sim::InitialMode::kLevel});
   sim::InstanceState s = env.instance_state(0);
-  s.step = p.max_steps - 1;
+  s.step = p.step_limit - 1;
   // Level at the target, flying 10 m/s forward: inside every bound.
   s.x[sim::kVx] = 10.0;
   env.SetInstanceState(0, s);
@@ -113,7 +113,7 @@ TEST(MpcCostTest, RanksCrashesAndMissedBoundsAboveSuccess) {
   const MpcCost cost(p);
   EXPECT_LT(cost.EpisodeEnd(env, 0), 1.0);
   EXPECT_GT(cost.EpisodeEnd(env, 1), cost.EpisodeEnd(env, 0) + 100.0);
-  EXPECT_GT(cost.Crash(0), cost.EpisodeEnd(env, 1) + 200 * cost.Running(env, 1, p.max_steps));
+  EXPECT_GT(cost.Crash(0), cost.EpisodeEnd(env, 1) + 200 * cost.Running(env, 1, p.step_limit));
   EXPECT_GT(cost.Crash(10), cost.Crash(0));
 }
 

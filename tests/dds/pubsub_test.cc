@@ -121,7 +121,7 @@ TEST(DdsPubSubTest, StatusAndMetricsRoundTripLatestPerKeyForLateMonitor) {
       s.return_min = 0.1;
       s.return_max = 3.25;
       s.episode_length_mean = 150;
-      s.success_rate = 0.75;
+      s.survival_rate = 0.75;
       s.messages_rejected = 4;
       s.timestamp_ns = 77;
       ASSERT_TRUE(spub->Publish(s).ok());
@@ -137,7 +137,7 @@ TEST(DdsPubSubTest, StatusAndMetricsRoundTripLatestPerKeyForLateMonitor) {
     m.return_min = -1;
     m.return_max = 4;
     m.episode_length_mean = 180;
-    m.success_rate = 0.5;
+    m.survival_rate = 0.5;
     m.policy_loss = -0.01;
     m.value_loss = 0.3;
     m.entropy = 5.6;
@@ -181,7 +181,7 @@ TEST(DdsPubSubTest, StatusAndMetricsRoundTripLatestPerKeyForLateMonitor) {
     EXPECT_EQ(s.return_min, 0.1);
     EXPECT_EQ(s.return_max, 3.25);
     EXPECT_EQ(s.episode_length_mean, 150);
-    EXPECT_EQ(s.success_rate, 0.75);
+    EXPECT_EQ(s.survival_rate, 0.75);
     EXPECT_EQ(s.messages_rejected, 4u);
     EXPECT_EQ(s.timestamp_ns, 77);
   }
@@ -197,7 +197,7 @@ TEST(DdsPubSubTest, StatusAndMetricsRoundTripLatestPerKeyForLateMonitor) {
   EXPECT_EQ(m.return_min, -1);
   EXPECT_EQ(m.return_max, 4);
   EXPECT_EQ(m.episode_length_mean, 180);
-  EXPECT_EQ(m.success_rate, 0.5);
+  EXPECT_EQ(m.survival_rate, 0.5);
   EXPECT_EQ(m.policy_loss, -0.01);
   EXPECT_EQ(m.value_loss, 0.3);
   EXPECT_EQ(m.entropy, 5.6);

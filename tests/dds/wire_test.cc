@@ -210,11 +210,11 @@ TEST(WireTest, StatusValuesOutsideTheirDomainAreRefused) {
   EXPECT_EQ(reason([](ActorStatus&) {}), "accepted");
   EXPECT_EQ(reason([](ActorStatus& s) { s.env_steps_per_s = -1; }),
             "invalid_value: env_steps_per_s < 0");
-  EXPECT_EQ(reason([](ActorStatus& s) { s.success_rate = 1.01; }),
+  EXPECT_EQ(reason([](ActorStatus& s) { s.survival_rate = 1.01; }),
             "invalid_value: success_rate outside [0, 1]");
-  EXPECT_EQ(reason([](ActorStatus& s) { s.success_rate = -0.01; }),
+  EXPECT_EQ(reason([](ActorStatus& s) { s.survival_rate = -0.01; }),
             "invalid_value: success_rate outside [0, 1]");
-  EXPECT_EQ(reason([](ActorStatus& s) { s.success_rate = 1; }), "accepted");
+  EXPECT_EQ(reason([](ActorStatus& s) { s.survival_rate = 1; }), "accepted");
   // A host name without its terminator (a hostile writer's bounded string).
   ActorStatus st;
   st.host = "h";

@@ -89,6 +89,17 @@ class EvalTest(unittest.TestCase):
         self.assertEqual(list(m["training_time_s"]), [5, 30, 35])
         with self.assertRaisesRegex(DataError, "metrics.csv: column 'nope' missing"):
             read_metrics(p, ["iteration", "nope"])
+        self.assertEqual(list(m["survival_rate"]), [0.1, 0.25, 0.35])  # its old name
+
+    def test_metrics_survival_rate(self):
+        p = os.path.join(self.d, "metrics.csv")
+        with open(p, "w") as f:
+            f.write("iteration,return_mean,episode_length_mean,survival_rate\n1,1,10,0.5\n")
+        self.assertEqual(list(read_metrics(p)["survival_rate"]), [0.5])
+        with open(p, "w") as f:
+            f.write("iteration,return_mean,episode_length_mean\n1,1,10\n")
+        with self.assertRaisesRegex(DataError, "metrics.csv: column 'survival_rate' missing"):
+            read_metrics(p)
 
 
 if __name__ == "__main__":

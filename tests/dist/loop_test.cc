@@ -821,13 +821,28 @@ TEST(LearnerProcessTest, MetricsCsvWithAnotherHeaderIsRefusedAndLeftUntouched) {
   EXPECT_EQ(testing::ReadText(path), old);
 }
 
+// survival_rate was named success_rate in metrics.csv before: such a file is resumed, its header
+// renamed and its rows kept (those past the checkpoint dropped as always).
+TEST(LearnerProcessTest, MetricsCsvWithTheOldNameOfSurvivalRateIsRenamed) {
+  TempDir dir("renamed_metrics");
+  const std::string path = dir / "metrics.csv";
+  const std::string old_header = MetricsCsv::HeaderBeforeSurvivalRate();
+  ASSERT_NE(old_header.find(",success_rate,"), std::string::npos);
+  ASSERT_EQ(old_header.find("survival_rate"), std::string::npos);
+  std::ofstream(path) << old_header << "\n1,a\n2,b\n";
+  StatusOr<MetricsCsv> csv = MetricsCsv::Open(path, 1);
+  ASSERT_TRUE(csv.ok()) << csv.message();
+  EXPECT_EQ(testing::ReadText(path), MetricsCsv::Header() + "\n1,a\n");
+  EXPECT_NE(MetricsCsv::Header().find(",survival_rate,"), std::string::npos);
+}
+
 TEST(ActorTest, TrainingEpisodesLastDistTrainEpisodeSteps) {
   config::RunConfig c = SmallConfig();
   c.mutable_dist()->set_train_episode_steps(0);  // 0: the task's own episodes
-  EXPECT_EQ(actor::TrainingParams(c).max_steps, c.sim().episode().max_steps());
+  EXPECT_EQ(actor::TrainingParams(c).step_limit, c.sim().episode().max_steps());
   // A level start at about hover thrust survives; its episode is truncated at step 30.
   c.mutable_dist()->set_train_episode_steps(30);
-  EXPECT_EQ(actor::TrainingParams(c).max_steps, 30);
+  EXPECT_EQ(actor::TrainingParams(c).step_limit, 30);
   sim::BatchEnv::Options o;
   o.num_envs = 1;
   o.seed = 5;
