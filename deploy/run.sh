@@ -34,6 +34,6 @@ POLICY="$RUN/policy.bin"
 echo "[run] evaluating $(basename "$POLICY") over 1000 episodes (test seed 0)"
 "$ROOT/build/bin/truav-eval" --policy "$POLICY" --config "$CONFIG" \
   --episodes 1000 --seed 0 --out "$RUN/eval" --plot --log-level warn
-# verdict.py lists the results that exist (no policy.bin when the criterion was not met), then
-# judges.
+# verdict.py lists the results that exist (no policy.bin or criterion.json when the run had no
+# criterion), then judges.
 /usr/bin/python3 "$ROOT/deploy/verdict.py" "$RUN"

@@ -2,8 +2,9 @@
 """The main job's verdict: does the trained controller of a run meet the success criterion on the
 test set, and how long did training take to meet it on the validation set?
 
-First lists the results the run directory holds (policy.bin and criterion.json only exist when
-training met the criterion). Reads RUN/criterion.json (written by the learner, dist.stop_at_criterion) and RUN/eval/summary.json
+First lists the results the run directory holds (a run without a criterion, or without a
+completed check, has no policy.bin; one without a check no criterion.json). Reads
+RUN/criterion.json (written by the learner, dist.stop_at_criterion) and RUN/eval/summary.json
 (truav-eval on the test seed, which judges the same criterion and writes its verdict there:
 this script does not judge again). Prints the test result, then one last line with the verdict.
 Exit 0 whether or not the criterion is met (and when the run had no criterion: no
