@@ -62,11 +62,7 @@ Actor::Actor(const sim::SimParams& params, const ActorOptions& options,
       status_(status),
       clock_(clock),
       rejected_messages_(std::move(rejected_messages)),
-      rng_(options.action_seed),
-      actions_(static_cast<size_t>(options.num_envs) * sim::kActDim),
-      log_prob_(options.num_envs),
-      episode_return_(options.num_envs, 0.0),
-      episode_length_(options.num_envs, 0),
+      rollout_(options.num_envs, options.action_seed),
       out_(options.num_envs) {
   env_.SetHardStarts(options.hard_starts);
   last_status_ = clock_->Now();
@@ -194,46 +190,36 @@ void Actor::Rollout() {
     m.episode_success.clear();
     m.timestamp_ns = 0;
   }
-  for (int t = 0; t < T; ++t) {
-    // Step() overwrites the observations: keep the ones acted on first.
-    const double* obs = env_.observations();
-    for (int s = 0; s < n; ++s) {
-      std::copy_n(obs + static_cast<size_t>(s) * kObsDim, kObsDim,
-                  out_[s].obs.begin() + static_cast<size_t>(t) * kObsDim);
+  // Each step into its instance's segment; each ended episode into it and the status window.
+  struct Sink {
+    Actor& a;
+    void Observed(int s, int t, const double* obs) {
+      std::copy_n(obs, kObsDim, a.out_[s].obs.begin() + static_cast<size_t>(t) * kObsDim);
     }
-    policy_.Act(obs, n, rng_, actions_.data(), log_prob_.data());
-    env_.Step(actions_.data(), &result_);
-    for (int s = 0; s < n; ++s) {
-      dds::Segment& m = out_[s];
-      std::copy_n(actions_.begin() + static_cast<size_t>(s) * kActDim, kActDim,
-                  m.actions.begin() + static_cast<size_t>(t) * kActDim);
-      m.log_probs[t] = log_prob_[s];
-      m.rewards[t] = result_.reward[s];
-      m.step_flags[t] = result_.terminated[s]  ? dds::kStepTerminated
-                        : result_.truncated[s] ? dds::kStepTruncated
-                                               : 0;
-      episode_return_[s] += result_.reward[s];
-      ++episode_length_[s];
-      if (m.step_flags[t] != 0) {
-        if (result_.truncated[s]) {
-          m.final_obs.insert(m.final_obs.end(),
-                             result_.final_obs.begin() + static_cast<size_t>(s) * kObsDim,
-                             result_.final_obs.begin() + static_cast<size_t>(s + 1) * kObsDim);
-        }
-        // Survived = the episode reached its step limit without a crash.
-        const bool survived = result_.truncated[s] != 0;
-        m.episode_returns.push_back(episode_return_[s]);
-        m.episode_lengths.push_back(episode_length_[s]);
-        m.episode_success.push_back(survived ? 1 : 0);
-        recent_.push_back({episode_return_[s], episode_length_[s], survived});
-        if (recent_.size() > static_cast<size_t>(options_.return_window)) recent_.pop_front();
-        ++counters_.episodes;
-        episode_return_[s] = 0;
-        episode_length_[s] = 0;
+    void Stepped(int s, int t, const policy::RolloutStep& step) {
+      dds::Segment& m = a.out_[s];
+      std::copy_n(step.action, kActDim, m.actions.begin() + static_cast<size_t>(t) * kActDim);
+      m.log_probs[t] = step.log_prob;
+      m.rewards[t] = step.reward;
+      m.step_flags[t] = step.terminated  ? dds::kStepTerminated
+                        : step.truncated ? dds::kStepTruncated
+                                         : 0;
+      if (step.final_obs != nullptr) {
+        m.final_obs.insert(m.final_obs.end(), step.final_obs, step.final_obs + kObsDim);
       }
     }
-    counters_.env_steps += static_cast<uint64_t>(n);
-  }
+    void EpisodeEnded(int s, const policy::EpisodeEnd& e) {
+      dds::Segment& m = a.out_[s];
+      m.episode_returns.push_back(e.total_reward);
+      m.episode_lengths.push_back(static_cast<uint32_t>(e.length));
+      m.episode_success.push_back(e.terminated ? 0 : 1);  // survived
+      a.recent_.push_back(e);
+      if (a.recent_.size() > static_cast<size_t>(a.options_.return_window)) a.recent_.pop_front();
+      ++a.counters_.episodes;
+    }
+  } sink{*this};
+  rollout_.Run(policy_, env_, T, sink);
+  counters_.env_steps += static_cast<uint64_t>(n) * static_cast<uint64_t>(T);
   const double* last = env_.observations();
   for (int s = 0; s < n; ++s) {
     out_[s].next_obs.assign(last + static_cast<size_t>(s) * kObsDim,
@@ -285,21 +271,13 @@ void Actor::PublishStatus() {
   st.policy_version = has_policy_ ? policy_.version() : 0;
   st.return_count = static_cast<uint32_t>(recent_.size());
   if (!recent_.empty()) {
-    double sum = 0, sq = 0, len = 0, survived = 0;
-    st.return_min = st.return_max = recent_.front().ret;
-    for (const Episode& e : recent_) {
-      sum += e.ret;
-      sq += e.ret * e.ret;
-      len += e.length;
-      survived += e.survived ? 1 : 0;
-      st.return_min = std::min(st.return_min, e.ret);
-      st.return_max = std::max(st.return_max, e.ret);
-    }
-    const double k = static_cast<double>(recent_.size());
-    st.return_mean = sum / k;
-    st.return_std = std::sqrt(std::max(0.0, sq / k - st.return_mean * st.return_mean));
-    st.episode_length_mean = len / k;
-    st.survival_rate = survived / k;
+    const policy::EpisodeStatistics e = policy::SummarizeEpisodes(recent_.begin(), recent_.end());
+    st.return_mean = e.return_mean;
+    st.return_std = e.return_std;
+    st.return_min = e.return_min;
+    st.return_max = e.return_max;
+    st.episode_length_mean = e.length_mean;
+    st.survival_rate = e.survival_rate;
   }
   const TransportRejects transport = rejected_messages_ ? rejected_messages_() : TransportRejects{};
   st.weights_invalid = transport.invalid;

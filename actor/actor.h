@@ -27,6 +27,7 @@
 #include "common/dds/messages.h"
 #include "common/dds/transport.h"
 #include "common/policy/policy.h"
+#include "common/policy/rollout.h"
 #include "common/random/rng.h"
 #include "common/sim/batch_env.h"
 #include "common/status.h"
@@ -139,25 +140,15 @@ class Actor {
   // When the current grant ran out, and whether a repeat of the current sample came since.
   std::chrono::steady_clock::time_point used_up_at_{};
   bool repeat_pending_ = false;
-  random::Rng rng_;
   uint64_t next_seq_ = 0;
   ActorCounters counters_;
 
-  // Rollout buffers.
-  sim::StepResult result_;
-  std::vector<double> actions_, log_prob_;
-  std::vector<double> episode_return_;  // per instance, so far
-  std::vector<uint32_t> episode_length_;
+  policy::Rollout rollout_;
   std::vector<dds::Segment> out_;
   std::vector<dds::PolicyWeights> taken_;
 
-  // Status.
-  struct Episode {
-    double ret;
-    uint32_t length;
-    bool survived;  // reached its step limit without a crash
-  };
-  std::deque<Episode> recent_;
+  // Status: the most recent return_window episodes.
+  std::deque<policy::EpisodeEnd> recent_;
   std::chrono::steady_clock::time_point last_status_{};
   uint64_t steps_at_last_status_ = 0;
   double steps_per_s_ = 0;

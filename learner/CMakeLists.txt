@@ -1,6 +1,7 @@
 # truav_learner (namespace truav::learner): what only learning needs: the actor-critic, losses,
-# GAE, Adam, PPO and A2C behind one algorithm interface, learner checkpoints, and the learner
-# process's loop (segments in over DDS, weights and metrics out). truav-learner is its thin main.
+# GAE, Adam, PPO and A2C behind one algorithm interface, learner checkpoints, the training loop
+# (train.h, over any ExperienceSource) and the run's files (run_recorder.h), and the learner
+# process (segments in over DDS, weights and metrics out). truav-learner is its thin main.
 add_library(truav_learner STATIC
   init.cc
   adam.cc
@@ -15,7 +16,9 @@ add_library(truav_learner STATIC
   train.cc
   checkpoint.cc
   dds_experience_source.cc
+  actors_source.cc
   metrics_csv.cc
+  run_recorder.cc
   learner_process.cc
   criterion.cc
 )

@@ -89,12 +89,6 @@ struct WaitReport {
   std::string cause;
 };
 
-// Where a segment of the last batch came from.
-struct SegmentKey {
-  uint32_t actor_id = 0, env_instance = 0;
-  uint64_t seq = 0, policy_version = 0, incarnation = 0;
-};
-
 class DdsExperienceSource final : public learner::ExperienceSource {
  public:
   static constexpr size_t kMaxStreams = 65536;
@@ -115,9 +109,9 @@ class DdsExperienceSource final : public learner::ExperienceSource {
   // SegmentBatch::Validate.
   Status Collect(const policy::Policy& policy, learner::SegmentBatch* out) override;
 
-  bool stopped() const { return stopped_; }
+  bool stopped() const override { return stopped_; }
+  std::vector<SegmentKey> LastBatchKeys() const override { return last_batch_; }
   const GatherCounters& counters() const { return counters_; }
-  const std::vector<SegmentKey>& last_batch() const { return last_batch_; }
   // When a segment of each actor was last received (steady clock of `clock`).
   const std::map<uint32_t, std::chrono::steady_clock::time_point>& last_heard() const {
     return last_heard_;

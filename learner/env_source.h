@@ -1,11 +1,12 @@
 // ExperienceSource over an in-process sim::BatchEnv: num_envs environments, each a segment of
 // `steps` consecutive steps per Collect (segment s continues environment s across calls, as the
-// reward scaler expects). Episodes auto-reset inside segments.
+// reward scaler expects). Episodes auto-reset inside segments. The rollout is policy::Rollout, the
+// actor's.
 #pragma once
 
 #include <vector>
 
-#include "common/random/rng.h"
+#include "common/policy/rollout.h"
 #include "common/sim/batch_env.h"
 #include "learner/experience_source.h"
 
@@ -25,12 +26,8 @@ class EnvSource : public ExperienceSource {
   sim::BatchEnv env_;
   int steps_;
   sim::StartCurriculum curriculum_;
-  random::Rng rng_;
+  policy::Rollout rollout_;
   policy::Policy acting_;
-  sim::StepResult result_;
-  std::vector<double> actions_, log_prob_;
-  std::vector<double> episode_return_;  // per environment, so far
-  std::vector<int> episode_length_;
 };
 
 }  // namespace truav::learner

@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
   io.segments_invalid = [&] { return segments.value()->rejected_total(); };
   io.status_invalid = [&] { return status.value()->rejected_total(); };
   learner::LearnerProcessOptions options = learner::OptionsFromConfig(config.value(), run_dir);
-  options.record_segments = record_segments;
+  options.train.record_segments = record_segments;
   spdlog::info("truav-learner: domain {} tag {} run dir {}{}", run.value().domain_id,
                run.value().run_tag, run_dir, resume ? " (resumed)" : "");
 

@@ -8,16 +8,13 @@
 #include <vector>
 
 #include "common/policy/dims.h"
+#include "common/policy/rollout.h"
 #include "common/status.h"
 
 namespace truav::learner {
 
 // An episode that ended inside the batch, for progress reports.
-struct EpisodeSummary {
-  double total_reward = 0;  // undiscounted sum of Eq. 11 rewards
-  int length = 0;           // steps
-  bool terminated = false;  // crashed (true) or reached the step limit (false)
-};
+using EpisodeSummary = policy::EpisodeEnd;
 
 struct SegmentBatch {
   int num_segments = 0;

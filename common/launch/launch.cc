@@ -73,24 +73,34 @@ std::string DefaultExecutable(const std::string& name) {
   return name;
 }
 
-int RunLaunch(const LaunchOptions& o) {
+namespace {
+
+// What a run starts from once its config is prepared.
+struct PreparedRun {
+  config::RunConfig config;  // merged, with the domain and tag the run really uses
+  proc::RunIdentity identity;
+  int actors = 1;
+  std::string config_copy;  // <run-dir>/config.pbtxt, which every child reads
+  std::string init_from;    // absolute, or empty
+  fs::path logs;            // <run-dir>/logs
+};
+
+// Checks the flags, loads the config and settles the run's domain and tag, makes the run dir,
+// asks the learner whether it accepts the run dir (truav-learner --check), and writes the merged
+// config.pbtxt. Nothing in the run dir changes before the learner has accepted it.
+StatusOr<PreparedRun> PrepareConfig(const LaunchOptions& o) {
   // The flags first: the run dir is used below (its name gives the run tag).
   if (o.run_dir.empty()) {
-    spdlog::error("--run-dir: must not be empty (it would write into the current directory)");
-    return 1;
+    return Status::InvalidArgument(
+        "--run-dir: must not be empty (it would write into the current directory)");
   }
   if (o.actors < 0 || o.actors > kMaxActors) {
-    spdlog::error("--actors: must be in [1, {}], or 0 for one per spare core (got {})", kMaxActors,
-                  o.actors);
-    return 1;
+    return Status::InvalidArgument(
+        "--actors: must be in [1, {}], or 0 for one per spare core (got {})", kMaxActors, o.actors);
   }
-  StatusOr<config::RunConfig> config =
-      config::LoadRunConfig(o.config_path, {"sim", "learn", "dist"});
-  if (!config.ok()) {
-    spdlog::error("{}", config.message());
-    return 1;
-  }
-  if (!o.tag && config.value().dist().run_tag() == proc::kAutoRunTag) {
+  PreparedRun p;
+  ASSIGN_OR_RETURN(p.config, config::LoadRunConfig(o.config_path, {"sim", "learn", "dist"}));
+  if (!o.tag && p.config.dist().run_tag() == proc::kAutoRunTag) {
     // A tag of this run's own, kept in its config.pbtxt below. A resume keeps the tag the run
     // already has, so that actors started for it elsewhere find the learner again.
     std::string tag = proc::DeriveRunTag(o.run_dir);
@@ -102,40 +112,35 @@ int RunLaunch(const LaunchOptions& o) {
         tag = before.value().dist().run_tag();
       }
     }
-    config.value().mutable_dist()->set_run_tag(tag);
+    p.config.mutable_dist()->set_run_tag(tag);
   }
-  StatusOr<proc::RunIdentity> run = proc::ResolveRun(config.value().dist(), o.domain, o.tag);
-  if (!run.ok()) {
-    spdlog::error("{}", run.message());
-    return 1;
-  }
+  ASSIGN_OR_RETURN(p.identity, proc::ResolveRun(p.config.dist(), o.domain, o.tag));
   // The run's config.pbtxt records the domain and tag the run really uses (flags included), so
   // that truav-monitor --run-dir and a resume from that config find it.
-  config.value().mutable_dist()->set_domain_id(run.value().domain_id);
-  config.value().mutable_dist()->set_run_tag(run.value().run_tag);
-  const int actors = o.actors > 0 ? o.actors : DefaultActorCount();
+  p.config.mutable_dist()->set_domain_id(p.identity.domain_id);
+  p.config.mutable_dist()->set_run_tag(p.identity.run_tag);
+  p.actors = o.actors > 0 ? o.actors : DefaultActorCount();
   {
     // Each actor makes envs_per_actor segments per policy version; an iteration uses num_envs.
-    const int64_t made = int64_t{actors} * config.value().dist().envs_per_actor();
-    const int64_t used = config.value().learn().num_envs();
+    const int64_t per_actor = p.config.dist().envs_per_actor();
+    const int64_t made = int64_t{p.actors} * per_actor;
+    const int64_t used = p.config.learn().num_envs();
     if (made > used) {
-      const int64_t fit = std::max<int64_t>(1, used / config.value().dist().envs_per_actor());
       spdlog::warn(
           "{} actors x {} environments (dist.envs_per_actor) make {} segments per policy "
           "version, but an iteration uses learn.num_envs = {}: about {:.0f}% of them "
           "will be dropped as stale. Use --actors {} or raise learn.num_envs to {}.",
-          actors, config.value().dist().envs_per_actor(), made, used,
-          100.0 * static_cast<double>(made - used) / static_cast<double>(made), fit, made);
+          p.actors, per_actor, made, used,
+          100.0 * static_cast<double>(made - used) / static_cast<double>(made),
+          std::max<int64_t>(1, used / per_actor), made);
     }
   }
-  const fs::path dir(o.run_dir), logs = dir / "logs";
+  const fs::path dir(o.run_dir);
+  p.logs = dir / "logs";
   std::error_code ec;
-  fs::create_directories(logs, ec);
-  if (ec) {
-    spdlog::error("{}: cannot create: {}", logs.string(), ec.message());
-    return 1;
-  }
-  const std::string init_from =
+  fs::create_directories(p.logs, ec);
+  if (ec) return Status::Unavailable("{}: cannot create: {}", p.logs.string(), ec.message());
+  p.init_from =
       o.init_from.empty() ? "" : fs::absolute(o.init_from, ec).lexically_normal().string();
   {
     // Refuse what the learner would refuse (a checkpoint to resume that is missing or unreadable,
@@ -146,49 +151,55 @@ int RunLaunch(const LaunchOptions& o) {
     std::vector<std::string> argv{learner_bin, "--check", "--config",    o.config_path,
                                   "--run-dir", o.run_dir, "--log-level", "error"};
     if (o.resume) argv.push_back("--resume");
-    if (!init_from.empty()) argv.insert(argv.end(), {"--init-from", init_from});
+    if (!p.init_from.empty()) argv.insert(argv.end(), {"--init-from", p.init_from});
     StatusOr<int> checked = proc::RunToCompletion(argv);
     if (!checked.ok() || checked.value() != 0) {
-      spdlog::error("{}: the learner refuses to {} this run{}", o.run_dir,
-                    o.resume ? "resume" : (init_from.empty() ? "start" : "warm-start"),
-                    checked.ok() ? " (see its message above)" : ": " + checked.message());
-      return 1;
+      return Status::InvalidArgument(
+          "{}: the learner refuses to {} this run{}", o.run_dir,
+          o.resume ? "resume" : (p.init_from.empty() ? "start" : "warm-start"),
+          checked.ok() ? " (see its message above)" : ": " + checked.message());
     }
   }
   // The config used, merged over its base chain, next to the results; written atomically, so a
   // full disk or a crash leaves the previous copy whole.
-  const std::string config_copy = (dir / "config.pbtxt").string();
-  Status written = WriteFileAtomically(
-      config_copy,
-      "# The merged config of this run (written by truav-launch from " + o.config_path + ").\n" +
-          (init_from.empty() ? ""
-                             : "# Its learner started from " + init_from + " (--init-from).\n") +
-          config::ToText(config.value()));
-  if (!written.ok()) {
-    spdlog::error("{}", written.message());
-    return 1;
-  }
+  p.config_copy = (dir / "config.pbtxt").string();
+  RETURN_IF_ERROR(WriteFileAtomically(
+      p.config_copy, "# The merged config of this run (written by truav-launch from " +
+                         o.config_path + ").\n" +
+                         (p.init_from.empty()
+                              ? ""
+                              : "# Its learner started from " + p.init_from + " (--init-from).\n") +
+                         config::ToText(p.config)));
+  return p;
+}
 
-  const std::string domain = std::to_string(run.value().domain_id);
-  const std::string& tag = run.value().run_tag;
-  // With --secure: CYCLONEDDS_URI=<base>,<its Security block> for each child.
-  std::optional<RunSecurity> security;
-  if (o.secure) {
-    std::vector<std::string> names{"learner", "monitor"};
-    for (int i = 0; i < actors; ++i) names.push_back("actor-" + std::to_string(i));
-    StatusOr<RunSecurity> made =
-        RunSecurity::Prepare(o.run_dir, run.value().domain_id, tag, names, dds::BaseConfigUri(),
-                             (logs / "security.log").string());
-    if (!made.ok()) {
-      spdlog::error("{}", made.message());
-      return 1;
-    }
-    security = made.value();
-    spdlog::info(
-        "truav-launch: DDS Security on, identities in {}; a monitor joins with "
-        "CYCLONEDDS_URI='{}'",
-        security->dir(), security->UriFor("monitor"));
-  }
+// With --secure, the identities of every child (made, or kept on resume): each joins with
+// CYCLONEDDS_URI=<base>,<its Security block>. None without.
+StatusOr<std::optional<RunSecurity>> PrepareSecurity(const LaunchOptions& o, const PreparedRun& p) {
+  if (!o.secure) return std::optional<RunSecurity>();
+  std::vector<std::string> names{"learner", "monitor"};
+  for (int i = 0; i < p.actors; ++i) names.push_back("actor-" + std::to_string(i));
+  ASSIGN_OR_RETURN(RunSecurity made,
+                   RunSecurity::Prepare(o.run_dir, p.identity.domain_id, p.identity.run_tag, names,
+                                        dds::BaseConfigUri(), (p.logs / "security.log").string()));
+  spdlog::info(
+      "truav-launch: DDS Security on, identities in {}; a monitor joins with "
+      "CYCLONEDDS_URI='{}'",
+      made.dir(), made.UriFor("monitor"));
+  return std::optional<RunSecurity>(std::move(made));
+}
+
+// Starts the learner and the actors, echoes the learner's log, restarts actors that die, and on
+// SIGINT/SIGTERM stops the learner first (its final checkpoint), then the actors. The learner's
+// exit code (128 + signal when killed), or 1 when a child cannot start.
+int Supervise(const LaunchOptions& o, const PreparedRun& p,
+              const std::optional<RunSecurity>& security) {
+  const fs::path& logs = p.logs;
+  const std::string& config_copy = p.config_copy;
+  const std::string& init_from = p.init_from;
+  const int actors = p.actors;
+  const std::string domain = std::to_string(p.identity.domain_id);
+  const std::string& tag = p.identity.run_tag;
   auto secure_env = [&](const std::string& name) {
     return security ? std::vector<std::string>{"CYCLONEDDS_URI=" + security->UriFor(name)}
                     : std::vector<std::string>{};
@@ -267,6 +278,22 @@ int RunLaunch(const LaunchOptions& o) {
   supervisor.Stop(actor_names, SIGTERM, 10s);
   spdlog::info("truav-launch: done (exit code {}); logs in {}", exit_code, logs.string());
   return exit_code;
+}
+
+}  // namespace
+
+int RunLaunch(const LaunchOptions& o) {
+  StatusOr<PreparedRun> run = PrepareConfig(o);
+  if (!run.ok()) {
+    spdlog::error("{}", run.message());
+    return 1;
+  }
+  StatusOr<std::optional<RunSecurity>> security = PrepareSecurity(o, run.value());
+  if (!security.ok()) {
+    spdlog::error("{}", security.message());
+    return 1;
+  }
+  return Supervise(o, run.value(), security.value());
 }
 
 }  // namespace truav::launch

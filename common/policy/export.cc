@@ -25,10 +25,11 @@ constexpr const char* kObsLines[] = {
     "r      body rate about body z (up), rad/s",
     "i_t    tilt of the front rotors, rad: 0 thrust up (copter) .. pi/2 forward",
 };
-static_assert(sizeof kObsLines / sizeof kObsLines[0] == kObsDim && sim::kObsY == 0 &&
-                  sim::kObsZ == 1 && sim::kObsU == 2 && sim::kObsV == 3 && sim::kObsW == 4 &&
-                  sim::kObsRoll == 5 && sim::kObsPitch == 6 && sim::kObsYaw == 7 &&
-                  sim::kObsP == 8 && sim::kObsQ == 9 && sim::kObsR == 10 && sim::kObsTilt == 11,
+static_assert(static_cast<int>(sizeof kObsLines / sizeof kObsLines[0]) == kObsDim &&
+                  sim::kObsY == 0 && sim::kObsZ == 1 && sim::kObsU == 2 && sim::kObsV == 3 &&
+                  sim::kObsW == 4 && sim::kObsRoll == 5 && sim::kObsPitch == 6 &&
+                  sim::kObsYaw == 7 && sim::kObsP == 8 && sim::kObsQ == 9 && sim::kObsR == 10 &&
+                  sim::kObsTilt == 11,
               "the exported header describes every observation entry in sim::ObsIndex's order");
 
 // A float literal that reads back as exactly v.

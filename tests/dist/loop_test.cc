@@ -383,7 +383,7 @@ TEST(GatherTest, SegmentOfAnotherPolicyIsDroppedAsLogProbMismatch) {
   learner::SegmentBatch b;
   ASSERT_TRUE(src.Collect(v3, &b).ok());
   EXPECT_EQ(src.counters().logprob_mismatch, 1u);
-  EXPECT_EQ(src.last_batch().at(0).seq, 1u);
+  EXPECT_EQ(src.LastBatchKeys().at(0).seq, 1u);
 }
 
 // One segment with a real stream's key and seq + kMaxSeqStep cannot mute the stream: dropped, it
@@ -403,7 +403,7 @@ TEST(GatherTest, AForgedSegmentFarAheadDoesNotShutTheRealStreamOut) {
   learner::SegmentBatch b;
   auto next_seq = [&] {
     EXPECT_TRUE(src.Collect(v2, &b).ok());
-    return src.last_batch().at(0).seq;
+    return src.LastBatchKeys().at(0).seq;
   };
   ASSERT_TRUE(ch.Publish(seg(5)).ok());
   EXPECT_EQ(next_seq(), 5u);
@@ -497,8 +497,8 @@ struct LoopRig {
   explicit LoopRig(const config::RunConfig& c) : config(c), rig(c) {}
   Status RunLearner(learner::Learner& l, const std::string& dir, int64_t max_iterations) {
     LearnerProcessOptions o = OptionsFromConfig(config, dir);
-    o.max_iterations = max_iterations;
-    o.record_segments = true;
+    o.train.max_iterations = max_iterations;
+    o.train.record_segments = true;
     LearnerIo io;
     io.segments = &rig.segments;
     io.weights = &rig.weights;

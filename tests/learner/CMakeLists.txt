@@ -12,6 +12,7 @@ if(TRUAV_BUILD_TESTS)
     loss_test.cc
     policy_test.cc
     eval_policy_test.cc
+    run_recorder_test.cc
   )
   # The writer of tests/data/compat/v<N>/ (see its header and tests/data/compat/README.md).
   add_executable(truav-compat-data compat_data_main.cc)

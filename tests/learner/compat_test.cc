@@ -5,6 +5,7 @@
 // Also the field that config format 2 added, learn.final_learning_rate_fraction.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -141,12 +142,17 @@ TEST(CompatV1, TheKeptRunResumes) {
   const config::LearnConfig& c = config.value().learn();
   EnvSource source(sim::MakeParams(config.value().sim()), c.num_envs(), c.steps_per_rollout(), 3,
                    4);
+  TrainOptions o;
+  o.run_dir = tmp.dir().string();
+  o.max_iterations = 7;  // one more
   int reports = 0;
-  ASSERT_TRUE(Train(source, l.value(), 1, [&](const IterationReport& r) {
-                EXPECT_EQ(r.iteration, 7);
-                EXPECT_GT(r.update.gradient_steps, 0);
-                ++reports;
-              }).ok());
+  const std::atomic<bool> stop{false};
+  const Status trained = Train(source, l.value(), o, stop, [&](const dds::LearnerMetrics& m) {
+    EXPECT_EQ(m.iteration, 7u);
+    EXPECT_GT(m.learning_rate, 0);
+    ++reports;
+  });
+  ASSERT_TRUE(trained.ok()) << trained.message();
   EXPECT_EQ(reports, 1);
   EXPECT_EQ(l.value().iteration(), 7);
   EXPECT_NE(l.value().params(), LoadLearner(kV1Checkpoint).value().params());

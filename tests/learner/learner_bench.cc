@@ -3,9 +3,13 @@
 //   12-128-128-1), with learn.update_threads 1 and 2; counter sample_epochs/s (target >= 150,000
 //   on one thread), measured in wall time.
 //   Policy inference at batch 256, sampled and deterministic; counter samples/s (>= 1,000,000).
+//   A rollout of the paper's policy on 64 environments for 200 steps (EnvSource::Collect, the
+//   rollout the actor runs too); counter env_steps/s.
 #include <benchmark/benchmark.h>
 
 #include "common/config/load.h"
+#include "common/sim/params.h"
+#include "learner/env_source.h"
 #include "learner/learner.h"
 #include "tests/common/bench_time.h"
 
@@ -90,6 +94,22 @@ void BM_PolicyMean(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(n) * state.iterations(), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PolicyMean)->MinTime(BenchMinTime(2.0));
+
+void BM_EnvSourceCollect(benchmark::State& state) {
+  auto c = config::LoadRunConfig("configs/paper.pbtxt", {"sim", "learn"});
+  if (!c.ok()) std::abort();
+  Learner learner(c.value().learn());
+  const int envs = 64, steps = 200;
+  EnvSource source(sim::MakeParams(c.value().sim()), envs, steps, 1, 2);
+  SegmentBatch batch;
+  for (auto _ : state) {
+    if (!source.Collect(learner.policy(), &batch).ok()) std::abort();
+    benchmark::DoNotOptimize(batch.reward.data());
+  }
+  state.counters["env_steps/s"] = benchmark::Counter(
+      static_cast<double>(envs) * steps * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_EnvSourceCollect)->Unit(benchmark::kMillisecond)->MinTime(BenchMinTime(3.0));
 
 }  // namespace
 }  // namespace truav::learner

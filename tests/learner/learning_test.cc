@@ -8,13 +8,16 @@
 // > 115 steps and a return > 9.0, both far above the start (< 70 steps, < 2.0).
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 
 #include "common/config/load.h"
 #include "common/sim/params.h"
+#include "learner/checkpoint.h"
 #include "learner/env_source.h"
 #include "learner/train.h"
+#include "tests/common/temp_dir.h"
 #include "tests/common/test_util.h"
 
 namespace truav::learner {
@@ -38,23 +41,30 @@ config::RunConfig LearningTestConfig() {
 
 constexpr int kIterations = 150;
 
+// Trained through the loop every run uses (Train), with an in-process source: the metrics it
+// records are those of the learning, one metrics.csv row per iteration.
 TEST(Learning, PpoImprovesEpisodeLengthAndReturn) {
   const config::RunConfig c = LearningTestConfig();
   const config::LearnConfig& l = c.learn();
+  const testing::TempDir dir("learning");
   Learner learner(l);
   EnvSource source(sim::MakeParams(c.sim()), l.num_envs(), l.steps_per_rollout(), l.seed(),
                    l.seed() + 1);
-  std::vector<IterationReport> reports;
+  TrainOptions o;
+  o.run_dir = dir.dir().string();
+  o.max_iterations = kIterations;
+  std::vector<dds::LearnerMetrics> reports;
   const auto start = std::chrono::steady_clock::now();
-  Status s = Train(source, learner, kIterations, [&](const IterationReport& r) {
-    reports.push_back(r);
-    if (r.iteration % 25 == 0 || r.iteration == 1) {
+  const std::atomic<bool> stop{false};
+  Status s = Train(source, learner, o, stop, [&](const dds::LearnerMetrics& m) {
+    reports.push_back(m);
+    if (m.iteration % 25 == 0 || m.iteration == 1) {
       std::printf(
-          "iteration %3ld: %3d episodes, length %6.1f, return %7.3f, approx KL %.4f, "
-          "clip fraction %.3f, explained variance %.3f, grad norm %.3f\n",
-          static_cast<long>(r.iteration), r.episodes, r.mean_episode_length, r.mean_episode_return,
-          r.update.loss.approx_kl, r.update.loss.clip_fraction, r.update.explained_variance,
-          r.update.grad_norm);
+          "iteration %3llu: %3llu episodes, length %6.1f, return %7.3f, survived %.2f, approx KL "
+          "%.4f, clip fraction %.3f, explained variance %.3f\n",
+          static_cast<unsigned long long>(m.iteration), static_cast<unsigned long long>(m.episodes),
+          m.episode_length_mean, m.return_mean, m.survival_rate, m.approx_kl, m.clip_fraction,
+          m.explained_variance);
     }
   });
   ASSERT_TRUE(s.ok()) << s.message();
@@ -62,16 +72,24 @@ TEST(Learning, PpoImprovesEpisodeLengthAndReturn) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("%d iterations in %.1f s\n", kIterations, seconds);
   ASSERT_EQ(static_cast<int>(reports.size()), kIterations);
-  EXPECT_LT(reports.front().mean_episode_length, 70);
-  EXPECT_LT(reports.front().mean_episode_return, 2.0);
+  EXPECT_LT(reports.front().episode_length_mean, 70);
+  EXPECT_LT(reports.front().return_mean, 2.0);
   double length = 0, ret = 0;
   for (int i = kIterations - 10; i < kIterations; ++i) {
-    length += reports[i].mean_episode_length / 10;
-    ret += reports[i].mean_episode_return / 10;
+    length += reports[i].episode_length_mean / 10;
+    ret += reports[i].return_mean / 10;
   }
   EXPECT_GT(length, 115);
   EXPECT_GT(ret, 9.0);
   EXPECT_EQ(learner.iteration(), kIterations);
+  // The loop recorded what it reported, and checkpointed where it stopped.
+  const auto rows = testing::ReadCsv(dir / "metrics.csv");
+  ASSERT_EQ(rows.size(), static_cast<size_t>(kIterations));
+  EXPECT_EQ(rows.back().at("iteration"), std::to_string(kIterations));
+  EXPECT_NEAR(std::stod(rows.back().at("return_mean")), reports.back().return_mean, 1e-6);
+  StatusOr<Learner> saved = LoadLearner(CheckpointPath(o.run_dir));
+  ASSERT_TRUE(saved.ok()) << saved.message();
+  EXPECT_EQ(saved.value().iteration(), kIterations);
 }
 
 }  // namespace
