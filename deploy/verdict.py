@@ -2,8 +2,11 @@
 """The main job's verdict: does the trained controller of a run meet the success criterion on the
 test set, and how long did training take to meet it on the validation set?
 
-Reads RUN/criterion.json (written by the learner, dist.stop_at_criterion) and RUN/eval/summary.json
-(truav-eval on the test seed). Prints the test result, then one last line with the verdict.
+First lists the results the run directory holds (a run without a criterion, or without a
+completed check, has no policy.bin; one without a check no criterion.json). Reads
+RUN/criterion.json (written by the learner, dist.stop_at_criterion) and RUN/eval/summary.json
+(truav-eval on the test seed, which judges the same criterion and writes its verdict there:
+this script does not judge again). Prints the test result, then one last line with the verdict.
 Exit 0 whether or not the criterion is met (and when the run had no criterion: no
 criterion.json); 1 when a file is malformed or eval/summary.json is missing.
 
@@ -16,6 +19,17 @@ import sys
 sys.dont_write_bytecode = True  # no __pycache__ in the checkout
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from truavlib import stats  # noqa: E402
+
+
+# What deploy/run.sh leaves in a run directory, in the order the last message lists them.
+RESULT_FILES = ("metrics.csv", "validation.csv", "training.png", "checkpoint.bin", "policy.bin",
+                "criterion.json", "logs/", "eval/summary.json", "eval/plot.png")
+
+
+def results_line(run):
+    """'[run] results in RUN: ...' naming only the result files that exist in RUN."""
+    have = [f for f in RESULT_FILES if os.path.exists(os.path.join(run, f))]
+    return f"[run] results in {run}: {', '.join(have) if have else 'none'}"
 
 
 def load(path):
@@ -32,6 +46,7 @@ def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
     run = sys.argv[1]
+    print(results_line(run))
     summary = load(os.path.join(run, "eval", "summary.json"))
     crit_path = os.path.join(run, "criterion.json")
     crit = load(crit_path) if os.path.exists(crit_path) else None
@@ -53,16 +68,10 @@ def main():
               "dist.stop_at_criterion.every_iterations 0 (no criterion.json)")
         return
     try:
-        c = crit["criterion"]
+        test_ok, bar = stats.test_verdict(summary)
     except KeyError as e:
-        sys.exit(f"{crit_path}: lacks {e}")
-    try:
-        bar = (f">= {100 * c['min_success_rate']:g} % success, mean |final angle| < "
-               f"{c['max_mean_abs_angle_deg']:g} deg, mean speed in [{c['min_mean_speed_m_s']:g}, "
-               f"{c['max_mean_speed_m_s']:g}] m/s")
-        test_ok = stats.meets_test_criterion(success, angles, speed, c)
-    except KeyError as e:
-        sys.exit(f"{crit_path}: criterion lacks {e}")
+        sys.exit(f"{run}/eval/summary.json: no criterion verdict (lacks {e}): evaluate with the "
+                 "run's config.pbtxt, whose dist section holds the criterion")
     # training_time_s: the learner time over every process of the run; a criterion.json written
     # before the learner recorded it has only this process's wall time.
     if "training_time_s" in crit:

@@ -19,11 +19,6 @@ Vec3<T> BodyToWorld(const Rotation<T>& R, const T& x, const T& y, const T& z) {
 
 }  // namespace
 
-std::array<double, kObsDim> Observe(const State<double>& x, double tilt_rad) {
-  const Vec3<double> e = EulerFromQuaternion(x[kQw], x[kQx], x[kQy], x[kQz]);
-  return {x[kPy], x[kPz], x[kVx], x[kVy], x[kVz], e.x, e.y, e.z, x[kWx], x[kWy], x[kWz], tilt_rad};
-}
-
 BatchEnv::BatchEnv(const SimParams& params, const Options& options)
     : p_(params),
       opt_(options),
@@ -39,7 +34,7 @@ BatchEnv::BatchEnv(const SimParams& params, const Options& options)
   missed_.assign(cap_, 0);
   obs_.assign(static_cast<size_t>(n_) * kObsDim, 0.0);
   const int halves = 2 * p_.substeps;
-  const size_t len = static_cast<size_t>(p_.max_steps) * halves + 1;
+  const size_t len = static_cast<size_t>(p_.step_limit) * halves + 1;
   tilt_len_ = len;
   tilt_offset_.assign(cap_, 0);
   // With random schedules, the tables of Eq. 12's four in the order of EpisodeDraw's index.
@@ -127,7 +122,7 @@ InstanceState BatchEnv::instance_state(int i) const {
 }
 
 void BatchEnv::SetInstanceState(int i, const InstanceState& s) {
-  assert(s.step >= 0 && s.step < p_.max_steps);
+  assert(s.step >= 0 && s.step < p_.step_limit);
   for (int k = 0; k < kStateSize; ++k) x_[k * cap_ + i] = s.x[k];
   for (int m = 0; m < kActDim; ++m) prev_action_[m * cap_ + i] = s.prev_action[m];
   step_[i] = s.step;
@@ -252,9 +247,8 @@ void BatchEnv::StepPacket(int base, const double* actions, StepResult* out) {
       out->reward_terms[static_cast<size_t>(i) * kRewardTerms + t] = terms[t][l];
       total += terms[t][l];
     }
-    double obs[kObsDim] = {x[kPy][l], x[kPz][l],     x[kVx][l],     x[kVy][l],
-                           x[kVz][l], in.euler.x[l], in.euler.y[l], in.euler.z[l],
-                           x[kWx][l], x[kWy][l],     x[kWz][l],     tilt_now[l]};
+    double obs[kObsDim];
+    sim::WriteObservation(x, in.euler, tilt_now, l, obs);
     dist_.Observe(i, obs, /*first=*/false);
     std::copy(obs, obs + kObsDim, obs_.begin() + static_cast<size_t>(i) * kObsDim);
 
@@ -275,7 +269,7 @@ void BatchEnv::StepPacket(int base, const double* actions, StepResult* out) {
     }
     out->reward[i] = finite ? total : 0.0;
     out->terminated[i] = crashed;
-    out->truncated[i] = !crashed && step_[i] >= p_.max_steps;
+    out->truncated[i] = !crashed && step_[i] >= p_.step_limit;
     if (crashed || out->truncated[i]) {
       std::copy(obs, obs + kObsDim, out->final_obs.begin() + static_cast<size_t>(i) * kObsDim);
       if (opt_.auto_reset) {

@@ -8,6 +8,7 @@
 
 #include "common/sim/disturbances.h"
 #include "common/sim/dynamics.h"
+#include "common/sim/observation.h"
 #include "common/sim/reward.h"
 #include "common/sim/start_pool.h"
 
@@ -41,7 +42,7 @@ struct StepResult {
   std::vector<double> reward;        // Eq. 11 total
   std::vector<double> reward_terms;  // num_envs x kRewardTerms
   std::vector<uint8_t> terminated;   // crashed / left the bounds / non-finite: no bootstrap
-  std::vector<uint8_t> truncated;    // reached max_steps alive: bootstrap from final_obs
+  std::vector<uint8_t> truncated;    // reached step_limit alive: bootstrap from final_obs
   std::vector<double> final_obs;     // num_envs x kObsDim; the last observation where done
 };
 
@@ -62,8 +63,8 @@ class BatchEnv {
   // (options.seed, episode_id), so the same id gives the same episode on any instance.
   void Reset(int i, uint64_t episode_id);
   // Continues instance i from `s` (taken from instance_state of this env or another with the
-  // same max_steps): active again, its episode id and its disturbances' draws and streams
-  // unchanged. Requires 0 <= s.step < max_steps.
+  // same step_limit): active again, its episode id and its disturbances' draws and streams
+  // unchanged. Requires 0 <= s.step < step_limit.
   void SetInstanceState(int i, const InstanceState& s);
   InstanceState instance_state(int i) const;
 
@@ -100,7 +101,6 @@ class BatchEnv {
   const StartPool& start_pool() const { return pool_; }
 
  private:
-  int Lanes() const { return cap_; }
   void StepPacket(int base, const double* actions, StepResult* out);
   void WriteObservation(int i);
   // Index of instance i's tilt table entry k (the table of its schedule).
@@ -127,8 +127,5 @@ class BatchEnv {
   std::vector<size_t> tilt_offset_;
   Disturbances dist_;
 };
-
-// The observation (Eq. 10) of a state at tilt i_t.
-std::array<double, kObsDim> Observe(const State<double>& x, double tilt_rad);
 
 }  // namespace truav::sim

@@ -383,7 +383,7 @@ TEST(GatherTest, SegmentOfAnotherPolicyIsDroppedAsLogProbMismatch) {
   learner::SegmentBatch b;
   ASSERT_TRUE(src.Collect(v3, &b).ok());
   EXPECT_EQ(src.counters().logprob_mismatch, 1u);
-  EXPECT_EQ(src.last_batch().at(0).seq, 1u);
+  EXPECT_EQ(src.LastBatchKeys().at(0).seq, 1u);
 }
 
 // One segment with a real stream's key and seq + kMaxSeqStep cannot mute the stream: dropped, it
@@ -403,7 +403,7 @@ TEST(GatherTest, AForgedSegmentFarAheadDoesNotShutTheRealStreamOut) {
   learner::SegmentBatch b;
   auto next_seq = [&] {
     EXPECT_TRUE(src.Collect(v2, &b).ok());
-    return src.last_batch().at(0).seq;
+    return src.LastBatchKeys().at(0).seq;
   };
   ASSERT_TRUE(ch.Publish(seg(5)).ok());
   EXPECT_EQ(next_seq(), 5u);
@@ -497,8 +497,8 @@ struct LoopRig {
   explicit LoopRig(const config::RunConfig& c) : config(c), rig(c) {}
   Status RunLearner(learner::Learner& l, const std::string& dir, int64_t max_iterations) {
     LearnerProcessOptions o = OptionsFromConfig(config, dir);
-    o.max_iterations = max_iterations;
-    o.record_segments = true;
+    o.train.max_iterations = max_iterations;
+    o.train.record_segments = true;
     LearnerIo io;
     io.segments = &rig.segments;
     io.weights = &rig.weights;
@@ -521,6 +521,26 @@ struct LoopRig {
   InMemoryChannel<dds::LearnerMetrics> metrics;
   uint64_t segments_invalid = 0;  // what the transport's validation reports
 };
+
+// A batch from actors comes in arrival order, so learn.scale_rewards (a running return per
+// batch row) would mix streams: the distributed learner refuses it before it writes anything.
+TEST(LearnerProcessTest, RefusesScaledRewardsBeforeWritingAnything) {
+  config::RunConfig c = SmallConfig();
+  c.mutable_learn()->set_scale_rewards(true);
+  TempDir dir("scaled");
+  StatusOr<learner::Learner> opened = OpenLearner(c, dir.path(), false);
+  ASSERT_FALSE(opened.ok());
+  EXPECT_EQ(opened.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(opened.message().rfind("learn.scale_rewards: not supported with actors over DDS", 0),
+            0u)
+      << opened.message();
+  learner::Learner l(c.learn());
+  LoopRig rig(c);
+  const Status s = rig.RunLearner(l, dir.path(), 2);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument) << s.message();
+  EXPECT_EQ(l.iteration(), 0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "metrics.csv"));
+}
 
 TEST(LearnerProcessTest, TrainsCheckpointsAndResumesWithoutUsingASegmentTwice) {
   const config::RunConfig c = SmallConfig();
@@ -801,13 +821,28 @@ TEST(LearnerProcessTest, MetricsCsvWithAnotherHeaderIsRefusedAndLeftUntouched) {
   EXPECT_EQ(testing::ReadText(path), old);
 }
 
+// survival_rate was named success_rate in metrics.csv before: such a file is resumed, its header
+// renamed and its rows kept (those past the checkpoint dropped as always).
+TEST(LearnerProcessTest, MetricsCsvWithTheOldNameOfSurvivalRateIsRenamed) {
+  TempDir dir("renamed_metrics");
+  const std::string path = dir / "metrics.csv";
+  const std::string old_header = MetricsCsv::HeaderBeforeSurvivalRate();
+  ASSERT_NE(old_header.find(",success_rate,"), std::string::npos);
+  ASSERT_EQ(old_header.find("survival_rate"), std::string::npos);
+  std::ofstream(path) << old_header << "\n1,a\n2,b\n";
+  StatusOr<MetricsCsv> csv = MetricsCsv::Open(path, 1);
+  ASSERT_TRUE(csv.ok()) << csv.message();
+  EXPECT_EQ(testing::ReadText(path), MetricsCsv::Header() + "\n1,a\n");
+  EXPECT_NE(MetricsCsv::Header().find(",survival_rate,"), std::string::npos);
+}
+
 TEST(ActorTest, TrainingEpisodesLastDistTrainEpisodeSteps) {
   config::RunConfig c = SmallConfig();
   c.mutable_dist()->set_train_episode_steps(0);  // 0: the task's own episodes
-  EXPECT_EQ(actor::TrainingParams(c).max_steps, c.sim().episode().max_steps());
+  EXPECT_EQ(actor::TrainingParams(c).step_limit, c.sim().episode().max_steps());
   // A level start at about hover thrust survives; its episode is truncated at step 30.
   c.mutable_dist()->set_train_episode_steps(30);
-  EXPECT_EQ(actor::TrainingParams(c).max_steps, 30);
+  EXPECT_EQ(actor::TrainingParams(c).step_limit, 30);
   sim::BatchEnv::Options o;
   o.num_envs = 1;
   o.seed = 5;
