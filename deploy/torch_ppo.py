@@ -136,11 +136,10 @@ def gae(rewards, values, next_value, final_values, terminated, truncated, gamma,
     return adv, adv + values
 
 
-def criterion_met(summary, crit):
-    """dist.stop_at_criterion on an evaluation summary (deploy/verdict.py's rule)."""
-    angles = [summary[k]["mean_abs"] for k in ("final_roll_deg", "final_pitch_deg", "final_yaw_deg")]
-    return stats.meets_test_criterion(summary["success_rate"], angles,
-                                      summary["final_speed_m_s"]["mean"], crit)
+def criterion_met(summary):
+    """The verdict truav.evaluate wrote into the summary under the config's dist.stop_at_criterion
+    (truav-eval's own judgement, read as deploy/verdict.py reads it)."""
+    return stats.test_verdict(summary)[0]
 
 
 class Controller:
@@ -284,7 +283,7 @@ def train(config, out, seconds=0.0, iterations=0, threads=0, test_episodes=1000,
             c0 = time.perf_counter()
             summary = truav.evaluate(Controller(agent, norm), config, episodes=int(crit["episodes"]),
                                      seed=int(crit["seed"]), batch=250)
-            met = criterion_met(summary, crit)
+            met = criterion_met(summary)
             wall = time.perf_counter() - t0
             vw.writerow([it, f"{wall:.3f}", f"{time.perf_counter() - c0:.3f}",
                          f"{summary['success_rate']:.4f}", int(met)])

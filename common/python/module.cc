@@ -9,7 +9,7 @@ PYBIND11_MODULE(_truav, m) {
   m.doc() = "truav's simulator, policies and evaluation (the native part of the package truav)";
   // Evaluation logs its progress through spdlog; from Python only warnings and errors show.
   spdlog::set_level(spdlog::level::warn);
-  m.attr("OBS_DIM") = truav::sim::kObsDim;
+  m.attr("OBS_DIM") = static_cast<int>(truav::sim::kObsDim);  // an enumerator of ObsIndex
   m.attr("ACT_DIM") = truav::sim::kActDim;
   m.def(
       "set_log_level",

@@ -35,20 +35,19 @@ class GaeTest(unittest.TestCase):
 
 
 class CriterionTest(unittest.TestCase):
-    CRIT = {"min_success_rate": 0.99, "max_mean_abs_angle_deg": 1.5, "min_mean_speed_m_s": 9,
-            "max_mean_speed_m_s": 11}
+    """The peer stops on the verdict truav-eval's judgement wrote into the summary, not on a rule
+    of its own."""
 
-    def summary(self, success=0.995, pitch=1.0, speed=10.0):
-        return {"success_rate": success, "final_roll_deg": {"mean_abs": 0.5},
-                "final_pitch_deg": {"mean_abs": pitch}, "final_yaw_deg": {"mean_abs": 0.2},
-                "final_speed_m_s": {"mean": speed}}
+    def summary(self, met):
+        return {"success_rate": 0.995, "criterion": {
+            "met": met, "min_success_rate": 0.99, "max_mean_abs_angle_deg": 1.5,
+            "min_mean_speed_m_s": 9, "max_mean_speed_m_s": 11}}
 
-    def test_every_bound(self):
-        self.assertTrue(torch_ppo.criterion_met(self.summary(), self.CRIT))
-        self.assertFalse(torch_ppo.criterion_met(self.summary(success=0.98), self.CRIT))
-        self.assertFalse(torch_ppo.criterion_met(self.summary(pitch=1.5), self.CRIT))
-        self.assertFalse(torch_ppo.criterion_met(self.summary(speed=11.5), self.CRIT))
-        self.assertFalse(torch_ppo.criterion_met(self.summary(speed=8.9), self.CRIT))
+    def test_reads_the_verdict(self):
+        self.assertTrue(torch_ppo.criterion_met(self.summary(True)))
+        self.assertFalse(torch_ppo.criterion_met(self.summary(False)))
+        with self.assertRaises(KeyError):  # a summary of a config without a dist section
+            torch_ppo.criterion_met({"success_rate": 1.0})
 
 
 class SmokeTest(unittest.TestCase):
