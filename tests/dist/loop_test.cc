@@ -494,7 +494,9 @@ TEST(GatherTest, NamesActorsOffThePolicyAndSaysWhyABatchWaits) {
 
 // The learner process with one actor in a thread, over in-memory channels.
 struct LoopRig {
-  explicit LoopRig(const config::RunConfig& c) : config(c), rig(c) {}
+  // `incarnation`: the actor process's (a restarted actor has a new one).
+  explicit LoopRig(const config::RunConfig& c, uint64_t incarnation = 100)
+      : config(c), rig(c, 3, incarnation) {}
   Status RunLearner(learner::Learner& l, const std::string& dir, int64_t max_iterations) {
     LearnerProcessOptions o = OptionsFromConfig(config, dir);
     o.train.max_iterations = max_iterations;
@@ -589,11 +591,7 @@ TEST(LearnerProcessTest, TrainsCheckpointsAndResumesWithoutUsingASegmentTwice) {
   StatusOr<learner::Learner> resumed = OpenLearner(c, dir.path(), true);
   ASSERT_TRUE(resumed.ok()) << resumed.message();
   EXPECT_EQ(resumed.value().iteration(), 3);
-  LoopRig rig2(c);  // a new actor process: fresh environments, a new incarnation
-  rig2.rig.options.incarnation = 1000;
-  rig2.rig.a = std::make_unique<actor::Actor>(sim::MakeParams(c.sim()), rig2.rig.options,
-                                              &rig2.rig.weights, &rig2.rig.segments,
-                                              &rig2.rig.status, &dds::SystemClock::Instance());
+  LoopRig rig2(c, 1000);  // a new actor process: fresh environments, a new incarnation
   ASSERT_TRUE(rig2.RunLearner(resumed.value(), dir.path(), 5).ok());
   EXPECT_EQ(resumed.value().iteration(), 5);
 
@@ -1064,11 +1062,7 @@ TEST(LearnerProcessTest, ChecksEveryKIterationsAndKeepsTheBestValidatedPolicy) {
   // A resumed learner reads the best from validation.csv: its checks (6, 8) cannot beat it.
   StatusOr<learner::Learner> resumed = OpenLearner(c, dir.path(), true);
   ASSERT_TRUE(resumed.ok()) << resumed.message();
-  LoopRig rig2(c);  // a new actor process: fresh environments, a new incarnation
-  rig2.rig.options.incarnation = 1000;
-  rig2.rig.a = std::make_unique<actor::Actor>(sim::MakeParams(c.sim()), rig2.rig.options,
-                                              &rig2.rig.weights, &rig2.rig.segments,
-                                              &rig2.rig.status, &dds::SystemClock::Instance());
+  LoopRig rig2(c, 1000);  // a new actor process: fresh environments, a new incarnation
   ASSERT_TRUE(rig2.RunLearner(resumed.value(), dir.path(), 8).ok());
   rows = testing::ReadCsv(dir / "validation.csv");
   ASSERT_EQ(rows.size(), 4u);
