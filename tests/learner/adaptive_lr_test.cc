@@ -10,18 +10,14 @@
 #include "common/config/load.h"
 #include "learner/checkpoint.h"
 #include "learner/learner.h"
+#include "small_learn.h"
 #include "truav/checkpoint.pb.h"
 
 namespace truav::learner {
 namespace {
 
 config::LearnConfig AdaptiveLearn(double desired_kl) {
-  auto c = config::LoadRunConfig("configs/paper.pbtxt", {"learn"});
-  EXPECT_TRUE(c.ok()) << c.message();
-  config::LearnConfig l = c.value().learn();
-  l.mutable_policy_net()->set_hidden_width(16);
-  l.mutable_value_net()->set_hidden_width(16);
-  l.set_learning_rate(1e-3);
+  config::LearnConfig l = SmallPaperLearn();
   l.set_epochs(2);
   l.set_num_minibatches(4);
   l.set_desired_kl(desired_kl);

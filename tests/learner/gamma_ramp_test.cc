@@ -2,19 +2,14 @@
 // grows linearly from gamma_initial's to gamma's over the ramp, and the advantages use it.
 #include <gtest/gtest.h>
 
-#include "common/config/load.h"
 #include "learner/learner.h"
+#include "small_learn.h"
 
 namespace truav::learner {
 namespace {
 
 config::LearnConfig SmallLearn(double gamma) {
-  auto c = config::LoadRunConfig("configs/paper.pbtxt", {"learn"});
-  EXPECT_TRUE(c.ok()) << c.message();
-  config::LearnConfig l = c.value().learn();
-  l.mutable_policy_net()->set_hidden_width(16);
-  l.mutable_value_net()->set_hidden_width(16);
-  l.set_learning_rate(1e-3);
+  config::LearnConfig l = SmallPaperLearn();
   l.set_epochs(1);
   l.set_num_minibatches(2);
   l.set_gamma(gamma);
