@@ -9,7 +9,9 @@
 # time to the criterion where it was met, and the ratio of those times.
 # Usage: deploy/head_to_head.sh [out dir (default runs/head-to-head-<date>)] [extra truav-launch
 #        flags]. TRUAV_CONFIG: the config (default configs/default.pbtxt); TRUAV_BUILD_DIR: the
-#        build (default build/); TRUAV_PEER_THREADS: the peer's torch threads (default nproc).
+#        build (default build/); TRUAV_PEER_THREADS: the peer's torch threads (default nproc);
+#        TRUAV_PEER_TIME_FACTOR: the peer trains for this many times truav's wall time (default 1;
+#        10 tells whether the peer meets the criterion within ten times truav's time).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$ROOT/deploy/setup.sh"
@@ -26,6 +28,11 @@ if [[ ! -f "$BUILD/python/truav/__init__.py" ]]; then
   echo "[head-to-head] the Python module is not built in $BUILD/python (pybind11-dev missing?)" >&2
   exit 2
 fi
+FACTOR="${TRUAV_PEER_TIME_FACTOR:-1}"
+if ! /usr/bin/python3 -c "import math, sys; f = float(sys.argv[1]); sys.exit(not (math.isfinite(f) and f > 0))" "$FACTOR" 2>/dev/null; then
+  echo "[head-to-head] TRUAV_PEER_TIME_FACTOR=$FACTOR: must be a finite number > 0" >&2
+  exit 2
+fi
 mkdir -p "$OUT"
 export PYTHONPATH="$BUILD/python${PYTHONPATH:+:$PYTHONPATH}"
 
@@ -34,12 +41,16 @@ t0=$(date +%s.%N)
 "$BUILD/bin/truav-launch" --config "$CONFIG" --run-dir "$OUT/truav" "$@"
 t1=$(date +%s.%N)
 SECONDS_TRUAV=$(/usr/bin/python3 -c "print(f'{$t1 - $t0:.1f}')")
-"$BUILD/bin/truav-eval" --policy "$OUT/truav/checkpoint.bin" --config "$CONFIG" \
+SECONDS_PEER=$(/usr/bin/python3 -c "print(f'{$FACTOR * $SECONDS_TRUAV:.1f}')")
+# The policy the run ships: the validated one (policy.bin) where the run wrote it, else the last.
+TRUAV_POLICY="$OUT/truav/policy.bin"
+[[ -f "$TRUAV_POLICY" ]] || TRUAV_POLICY="$OUT/truav/checkpoint.bin"
+"$BUILD/bin/truav-eval" --policy "$TRUAV_POLICY" --config "$CONFIG" \
   --episodes 1000 --seed 0 --csv-episodes 0 --out "$OUT/truav/eval" --log-level warn
 
-echo "[head-to-head] PyTorch peer: training for ${SECONDS_TRUAV} s into $OUT/peer"
+echo "[head-to-head] PyTorch peer: training for ${SECONDS_PEER} s (${FACTOR}x truav's) into $OUT/peer"
 /usr/bin/python3 "$ROOT/deploy/torch_ppo.py" --config "$CONFIG" --out "$OUT/peer" \
-  --seconds "$SECONDS_TRUAV" --threads "${TRUAV_PEER_THREADS:-$(nproc)}" \
+  --seconds "$SECONDS_PEER" --threads "${TRUAV_PEER_THREADS:-$(nproc)}" \
   --test-episodes 1000 --test-seed 0
 
 /usr/bin/python3 - "$OUT" "$CONFIG" "$SECONDS_TRUAV" <<'EOF'
