@@ -20,12 +20,6 @@ dds::Duration FromSeconds(double s) {
 
 }  // namespace
 
-sim::SimParams TrainingParams(const config::RunConfig& config) {
-  sim::SimParams p = sim::MakeParams(config.sim());
-  if (config.dist().train_episode_steps() > 0) p.step_limit = config.dist().train_episode_steps();
-  return p;
-}
-
 ActorOptions OptionsFromConfig(const config::RunConfig& config, uint32_t actor_id) {
   ActorOptions o;
   o.actor_id = actor_id;

@@ -63,10 +63,6 @@ struct ActorOptions {
 // The options of a run config for actor `actor_id` (seeds derived from learn.seed and the id).
 ActorOptions OptionsFromConfig(const config::RunConfig& config, uint32_t actor_id);
 
-// The simulation an actor trains on: config.sim, with episodes of dist.train_episode_steps steps
-// when that is > 0.
-sim::SimParams TrainingParams(const config::RunConfig& config);
-
 // Whether a weights sample's policy bytes are usable by an actor: they decode into a policy of
 // this build's sizes whose version is `version`. nullopt when usable, else why not. Thread-safe
 // (main.cc installs it as the weights reader's payload check).

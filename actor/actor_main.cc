@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
   while (options.incarnation == 0)
     options.incarnation = (uint64_t{std::random_device{}()} << 32) | std::random_device{}();
   const dds::WeightsSubscriber* w = weights.value().get();
-  actor::Actor a(actor::TrainingParams(config.value()), options, weights.value().get(),
+  actor::Actor a(sim::MakeTrainingParams(config.value()), options, weights.value().get(),
                  segments.value().get(), status.value().get(), &dds::SystemClock::Instance(), [w] {
                    const uint64_t payload = w->rejected(dds::RejectReason::kPayload);
                    return actor::TransportRejects{w->rejected_total() - payload, payload};

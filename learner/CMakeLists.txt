@@ -21,6 +21,7 @@ add_library(truav_learner STATIC
   run_recorder.cc
   learner_process.cc
   criterion.cc
+  imitation.cc
 )
 target_link_libraries(truav_learner PUBLIC truav_policy truav_eval truav_dds truav_proc
                       Threads::Threads PRIVATE truav_simd_warnings)

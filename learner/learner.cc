@@ -8,6 +8,8 @@
 #include <string>
 #include <system_error>
 #include <thread>
+#include <tuple>
+#include <utility>
 
 #include "common/config/load.h"
 #include "learner/gae.h"
@@ -164,8 +166,7 @@ void Learner::Prepare(const SegmentBatch& b, UpdateStats* stats) {
   stats->value_mean = mv;
 }
 
-LossStats Learner::MinibatchGradient() {
-  const LossOptions options = algorithm_->Loss();
+LossStats Learner::MinibatchGradient(const LossOptions& options) {
   const int n = mb_.size();
   const int threads = std::clamp(config_.update_threads(), 1, n);
   if (threads == 1) {
@@ -236,7 +237,7 @@ bool Learner::Step(const SegmentBatch& b, const int* idx, int n, UpdateStats* st
     const float sd = std::sqrt((mb_.advantages.array() - mean).square().sum() / (n - 1));
     mb_.advantages = ((mb_.advantages.array() - mean) / (sd + 1e-8f)).matrix();
   }
-  const LossStats ls = MinibatchGradient();
+  const LossStats ls = MinibatchGradient(algorithm_->Loss());
   if (config_.target_kl() > 0 && ls.approx_kl > config_.target_kl()) {
     stats->stopped_early = true;
     return false;
@@ -260,6 +261,116 @@ bool Learner::Step(const SegmentBatch& b, const int* idx, int n, UpdateStats* st
   stats->loss.AddScaled(ls, 1.0);
   ++stats->gradient_steps;
   return true;
+}
+
+std::pair<double, double> Learner::ImitationErrors(const Demonstrations& d,
+                                                   const policy::Mat<float>& x) {
+  const int N = d.rows();
+  constexpr int kChunk = 8192;  // rows per forward pass: bounded scratch for any N
+  policy::MlpWorkspace<float> pw, vw;
+  double se = 0, ve = 0;
+  for (int begin = 0; begin < N; begin += kChunk) {
+    const int n = std::min(kChunk, N - begin);
+    const policy::Mat<float> xc = x.middleCols(begin, n);
+    pw.Resize(layout_.policy, n);
+    vw.Resize(layout_.value, n);
+    policy::MlpForward(layout_.policy, params_.data(), xc, &pw);
+    policy::MlpForward(layout_.value, params_.data() + layout_.value_offset, xc, &vw);
+    for (int i = 0; i < n; ++i) {
+      const size_t k = static_cast<size_t>(begin + i);
+      for (int j = 0; j < policy::kActDim; ++j) {
+        const double e = pw.output()(j, i) - d.actions[k * policy::kActDim + j];
+        se += e * e;
+      }
+      const double e = vw.output()(0, i) - d.returns[k];
+      ve += 0.5 * e * e;
+    }
+  }
+  return {se / (static_cast<double>(N) * policy::kActDim), ve / N};
+}
+
+StatusOr<ImitationStats> Learner::Imitate(const Demonstrations& d, int new_rows, int epochs,
+                                          int minibatch_rows, double learning_rate) {
+  if (iteration_ != 0) {
+    return Status::InvalidArgument("imitation: the learner is at iteration {}, not a new one",
+                                   iteration_);
+  }
+  const int N = d.rows();
+  if (N < 1 || d.obs.size() != static_cast<size_t>(N) * policy::kObsDim ||
+      d.actions.size() != static_cast<size_t>(N) * policy::kActDim) {
+    return Status::InvalidArgument(
+        "imitation: {} returns, {} observation values and {} action values: need at least one row "
+        "and {} observation and {} action values per row",
+        N, d.obs.size(), d.actions.size(), policy::kObsDim, policy::kActDim);
+  }
+  for (const std::vector<double>* v : {&d.obs, &d.actions, &d.returns}) {
+    for (double x : *v) {
+      if (!std::isfinite(x)) return Status::InvalidArgument("imitation: a non-finite value");
+    }
+  }
+  if (epochs < 1 || minibatch_rows < 1 || !(learning_rate > 0) || new_rows < 0 || new_rows > N) {
+    return Status::InvalidArgument(
+        "imitation: epochs {}, minibatch rows {}, learning rate {}: each must be > 0; new rows {} "
+        "must be in [0, {}]",
+        epochs, minibatch_rows, learning_rate, new_rows, N);
+  }
+  const ParamVector params_before = params_;
+  const random::Rng rng_before = rng_;
+  const policy::ObsNormalizer normalizer_before = normalizer_;
+  if (new_rows > 0) {
+    normalizer_.Update(d.obs.data() + static_cast<size_t>(N - new_rows) * policy::kObsDim,
+                       new_rows);
+  }
+  policy::Mat<float> x(policy::kObsDim, N);
+  normalizer_.Apply(d.obs.data(), N, &x);
+  ImitationStats st;
+  st.rows = N;
+  std::tie(st.action_mse_before, st.value_loss_before) = ImitationErrors(d, x);
+
+  LossOptions options;
+  options.kind = LossKind::kA2c;
+  options.value_coef = config_.value_coef();
+  Adam adam(layout_.num_params, config_.adam_beta1(), config_.adam_beta2(), config_.adam_epsilon());
+  const int n = std::min(minibatch_rows, N);
+  std::vector<int> index(N);
+  std::iota(index.begin(), index.end(), 0);
+  for (int e = 0; e < epochs; ++e) {
+    rng_.Shuffle(index);
+    for (int m = 0; m + n <= N; m += n) {
+      mb_.Resize(n);
+      for (int i = 0; i < n; ++i) {
+        const int k = index[m + i];
+        for (int j = 0; j < policy::kActDim; ++j) {
+          mb_.actions(j, i) =
+              static_cast<float>(d.actions[static_cast<size_t>(k) * policy::kActDim + j]);
+        }
+        mb_.obs.col(i) = x.col(k);
+        mb_.old_log_prob[i] = 0;
+        mb_.old_values[i] = 0;
+        mb_.returns[i] = static_cast<float>(d.returns[k]);
+        mb_.advantages[i] = 1;
+      }
+      MinibatchGradient(options);
+      std::fill_n(grad_.begin() + layout_.log_std_offset, policy::kActDim, 0.0f);
+      ClipGradNorm(grad_.data(), layout_.num_params, config_.max_grad_norm());
+      adam.Step(params_.data(), grad_.data(), learning_rate);
+      ++st.gradient_steps;
+    }
+  }
+  std::tie(st.action_mse_after, st.value_loss_after) = ImitationErrors(d, x);
+  bool finite = std::isfinite(st.action_mse_after) && std::isfinite(st.value_loss_after);
+  for (float w : params_) finite = finite && std::isfinite(w);
+  if (!finite) {
+    params_ = params_before;
+    rng_ = rng_before;
+    normalizer_ = normalizer_before;
+    return Status::Internal(
+        "imitation: the fit gave non-finite parameters (learning rate {} too high?); the learner "
+        "keeps its initial state",
+        learning_rate);
+  }
+  SyncPolicy();
+  return st;
 }
 
 StatusOr<UpdateStats> Learner::Update(const SegmentBatch& b) {

@@ -15,6 +15,7 @@
 #include "learner/actor_critic.h"
 #include "learner/adam.h"
 #include "learner/algorithm.h"
+#include "learner/demonstrations.h"
 #include "learner/loss.h"
 #include "learner/reward_scaler.h"
 #include "learner/segment.h"
@@ -60,6 +61,17 @@ class Learner {
   // fails SegmentBatch::Validate.
   StatusOr<UpdateStats> Update(const SegmentBatch& batch);
 
+  // The warm start by imitation (learner/imitation.h) on demonstrations d: the normaliser absorbs
+  // the observations of d's last new_rows rows (those an earlier call has not seen); then
+  // `epochs` passes of shuffled minibatches of `minibatch_rows` rows (all rows when fewer) over
+  // all of d fit the policy's mean to d's actions (A2C's loss with advantage 1, that is the
+  // actions' log-likelihood, with the log-std held) and the value network to d's returns
+  // (value_coef), gradients clipped at max_grad_norm, with an Adam of its own at learning_rate.
+  // The iteration stays 0 and PPO's Adam is untouched. Refuses a learner past iteration 0, empty
+  // or non-finite demonstrations, and a fit gone non-finite (the learner keeps its state).
+  StatusOr<ImitationStats> Imitate(const Demonstrations& d, int new_rows, int epochs,
+                                   int minibatch_rows, double learning_rate);
+
   // The current policy (version = iteration), kept in sync by Update.
   const policy::Policy& policy() const { return policy_; }
   int64_t iteration() const { return iteration_; }
@@ -92,8 +104,11 @@ class Learner {
   void SyncPolicy();
   // Normalised observations, values, rewards, GAE of the batch into the per-row buffers.
   void Prepare(const SegmentBatch& b, UpdateStats* stats);
-  // The loss and its gradient (into grad_) on mb_, over learn.update_threads threads.
-  LossStats MinibatchGradient();
+  // The loss of `options` and its gradient (into grad_) on mb_, over learn.update_threads
+  // threads.
+  LossStats MinibatchGradient(const LossOptions& options);
+  // Mean (mu - a)^2 and mean 0.5 (V - R)^2 over d, on normalised observations x.
+  std::pair<double, double> ImitationErrors(const Demonstrations& d, const policy::Mat<float>& x);
   // One gradient step on rows idx[0, n); returns false (no step) when the KL target is exceeded.
   // With desired_kl > 0 it first adapts the rate to this minibatch's KL and steps with it. Adds
   // the rate it stepped with to *lr_sum.

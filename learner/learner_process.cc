@@ -10,6 +10,7 @@
 
 #include "common/sim/params.h"
 #include "learner/checkpoint.h"
+#include "learner/imitation.h"
 
 namespace truav::learner {
 
@@ -86,6 +87,20 @@ Status RefuseOverDds(const config::LearnConfig& learn) {
 StatusOr<learner::Learner> OpenLearner(const config::RunConfig& config, const std::string& run_dir,
                                        bool resume, const std::string& init_from) {
   RETURN_IF_ERROR(RefuseOverDds(config.learn()));
+  if (config.learn().imitation_episodes() > 0) {
+    if (!init_from.empty()) {
+      return Status::InvalidArgument(
+          "learn.imitation_episodes {}: the warm start by imitation starts a new run from the PID "
+          "controller, --init-from from a trained learner: give one of them (set "
+          "learn.imitation_episodes to 0 to start from --init-from)",
+          config.learn().imitation_episodes());
+    }
+    if (!config.has_sim()) {
+      return Status::InvalidArgument(
+          "learn.imitation_episodes {} needs a sim section (the task the PID controller flies)",
+          config.learn().imitation_episodes());
+    }
+  }
   const std::string path = CheckpointPath(run_dir);
   std::error_code ec;
   const bool exists = std::filesystem::exists(path, ec);
@@ -114,6 +129,13 @@ StatusOr<learner::Learner> OpenLearner(const config::RunConfig& config, const st
     return l;
   }
   return learner::Learner(config.learn());
+}
+
+Status WarmStartNewRun(const config::RunConfig& config, bool resume, const std::string& init_from,
+                       Learner* learner) {
+  if (resume || !init_from.empty() || config.learn().imitation_episodes() <= 0) return Status::Ok();
+  StatusOr<ImitationStats> s = WarmStartByImitation(config, learner);
+  return s.ok() ? Status::Ok() : s.status();
 }
 
 Status RunLearner(learner::Learner& learner, const LearnerProcessOptions& options,

@@ -57,9 +57,15 @@ Status RefuseOverDds(const config::LearnConfig& learn);
 // exist, load without error and match config.learn's networks; it is never modified on error);
 // without, a new one from config.learn, refusing a run dir that already has a checkpoint. With
 // `init_from` (a learner checkpoint; only without resume) the new learner is a warm start from
-// it (Learner::WarmStart). Refuses what RefuseOverDds refuses.
+// it (Learner::WarmStart). Refuses what RefuseOverDds refuses, and learn.imitation_episodes > 0
+// with `init_from` or without a sim section.
 StatusOr<learner::Learner> OpenLearner(const config::RunConfig& config, const std::string& run_dir,
                                        bool resume, const std::string& init_from = "");
+
+// The warm start by imitation of a new run (learn.imitation_episodes > 0, neither resume nor
+// init_from; learner/imitation.h) on the learner OpenLearner gave; nothing otherwise.
+Status WarmStartNewRun(const config::RunConfig& config, bool resume, const std::string& init_from,
+                       Learner* learner);
 
 // Trains `learner` on the actors of `io` (ActorsSource) through the training loop (Train,
 // publishing its current weights first) until a stop rule, the criterion or *stop, then saves

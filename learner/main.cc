@@ -74,6 +74,10 @@ int main(int argc, char** argv) {
   StatusOr<learner::Learner> learner =
       learner::OpenLearner(config.value(), run_dir, resume, init_from);
   if (!learner.ok()) return proc::Fail(learner.message());
+  // Before joining the run: the actors wait for the first weights, which are the warm start's.
+  if (Status w = learner::WarmStartNewRun(config.value(), resume, init_from, &learner.value());
+      !w.ok())
+    return proc::Fail(w.message());
 
   auto participant = proc::JoinRun(run.value(), proc::MakeUserData("learner", run.value()));
   if (!participant.ok()) return proc::Fail(participant.message());

@@ -52,6 +52,18 @@ RuleSet LearnRules() {
                (l.gamma_ramp_iterations() == 0 || l.gamma_initial() <= l.gamma());
       },
       "must be in [0, 1), and at most learn.gamma when learn.gamma_ramp_iterations > 0");
+  r.InRange("learn.imitation_episodes", G(l.imitation_episodes()), 0, 10000);
+  r.InRange("learn.imitation_epochs", G(l.imitation_epochs()), 1, 1000);
+  r.InRange("learn.imitation_rounds", G(l.imitation_rounds()), 1, 20);
+  r.InRange("learn.imitation_action_noise", G(l.imitation_action_noise()), 0, 1);
+  r.InRange("learn.imitation_minibatch_rows", G(l.imitation_minibatch_rows()), 1, 1e6);
+  r.Add(
+      "learn.imitation_learning_rate", G(l.imitation_learning_rate()),
+      [](const RunConfig& c) {
+        const double v = c.learn().imitation_learning_rate();
+        return v > 0 && v <= 1;
+      },
+      "must be in (0, 1]");
   r.InRange("learn.start_curriculum_iterations", G(l.start_curriculum_iterations()), 0, 1e9);
   r.Add(
       "learn.start_curriculum_initial_scale", G(l.start_curriculum_initial_scale()),

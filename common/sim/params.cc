@@ -44,6 +44,12 @@ SimParams MakeParams(const config::SimConfig& sim, const Scenario& scenario) {
   return p;
 }
 
+SimParams MakeTrainingParams(const config::RunConfig& run) {
+  SimParams p = MakeParams(run.sim());
+  if (run.dist().train_episode_steps() > 0) p.step_limit = run.dist().train_episode_steps();
+  return p;
+}
+
 HardStartOptions MakeHardStarts(const config::LearnConfig& learn) {
   HardStartOptions h;
   h.fraction = learn.hard_start_fraction();

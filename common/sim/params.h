@@ -54,6 +54,11 @@ struct SimParams {
 // Requires a config that passed config::ValidateSimConfig, and scale factors > 0.
 SimParams MakeParams(const config::SimConfig& sim, const Scenario& scenario = {});
 
+// The parameters of a training environment: MakeParams(run.sim()) with the training horizon
+// (dist.train_episode_steps when set, else sim.episode.max_steps). The actors and the learner's
+// warm start by imitation fly these.
+SimParams MakeTrainingParams(const config::RunConfig& run);
+
 // The hard starts of a training environment (learn.hard_start_*).
 HardStartOptions MakeHardStarts(const config::LearnConfig& learn);
 

@@ -257,6 +257,18 @@ const std::vector<Row>& Rows() {
       {"learn.gamma_initial", "1", "0.999"},
       // with a ramp, at most gamma
       {"learn.gamma_initial", "0.951", "0.95", "learn { gamma: 0.95 gamma_ramp_iterations: 10 }"},
+      {"learn.imitation_episodes", "-1", "0"},
+      {"learn.imitation_episodes", "10001", "10000"},
+      {"learn.imitation_epochs", "0", "1"},
+      {"learn.imitation_epochs", "1001", "1000"},
+      {"learn.imitation_minibatch_rows", "0", "1"},
+      {"learn.imitation_minibatch_rows", "1000001", "1000000"},
+      {"learn.imitation_learning_rate", "0", "1e-9"},
+      {"learn.imitation_learning_rate", "1.01", "1"},
+      {"learn.imitation_action_noise", "-0.01", "0"},
+      {"learn.imitation_action_noise", "1.01", "1"},
+      {"learn.imitation_rounds", "0", "1"},
+      {"learn.imitation_rounds", "21", "20"},
       {"learn.desired_kl", "-0.01", "0"},
       // only for PPO: A2C refuses any desired KL but 0
       {"learn.desired_kl", "0.01", "0", "learn { algorithm: ALGORITHM_A2C }"},

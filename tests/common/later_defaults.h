@@ -15,6 +15,12 @@ inline void SetLaterLearnDefaults(config::LearnConfig* l) {
   l->set_start_curriculum_initial_scale(0.5);
   l->set_gamma_ramp_iterations(0);
   l->set_gamma_initial(0.99);
+  l->set_imitation_episodes(0);
+  l->set_imitation_epochs(10);
+  l->set_imitation_minibatch_rows(1024);
+  l->set_imitation_learning_rate(1e-3);
+  l->set_imitation_action_noise(0.3);
+  l->set_imitation_rounds(3);
   l->set_desired_kl(0);
   l->set_learning_rate_min(1e-5);
   l->set_learning_rate_max(1e-2);

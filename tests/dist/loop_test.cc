@@ -60,7 +60,7 @@ struct ActorRig {
                     const dds::Clock* clock = &dds::SystemClock::Instance())
       : options(actor::OptionsFromConfig(c, id)) {
     options.incarnation = incarnation;
-    a = std::make_unique<actor::Actor>(actor::TrainingParams(c), options, &weights, &segments,
+    a = std::make_unique<actor::Actor>(sim::MakeTrainingParams(c), options, &weights, &segments,
                                        &status, clock);
   }
   actor::ActorOptions options;
@@ -837,15 +837,15 @@ TEST(LearnerProcessTest, MetricsCsvWithTheOldNameOfSurvivalRateIsRenamed) {
 TEST(ActorTest, TrainingEpisodesLastDistTrainEpisodeSteps) {
   config::RunConfig c = SmallConfig();
   c.mutable_dist()->set_train_episode_steps(0);  // 0: the task's own episodes
-  EXPECT_EQ(actor::TrainingParams(c).step_limit, c.sim().episode().max_steps());
+  EXPECT_EQ(sim::MakeTrainingParams(c).step_limit, c.sim().episode().max_steps());
   // A level start at about hover thrust survives; its episode is truncated at step 30.
   c.mutable_dist()->set_train_episode_steps(30);
-  EXPECT_EQ(actor::TrainingParams(c).step_limit, 30);
+  EXPECT_EQ(sim::MakeTrainingParams(c).step_limit, 30);
   sim::BatchEnv::Options o;
   o.num_envs = 1;
   o.seed = 5;
   o.initial = sim::InitialMode::kLevel;
-  sim::BatchEnv env(actor::TrainingParams(c), o);
+  sim::BatchEnv env(sim::MakeTrainingParams(c), o);
   env.ResetAll();
   std::vector<double> a(sim::kActDim, 0.67);  // about hover thrust
   sim::StepResult r;

@@ -9,6 +9,7 @@ if(TRUAV_BUILD_TESTS)
     learner_gae_test.cc
     reward_scaler_test.cc
     gradient_test.cc
+    imitation_test.cc
     learning_test.cc
     loss_test.cc
     policy_test.cc
