@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Time to the success criterion of a training run.
 
 Evaluates every policy a run kept (dist.keep_policy_every_iterations: <run>/policies/
@@ -16,7 +15,8 @@ Writes <run>/criterion/criterion.csv (one row per policy), criterion.png and cri
 answer), and prints progress. Evaluations already in <run>/criterion/ are reused, so a second call
 only evaluates new policies.
 
-Usage: deploy/criterion.py RUN_DIR [--episodes 1000] [--seed 0] [--build-dir build] [--eval FILE]
+Usage (PYTHONPATH=deploy, as deploy/experiments.sh runs it):
+  python3 -m criterion RUN_DIR [--episodes 1000] [--seed 0] [--build-dir build] [--eval FILE]
 """
 import argparse
 import csv
@@ -26,9 +26,7 @@ import re
 import subprocess
 import sys
 
-sys.dont_write_bytecode = True  # no __pycache__ in the checkout
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from truavlib import stats, tools  # noqa: E402
+from truavlib import stats, tools
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

@@ -27,7 +27,7 @@ if [[ ! -f "$BUILD/python/truav/__init__.py" ]]; then
   exit 2
 fi
 mkdir -p "$OUT"
-export PYTHONPATH="$BUILD/python${PYTHONPATH:+:$PYTHONPATH}"
+export PYTHONPATH="$BUILD/python:$ROOT/deploy${PYTHONPATH:+:$PYTHONPATH}"
 
 echo "[head-to-head] truav: training on $CONFIG into $OUT/truav"
 t0=$(date +%s.%N)
@@ -38,7 +38,7 @@ SECONDS_TRUAV=$(/usr/bin/python3 -c "print(f'{$t1 - $t0:.1f}')")
   --episodes 1000 --seed 0 --csv-episodes 0 --out "$OUT/truav/eval" --log-level warn
 
 echo "[head-to-head] PyTorch peer: training for ${SECONDS_TRUAV} s into $OUT/peer"
-/usr/bin/python3 "$ROOT/deploy/torch_ppo.py" --config "$CONFIG" --out "$OUT/peer" \
+/usr/bin/python3 -B -m torch_ppo --config "$CONFIG" --out "$OUT/peer" \
   --seconds "$SECONDS_TRUAV" --threads "${TRUAV_PEER_THREADS:-$(nproc)}" \
   --test-episodes 1000 --test-seed 0
 

@@ -1,18 +1,18 @@
-#!/usr/bin/python3
 """Plots and report.md from the outputs of deploy/experiments.sh (paper Section 4).
 
-Usage: deploy/report.py OUT_DIR [--build-dir DIR]   (OUT_DIR: the --out of experiments.sh)
+Usage (PYTHONPATH=deploy, as experiments.sh runs it):
+  python3 -m report OUT_DIR [--build-dir DIR]   (OUT_DIR: the --out of experiments.sh)
 
-Reads OUT_DIR/experiments.json (the resolved plan of the run: its parameters and
-deploy/experiments/plan.json as it was), the claims table the plan names
-(deploy/experiments/claims.json), OUT_DIR/train/*/metrics.csv, OUT_DIR/eval/**/{summary.json,
+Reads OUT_DIR/experiments.json (the resolved parameters of the run, from which it builds the plan
+of deploy/experiments/plan.py again), the claims table (deploy/experiments/claims.py),
+OUT_DIR/train/*/metrics.csv, OUT_DIR/eval/**/{summary.json,
 steps_agg.csv,finals.csv} and OUT_DIR/robustness/; reads the trained configs' fields with
 truav-config (found in --build-dir, default build/). Writes OUT_DIR/plots/*.png, OUT_DIR/data/*.csv
 and data/verdicts.json (the numbers behind each plot, table and verdict) and OUT_DIR/report.md.
 A missing or malformed input stops it with an error naming the file.
 
-Verdict rules: deploy/truavlib/stats.py (the seed rule is stated in the report too); the claims
-and their thresholds: the claims table.
+Verdict rules: deploy/truavlib/stats.py and deploy/truavlib/claims.py (the seed rule is stated in
+the report too); the claims and their thresholds: the claims table.
 """
 import argparse
 import csv
@@ -21,19 +21,19 @@ import math
 import os
 import sys
 
-import numpy as np
 import matplotlib
+import numpy as np
+from matplotlib import pyplot as plt
+
+from experiments import claims as experiment_claims
+from experiments import plan as experiment_plan
+from truavlib import stats, tools
+from truavlib.claims import ClaimsError, Seeds
+from truavlib.evaldata import (METRICS, METRICS_NEED, DataError, Eval, read_json, read_metrics,
+                               read_table)
+from truavlib.plan import Params, PlanError, RobustnessCases, Sweep
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-sys.dont_write_bytecode = True  # no __pycache__ in the checkout
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from truavlib import stats, tools  # noqa: E402
-from truavlib.claims import Claims, ClaimsError  # noqa: E402
-from truavlib.evaldata import (METRICS, METRICS_NEED, DataError, Eval, read_json,  # noqa: E402
-                               read_metrics, read_table)
-from truavlib.plan import Plan, PlanError, fmt, loops  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ReportError = DataError
@@ -98,15 +98,14 @@ class Context:
     # ------------------------------------------------------------ inputs
     def ev(self, group, **given):
         """The evaluation of plan group `group` with its loop variables `given`."""
-        d = self.plan.group_dir(self.out, group, {k: str(v) for k, v in given.items()}, self.P)
+        d = self.plan.eval_dir(self.out, group, given)
         if d not in self._evals:
             self._evals[d] = Eval(d)
         return self._evals[d]
 
-    def seed_evals(self, ref, where):
-        """One evaluation per training seed of a claim's group reference {"group", vars...}."""
-        given = {k: v for k, v in ref.items() if k != "group"}
-        return [self.ev(ref["group"], seed=s, **given) for s in self.P["seeds"]]
+    def seed_evals(self, g):
+        """One evaluation per training seed of a claim's Group."""
+        return [self.ev(g.name, seed=s, **g.given) for s in self.P.seeds]
 
     def metrics(self, run, need=METRICS_NEED):
         return read_metrics(os.path.join(self.out, "train", run, "metrics.csv"), need)
@@ -114,46 +113,36 @@ class Context:
     # ------------------------------------------------------------ claims
     def judge(self, section, values=None, per_item=None):
         """Judges the claims of `section` in the table's order: seeds claims from their groups,
-        threshold claims from `values` (or per_item[x] for a claim with "for")."""
+        threshold claims from `values` (or per_item[x] for a claim of item x)."""
         for c in self.claims.of_section(section):
-            if c["rule"] == "seeds":
-                label, f = METRICS[c["metric"]]
+            if isinstance(c, Seeds):
+                label, f = METRICS[c.metric]
                 try:
-                    a_ev, b_ev = self.seed_evals(c["a"], c["id"]), self.seed_evals(c["b"], c["id"])
+                    a_ev, b_ev = self.seed_evals(c.a), self.seed_evals(c.b)
                 except PlanError as e:
-                    raise ReportError(f"{self.claims.name}: {c['id']}: {e}") from None
+                    raise ReportError(f"{self.claims.name}: {c.id}: {e}") from None
                 a, b = [f(e) for e in a_ev], [f(e) for e in b_ev]
                 gate_values = None
-                if "gate" in c:
-                    g = METRICS[c["gate"]["metric"]][1]
-                    gate_values = [g(e) for e in (a_ev if c["gate"]["side"] == "a" else b_ev)]
+                if c.gate is not None:
+                    g = METRICS[c.gate.metric][1]
+                    gate_values = [g(e) for e in (a_ev if c.gate.side == "a" else b_ev)]
                 text, v, evidence = self.claims.judge_seeds(c, a, b, gate_values, label)
-                self.verdict(c["figure"], text, v, evidence)
-            elif "for" in c:
-                items = self.P.get(c["for"])
-                if not isinstance(items, list):
-                    raise ReportError(f"{self.claims.name}: {c['id']}: for: {c['for']!r} is not a "
-                                      "list parameter of the plan")
-                for x in items:
-                    if per_item is None or x not in per_item:
-                        raise ReportError(f"{self.claims.name}: {c['id']}: section {section} "
-                                          f"computed no values for {x!r}")
-                    text, v, evidence = self.claims.judge_threshold(c, dict(per_item[x], x=x))
-                    self.verdict(c["figure"], text, v, evidence)
+            elif getattr(c, "item", None) is not None:
+                if per_item is None or c.item not in per_item:
+                    raise ReportError(f"{self.claims.name}: {c.id}: section {section} computed no "
+                                      f"values for {c.item!r}")
+                text, v, evidence = self.claims.judge_threshold(c, dict(per_item[c.item], x=c.item))
             else:
                 text, v, evidence = self.claims.judge_threshold(c, values or {})
-                self.verdict(c["figure"], text, v, evidence)
+            self.verdict(c.figure, text, v, evidence)
 
     # ------------------------------------------------------------ plots
     def grid_plot(self, name):
         """A grid plot of the plan's "plots": per panel a signal's mean ± std over the episodes
         still flying, one curve per evaluation."""
-        evals = [(label, self.ev(group, **given))
-                 for label, group, given in self.plan.plot_curves(name, self.P)]
-        spec = self.plan.data["plots"][name]
-        grid(self, evals, self.plan.plot_signals(name), name,
-             fmt(spec["title"], self.P, f"{self.plan.name}: plots.{name}.title"),
-             spec.get("columns", 3))
+        p = self.plan.plot_named(name)
+        evals = [(c.label, self.ev(c.group, **c.given)) for c in p.curves]
+        grid(self, evals, p.signals, name, p.title, p.columns)
 
 
 def cell(x):
@@ -207,25 +196,25 @@ def config_section(ctx):
     md = ctx.md
     md("## Configuration and seeds")
     md()
-    md(f"- Mode: **{P['mode']}**. Training runs: {P['iterations']} iterations each, learner seeds "
-       f"{P['seeds']} (learn.seed). Evaluations: {P['episodes']} episodes from Table 2's random "
-       f"initial states, truav-eval --seed {P['eval_seed']} (the same initial states for every "
+    md(f"- Mode: **{P.mode}**. Training runs: {P.iterations} iterations each, learner seeds "
+       f"{P.seeds} (learn.seed). Evaluations: {P.episodes} episodes from Table 2's random "
+       f"initial states, truav-eval --seed {P.eval_seed} (the same initial states for every "
        f"controller).")
     md("- Methods are compared on **default.pbtxt's hyperparameters** (configs/compare/*.pbtxt), not "
        "Table 3's: its learning rate of 1e-5 needs thousands of iterations (too slow for this machine). "
        "Every method gets the same hyperparameters; only the reward (standard, no_jitter) or the "
        "update rule (a2c) differs.")
     md(f"- configs/paper.pbtxt itself (Table 3 exactly) is run once, seed 1, **capped at "
-       f"{P['paper_iterations']} of the paper's 8000 iterations** (dist.max_iterations override; "
+       f"{P.paper_iterations} of the paper's 8000 iterations** (dist.max_iterations override; "
        "dist.envs_per_actor 80 so one actor fills a batch).")
     md("- Fig. 6 checkpoints and the time to the success bar: the proposed runs keep their policy "
        "every dist.keep_policy_every_iterations (train/<run>/policies/), in one uninterrupted run "
        "each, exactly as deploy/run.sh trains.")
     md()
     rows = []
-    for m in P["methods"] + ["paper"]:
-        cfg = P["method_configs"].get(m, P["paper_config"])
-        run = "paper_s1" if m == "paper" else f"{m}_s{P['seeds'][0]}"
+    for m in P.methods + ["paper"]:
+        cfg = P.method_configs.get(m, P.paper_config)
+        run = "paper_s1" if m == "paper" else f"{m}_s{P.seeds[0]}"
         p = os.path.join(ctx.out, "train", run, "config.pbtxt")
         if not os.path.isfile(p):
             raise ReportError(f"{p}: missing (the launcher writes each run's merged config there)")
@@ -263,7 +252,7 @@ def criterion_section(ctx):
        "(metrics.csv's training_time_s; learner plus one actor on this machine).")
     md()
     rows, curves = [], []
-    for s in P["seeds"]:
+    for s in P.seeds:
         d = os.path.join(ctx.out, "train", f"proposed_s{s}", "criterion")
         a = read_json(os.path.join(d, "criterion.json"))
         c = read_table(os.path.join(d, "criterion.csv"),
@@ -302,7 +291,7 @@ def criterion_section(ctx):
         a.set_xlabel("training time (s, every learner process)")
         a.grid(alpha=0.3)
         a.legend(fontsize=8)
-    fig.suptitle(f"Kept policies of the proposed runs, {P['episodes']} episodes each (bar dashed)")
+    fig.suptitle(f"Kept policies of the proposed runs, {P.episodes} episodes each (bar dashed)")
     fig.tight_layout()
     ctx.savefig(fig, "criterion.png")
 
@@ -318,9 +307,9 @@ def fig5(ctx):
               "reward is reached after 5000 iterations.\"")
     fig, axs = plt.subplots(2, 2, figsize=(11, 7))
     data, rows, surv_it = [], [], {}
-    for m in P["methods"]:
+    for m in P.methods:
         its, rets, lens = [], [], []
-        for s in P["seeds"]:
+        for s in P.seeds:
             t = ctx.metrics(f"{m}_s{s}")
             for i in range(len(t["iteration"])):
                 data.append([m, s, int(t["iteration"][i]), t["return_mean"][i],
@@ -335,7 +324,7 @@ def fig5(ctx):
             line, = ax.plot(it, Y.mean(0), label=m, lw=1.2)
             ax.fill_between(it, Y.min(0), Y.max(0), color=line.get_color(), alpha=0.2)
         hits = [x for x in surv_it[m] if not math.isnan(x)]
-        rows.append([m, len(P["seeds"]), ms([stats.last_share(r, share) for r in R]),
+        rows.append([m, len(P.seeds), ms([stats.last_share(r, share) for r in R]),
                      ms([stats.last_share(x, share) for x in L]),
                      (ms(hits) + (f" ({len(hits)} of {len(surv_it[m])} seeds)"
                                   if len(hits) < len(surv_it[m]) else "")) if hits else "never"])
@@ -347,7 +336,7 @@ def fig5(ctx):
     axs[1, 1].plot(paper["iteration"], paper["episode_length_mean"], color="k", lw=1)
     for ax, t in zip(axs.flat, ["(a) mean return, compare/* (band: seed min-max)",
                                 "(b) mean episode length, compare/*",
-                                f"(a) mean return, paper.pbtxt (capped {P['paper_iterations']})",
+                                f"(a) mean return, paper.pbtxt (capped {P.paper_iterations})",
                                 "(b) mean episode length, paper.pbtxt"]):
         ax.set_title(t, fontsize=9)
         ax.set_xlabel("iteration")
@@ -370,7 +359,7 @@ def fig5(ctx):
        "iterations, for every seed. Episode lengths are not comparable between the two: compare/* "
        "train on 300-step episodes, paper.pbtxt on 200.")
     md()
-    shares = [stats.last_share(ctx.metrics(f"proposed_s{s}")["survival_rate"], share) for s in P["seeds"]]
+    shares = [stats.last_share(ctx.metrics(f"proposed_s{s}")["survival_rate"], share) for s in P.seeds]
     last = int(paper["iteration"][-1])
     at = ctx.claims.param("fig5_paper_1500", "iteration")
     share_at = None
@@ -412,14 +401,14 @@ def fig6(ctx):
               "controller is improved significantly [...] The attitude angle is around the desired "
               "value, at the end of the transition process. And [...] the RL controller consumes less "
               "energy during the transition.\"")
-    s = P["seeds"][0]
-    md(f"### proposed, seed {s} (default hyperparameters), iterations {P['checkpoints']}")
+    s = P.seeds[0]
+    md(f"### proposed, seed {s} (default hyperparameters), iterations {P.checkpoints}")
     md()
-    evals, data = ckpt_table(ctx, "checkpoints", f"proposed_s{s}", P["checkpoints"],
+    evals, data = ckpt_table(ctx, "checkpoints", f"proposed_s{s}", P.checkpoints,
                              f"Fig. 6, proposed seed {s}", "fig6")
-    md(f"### paper.pbtxt (Table 3), iterations {P['paper_checkpoints']}")
+    md(f"### paper.pbtxt (Table 3), iterations {P.paper_checkpoints}")
     md()
-    pev, pdata = ckpt_table(ctx, "paper_checkpoints", "paper_s1", P["paper_checkpoints"],
+    pev, pdata = ckpt_table(ctx, "paper_checkpoints", "paper_s1", P.paper_checkpoints,
                             "Fig. 6, paper.pbtxt", "fig6_paper")
     ctx.write_data("fig6_checkpoints.csv", data + pdata,
                    ["run", "iteration", "survival", "success", "abs_roll_end_deg", "abs_pitch_end_deg",
@@ -429,22 +418,22 @@ def fig6(ctx):
     first, last = evals[0][1], evals[-1][1]
     mid = [e for _, e in evals[:-1] if e.survival >= flying]
     ctx.judge("fig6", {
-        "first_iteration": P["checkpoints"][0], "first_survival": first.survival,
+        "first_iteration": P.checkpoints[0], "first_survival": first.survival,
         "first_length": float(first.fin["steps"].mean()), "last_survival": last.survival,
         "last_attitude": last.att,
         "last_minus_best_earlier_attitude": last.att - min(e.att for e in mid) if mid else -math.inf,
-        "attitudes": ", ".join("%.2f°" % e.att for _, e in evals), "checkpoints": str(P["checkpoints"]),
+        "attitudes": ", ".join("%.2f°" % e.att for _, e in evals), "checkpoints": str(P.checkpoints),
         "earlier_flying": len(mid),
         "last_minus_least_earlier_energy": last.energy - min(e.energy for e in mid) if mid else None,
         "energies": ", ".join("%.3f" % e.energy for _, e in evals)})
     pl = pev[-1][1]
-    md(f"paper.pbtxt at iteration {P['paper_checkpoints'][-1]}: survival {pl.survival:.3f}, success "
+    md(f"paper.pbtxt at iteration {P.paper_checkpoints[-1]}: survival {pl.survival:.3f}, success "
        f"{pl.success:.3f}, attitude error {pl.att:.2f}° (the paper's 500/1500 claims: see Fig. 5).")
     md()
 
 
 def method_evals(ctx, m):
-    return [ctx.ev("methods", method=m, seed=s) for s in ctx.P["seeds"]]
+    return [ctx.ev("methods", method=m, seed=s) for s in ctx.P.seeds]
 
 
 def fig7(ctx):
@@ -461,12 +450,12 @@ def fig7(ctx):
     on, off = method_evals(ctx, "proposed"), method_evals(ctx, "no_jitter")
     rows, data = [], []
     for c in ctx.claims.of_section("fig7"):  # the quantities the claims are judged on
-        if c["rule"] != "seeds":
+        if not isinstance(c, Seeds):
             continue
-        name, f = METRICS[c["metric"]]
+        name, f = METRICS[c.metric]
         a, b = [f(e) for e in on], [f(e) for e in off]
         rows.append([name, ms(a), ms(b)])
-        for s, x, y in zip(P["seeds"], a, b):
+        for s, x, y in zip(P.seeds, a, b):
             data.append([name, s, x, y])
     ctx.table(["quantity (throttle 0..1)", "with jitter cost", "without"], rows)
     ctx.write_data("fig7_jitter.csv", data, ["quantity", "seed", "with_jitter_cost", "without_jitter_cost"])
@@ -488,9 +477,9 @@ def fig8(ctx):
     for k in ("roll", "pitch", "yaw"):
         a, b, c = [e.abs_final(k) for e in on], [e.abs_final(k) for e in off], [e.abs_final(k) for e in prop]
         rows.append([f"|final {k}| (°)", ms(a), ms(b), ms(c)])
-        for s, x, y, z in zip(P["seeds"], a, b, c):
+        for s, x, y, z in zip(P.seeds, a, b, c):
             data.append([k, s, x, y, z])
-    ctx.table([f"quantity ({P['episodes']}-episode mean)", "with f(i) (no_jitter)",
+    ctx.table([f"quantity ({P.episodes}-episode mean)", "with f(i) (no_jitter)",
                "without f(i) (standard)", "proposed"], rows)
     ctx.write_data("fig8_tilt_coefficient.csv", data, ["angle", "seed", "abs_final_deg_with_f",
                                                        "abs_final_deg_without_f", "abs_final_deg_proposed"])
@@ -499,7 +488,7 @@ def fig8(ctx):
 
 def sweep(ctx, group, scales, name, title):
     P = ctx.P
-    evs = {x: [ctx.ev(group, seed=s, x=x) for s in P["seeds"]] for x in scales}
+    evs = {x: [ctx.ev(group, seed=s, x=x) for s in P.seeds] for x in scales}
     rows, data = [], []
     for x in scales:
         es = evs[x]
@@ -507,7 +496,7 @@ def sweep(ctx, group, scales, name, title):
                      ms([e.att for e in es]), ms([e.final("vx_m_s") for e in es]),
                      ms([e.final("pitch_deg") for e in es]), ms([abs(e.final("z_m") - 5.0) for e in es]),
                      ms([e.jitter for e in es])])
-        for s, e in zip(P["seeds"], es):
+        for s, e in zip(P.seeds, es):
             data.append([x, s, e.success, e.survival, e.att, e.final("vx_m_s"), e.final("pitch_deg"),
                          e.final("z_m"), e.energy, e.jitter])
     ctx.table(["scale", "success", "survival", "attitude error (°)", "vx end (m/s)", "pitch end (°)",
@@ -541,7 +530,7 @@ def fig9(ctx):
     ctx.quote("\"Figure 9 shows that the controller can adapt to the take-off weight change using the "
               "trained neural network controller parameters. The RL controller completes the "
               "transition process by adjusting the speed and pitch to maintain the flight altitude.\"")
-    scales = P["mass_scales"]
+    scales = P.mass_scales
     evs = sweep(ctx, "mass", scales, "fig9_mass", "take-off mass")
     ctx.grid_plot("fig9_mass_curves.png")
     par = ctx.claims.section_params("fig9")
@@ -561,7 +550,7 @@ def fig10(ctx):
     ctx.quote("\"There is a small change in the flight speed, pitch angle and altitude curves. [...] "
               "decreasing the wheelbase has a more significant impact on the attitude control of the "
               "vehicle. The wheelbase decrease, and the motor throttle volume output jitters more.\"")
-    scales = P["wheelbase_scales"]
+    scales = P.wheelbase_scales
     evs = sweep(ctx, "wheelbase", scales, "fig10_wheelbase", "wheelbase")
     ctx.grid_plot("fig10_wheelbase_curves.png")
     ctx.grid_plot("fig11_wheelbase_throttle.png")
@@ -569,7 +558,7 @@ def fig10(ctx):
     ok, rng, _ = coping(evs, par)
     ctx.rule_text("fig10")
     if "1.0" not in evs:
-        raise ReportError(f"{ctx.plan.name}: wheelbase_scales must include 1.0 (the claims compare "
+        raise ReportError("experiments.plan: wheelbase_scales must include 1.0 (the claims compare "
                           "with it)")
     base = evs["1.0"]
     lo, hi = par["range"]
@@ -591,14 +580,14 @@ def fig12(ctx):
     ctx.quote("\"At different tilt rates, the desired speed can be achieved. And less attitude "
               "deviation between attitude angles and desired values can be achieved after the "
               "transition process.\"")
-    evs = {x: [ctx.ev("tilt", seed=s, x=x) for s in P["seeds"]] for x in P["schedules"]}
+    evs = {x: [ctx.ev("tilt", seed=s, x=x) for s in P.seeds] for x in P.schedules}
     ctx.grid_plot("fig12_tilt.png")
     rows, data = [], []
-    for x in P["schedules"]:
+    for x in P.schedules:
         es = evs[x]
         rows.append([x, ms([e.success for e in es]), ms([e.survival for e in es]),
                      ms([e.final("vx_m_s") for e in es]), ms([e.att for e in es])])
-        for s, e in zip(P["seeds"], es):
+        for s, e in zip(P.seeds, es):
             data.append([x, s, e.success, e.survival, e.final("vx_m_s"), e.att])
     ctx.table(["schedule", "success", "survival", "vx end (m/s)", "attitude error (°)"], rows)
     ctx.write_data("fig12_tilt.csv", data, ["schedule", "seed", "success", "survival", "vx_end_m_s",
@@ -624,7 +613,7 @@ def fig13(ctx):
               "standard PPO (Fig. 15).")
     names = ["proposed", "standard", "a2c"]
     # truav's own reward (compare/truav) is one more row, beside the paper's methods.
-    extra = [m for m in ("no_jitter", "truav") if m in P["methods"]]
+    extra = [m for m in ("no_jitter", "truav") if m in P.methods]
     E = {m: method_evals(ctx, m) for m in names + extra}
     pid = ctx.ev("pid")
     rows, data = [], []
@@ -636,7 +625,7 @@ def fig13(ctx):
                      ms([e.energy for e in es]), ms([e.window("thr_mean_mean", 101, 200) for e in es]),
                      ms([e.jitter for e in es])])
         for i, e in enumerate(es):
-            data.append([m, P["seeds"][i] if m != "pid" else 0, e.success, e.survival,
+            data.append([m, P.seeds[i] if m != "pid" else 0, e.success, e.survival,
                          e.abs_final("roll"), e.abs_final("pitch"), e.abs_final("yaw"),
                          e.final("pitch_deg"), e.energy, e.window("thr_mean_mean", 101, 200), e.jitter])
     ctx.table(["method", "seeds", "success", "survival", "|roll| end (°)", "|pitch| end (°)",
@@ -679,7 +668,7 @@ def read_text(path):
 def robustness(ctx):
     """The robustness stage's tables (deploy/robustness_sweep.py, deploy/robustness.sh), their
     plots referred to from report.md's folder."""
-    runs = ctx.plan.runs(ctx.P)
+    runs = ctx.plan.runs
     # The warm-started trainings' lines, read first (a missing run is named before anything is
     # written) and written under the sweep's heading (its robustness.md starts the section).
     warm = []
@@ -687,10 +676,10 @@ def robustness(ctx):
         if r.init_from is None:
             continue
         m = ctx.metrics(r.name, need=("iteration", "training_time_s"))
-        base = ctx.metrics(r.init_from, need=("iteration", "training_time_s"))
-        warm.append(f"- {r.name} ({r.config}, from {r.init_from}): {int(m['iteration'][-1])} "
+        base = ctx.metrics(r.init_from.name, need=("iteration", "training_time_s"))
+        warm.append(f"- {r.name} ({r.config}, from {r.init_from.name}): {int(m['iteration'][-1])} "
                     f"iterations, {m['training_time_s'][-1]:.0f} s in all, of which "
-                    f"{base['training_time_s'][-1]:.0f} s are {r.init_from}'s "
+                    f"{base['training_time_s'][-1]:.0f} s are {r.init_from.name}'s "
                     f"({int(base['iteration'][-1])} iterations)")
     if warm:
         warm[:0] = ["", "Warm-started trainings (truav-launch --init-from), their training time "
@@ -701,9 +690,9 @@ def robustness(ctx):
             ctx.md(line)
         warm.clear()
 
-    for i, st in enumerate(ctx.plan.stages()):
-        if st["kind"] == "sweep":
-            out = fmt(st["out"], ctx.P, f"{ctx.plan.name}: stages[{i}].out")
+    for st in ctx.plan.stages:
+        if isinstance(st, Sweep):
+            out = st.out
             p = os.path.join(ctx.out, out, "robustness.md")
             if not os.path.isfile(p):
                 raise ReportError(f"{p}: missing (did the sweep stage finish?)")
@@ -712,57 +701,51 @@ def robustness(ctx):
             for line in read_text(p).rstrip("\n").split("\n"):
                 ctx.md(line.replace("(plots/sweep_", f"({rel}/plots/sweep_"))
             warm_lines()
-        elif st["kind"] == "robustness_cases":
-            for ns in loops(st, ctx.P, f"{ctx.plan.name}: stages[{i}]"):
-                out = fmt(st["out"], ns, f"{ctx.plan.name}: stages[{i}].out")
-                p = os.path.join(ctx.out, out, "table.md")
-                if not os.path.isfile(p):
-                    raise ReportError(f"{p}: missing (did deploy/robustness.sh finish?)")
-                ctx.md()
-                ctx.md(f"Robust controller, seed {ns.get('seed', '?')}, on the same cases "
-                       "(deploy/robustness.sh):")
-                ctx.md()
-                for line in read_text(p).rstrip("\n").split("\n"):
-                    ctx.md(line)
+        elif isinstance(st, RobustnessCases):
+            p = os.path.join(ctx.out, st.out, "table.md")
+            if not os.path.isfile(p):
+                raise ReportError(f"{p}: missing (did deploy/robustness.sh finish?)")
+            ctx.md()
+            ctx.md(f"Robust controller, seed {st.seed}, on the same cases (deploy/robustness.sh):")
+            ctx.md()
+            for line in read_text(p).rstrip("\n").split("\n"):
+                ctx.md(line)
     warm_lines()
 
 
 SECTIONS = {"config": config_section, "criterion": criterion_section, "fig5": fig5, "fig6": fig6,
             "fig7": fig7, "fig8": fig8, "fig9": fig9, "fig10": fig10, "fig12": fig12,
             "fig13": fig13, "robustness": robustness}
-NEEDED = ("mode", "iterations", "seeds", "episodes", "checkpoints", "paper_checkpoints",
-          "mass_scales", "wheelbase_scales", "schedules", "methods", "plan")
 
 
-def load_context(out, build_dir):
+def load_context(out, build_dir, claims=experiment_claims.TABLE):
+    """The plan of the run in `out` (built again from its experiments.json) and the claims."""
     path = os.path.join(out, "experiments.json")
-    P = read_json(path)
-    for k in NEEDED:
-        if k not in P:
-            raise ReportError(f"{path}: field {k!r} missing (written by deploy/experiments.py)")
+    data = read_json(path)
+    if not isinstance(data, dict):
+        raise ReportError(f"{path}: expected an object of the run's parameters")
     try:
-        plan = Plan.from_data(P["plan"], f"{path} (plan)")
-        claims_file = P.get("claims_file") or os.path.join(ROOT, "deploy", "experiments",
-                                                           plan.data["report"]["claims"])
-        claims = Claims.load(claims_file, list(SECTIONS), list(METRICS))
-    except (PlanError, ClaimsError) as e:
-        raise ReportError(str(e)) from None
-    for s in plan.data["report"]["sections"]:
+        plan = experiment_plan.build(Params.from_json(data, path))
+        claims.check(plan.sections, list(METRICS))
+    except (PlanError, ClaimsError, TypeError) as e:
+        raise ReportError(f"{path}: {e}") from None
+    for s in plan.sections:
         if s not in SECTIONS:
-            raise ReportError(f"{path}: report section {s!r} is unknown (known: {', '.join(SECTIONS)})")
-    return Context(out, P, plan, claims, build_dir)
+            raise ReportError(f"experiments.plan: report section {s!r} is unknown (known: "
+                              f"{', '.join(SECTIONS)})")
+    return Context(out, plan.P, plan, claims, build_dir)
 
 
 def write(ctx):
     P = ctx.P
-    for s in ctx.plan.data["report"]["sections"]:
+    for s in ctx.plan.sections:
         SECTIONS[s](ctx)
     counts = stats.verdict_counts([v[2] for v in ctx.verdicts])
     totals = ", ".join(f"{k} {n}" for k, n in counts.items())
     head = ["# truav: reproduction of the paper's Section 4 (generated by deploy/report.py)", "",
-            f"Output directory: `{ctx.out}`; mode **{P['mode']}**" +
+            f"Output directory: `{ctx.out}`; mode **{P.mode}**" +
             (" — a smoke test with shrunken runs: its verdicts say nothing about the paper."
-             if P["mode"] == "quick" else "."), "", "## Summary of verdicts", "",
+             if P.mode == "quick" else "."), "", "## Summary of verdicts", "",
             "| figure | claim | verdict | evidence |", "|---|---|---|---|"]
     head += [f"| {a} | {cell(b)} | **{c}** | {cell(d)} |" for a, b, c, d in ctx.verdicts]
     head += ["", "Totals: " + totals, ""]

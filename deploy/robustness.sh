@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Evaluates one controller on every robustness case (docs/robustness.md) and prints the table,
-# with the bar of each case: >= 95 % success and every mean |final angle| < 3 deg; the nominal
-# task >= 99 %.
+# with the bar of each case. The cases and their bar are one list, deploy/truavlib/cases.py
+# (>= 95 % success and every mean |final angle| < 3 deg; the nominal task >= 99 %).
 # Usage: deploy/robustness.sh OUT_DIR [--seed N] [--episodes N] CONTROLLER...
 #   --seed: the initial states' seed (default 0); --episodes: per case (default 1000, the bar's)
 #   CONTROLLER: --policy FILE (a policy or learner checkpoint) or --controller pid
@@ -34,24 +34,14 @@ if ! [[ "$SEED" =~ ^[0-9]+$ && "$EPISODES" =~ ^[1-9][0-9]*$ ]]; then
   exit 2
 fi
 (($# >= 2)) || usage
-EVAL="$(/usr/bin/python3 "$ROOT/deploy/truavlib/tools.py" truav-eval "${TRUAV_BUILD_DIR:-$ROOT/build}")" || {
+# The Python tools of deploy/ run as modules of it, without writing bytecode into the checkout.
+py() { PYTHONPATH="$ROOT/deploy${PYTHONPATH:+:$PYTHONPATH}" /usr/bin/python3 -B -m "$@"; }
+EVAL="$(py truavlib.tools truav-eval "${TRUAV_BUILD_DIR:-$ROOT/build}")" || {
   echo "deploy/robustness.sh: no truav-eval (run deploy/setup.sh)" >&2; exit 2; }
+# name|config|extra truav-eval flags, one case a line
+mapfile -t CASES < <(py truavlib.cases)
+((${#CASES[@]} > 0)) || { echo "deploy/robustness.sh: truavlib.cases listed no case" >&2; exit 2; }
 mkdir -p "$OUT"
-# name | config | extra truav-eval flags
-CASES=(
-  "nominal|configs/cases/nominal.pbtxt|"
-  "mass_0.7|configs/cases/nominal.pbtxt|--mass-scale 0.7"
-  "mass_1.3|configs/cases/nominal.pbtxt|--mass-scale 1.3"
-  "wheelbase_0.7|configs/cases/nominal.pbtxt|--wheelbase-scale 0.7"
-  "wheelbase_1.5|configs/cases/nominal.pbtxt|--wheelbase-scale 1.5"
-  "tilt_linear|configs/cases/nominal.pbtxt|--tilt-schedule linear"
-  "tilt_power|configs/cases/nominal.pbtxt|--tilt-schedule power"
-  "tilt_sine|configs/cases/nominal.pbtxt|--tilt-schedule sine"
-  "tilt_quadratic|configs/cases/nominal.pbtxt|--tilt-schedule quadratic"
-  "turbulence_moderate|configs/cases/turbulence_moderate.pbtxt|"
-  "sensor_noise|configs/cases/sensor_noise.pbtxt|"
-  "motor_70|configs/cases/motor_70.pbtxt|"
-)
 i=0
 for c in "${CASES[@]}"; do
   IFS='|' read -r name config extra <<<"$c"
@@ -61,4 +51,4 @@ for c in "${CASES[@]}"; do
   "$EVAL" "$@" --config "$ROOT/$config" $extra --episodes "$EPISODES" --seed "$SEED" \
     --out "$OUT/$name" --force --log-level warn --csv-episodes 0
 done
-/usr/bin/python3 "$ROOT/deploy/robustness_table.py" "$OUT" | tee "$OUT/table.md"
+py robustness_table "$OUT" | tee "$OUT/table.md"

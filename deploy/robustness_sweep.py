@@ -1,10 +1,10 @@
-#!/usr/bin/env python3
 """Robustness sweeps: several controllers on every robustness case, each case swept to where it
-breaks (docs/robustness.md).
+breaks (docs/robustness.md). The cases and their bar: truavlib/cases.py; each case is marked on the
+sweep that passes through it.
 
-Usage:
-  deploy/robustness_sweep.py OUT_DIR --controller NAME=ARGS [--controller NAME=ARGS ...]
-                             [--episodes N] [--seed S] [--build-dir DIR]
+Usage (PYTHONPATH=deploy, as deploy/experiments.sh runs it):
+  python3 -m robustness_sweep OUT_DIR --controller NAME=ARGS [--controller NAME=ARGS ...]
+                              [--episodes N] [--seed S] [--build-dir DIR]
   ARGS are truav-eval's controller flags, e.g. robust="--policy runs/robust-s1/checkpoint.bin"
   or pid="--controller pid".
 
@@ -22,9 +22,8 @@ import shlex
 import subprocess
 import sys
 
-sys.dont_write_bytecode = True  # no __pycache__ in the checkout
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from truavlib import stats, tools  # noqa: E402
+from truavlib import tools
+from truavlib.cases import CASE_MIN_SUCCESS, CASES, MAX_MEAN_ABS_ANGLE_DEG, TILT_SCHEDULES, bar_text
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 EVAL = None  # truav-eval of --build-dir, set by main()
@@ -51,25 +50,33 @@ def motor(eff):
             % (eff, eff))
 
 
-# name, label, values, how a value becomes truav-eval flags or a disturbances section, and the
-# case of the bar table (value -> case name).
+# name, label, values, and how a value becomes truav-eval flags or a disturbances section.
 SWEEPS = [
     ("mass", "take-off mass scale", [0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5],
-     lambda v: (["--mass-scale", str(v)], None), {0.7: "mass x0.7", 1.3: "mass x1.3"}),
+     lambda v: (["--mass-scale", str(v)], None)),
     ("wheelbase", "wheelbase scale", [0.4, 0.5, 0.7, 1.0, 1.3, 1.5, 1.8, 2.0],
-     lambda v: (["--wheelbase-scale", str(v)], None),
-     {0.7: "wheelbase x0.7", 1.5: "wheelbase x1.5"}),
-    ("tilt", "tilt schedule (Eq. 12)", ["linear", "power", "sine", "quadratic"],
-     lambda v: (["--tilt-schedule", v], None),
-     {"linear": "tilt linear", "power": "tilt power", "sine": "tilt sine",
-      "quadratic": "tilt quadratic"}),
+     lambda v: (["--wheelbase-scale", str(v)], None)),
+    ("tilt", "tilt schedule (Eq. 12)", TILT_SCHEDULES, lambda v: (["--tilt-schedule", v], None)),
     ("turbulence", "Dryden W20 (m/s); moderate = 15.4", [0, 2.5, 5, 7.7, 10, 15.4, 20, 23.1],
-     lambda v: ([], turbulence(v)), {15.4: "moderate turbulence"}),
+     lambda v: ([], turbulence(v))),
     ("sensors", "sensor noise and bias x the typical levels", [0, 0.5, 1, 2, 3, 4],
-     lambda v: ([], sensors(v)), {1: "sensor noise"}),
+     lambda v: ([], sensors(v))),
     ("motor", "one motor's efficiency", [1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4],
-     lambda v: ([], motor(v)), {0.7: "one motor at 70 %"}),
+     lambda v: ([], motor(v))),
 ]
+
+
+def bar_cases():
+    """(case, sweep, value) of every robustness case, in the cases' order; each case must be a
+    point of its sweep."""
+    values = {s[0]: s[2] for s in SWEEPS}
+    out = []
+    for c in CASES:
+        if c.value not in values.get(c.sweep, []):
+            raise ValueError(f"robustness case {c.name}: {c.sweep} = {c.value} is not a point of "
+                             "the sweeps")
+        out.append((c, c.sweep, c.value))
+    return out
 
 
 def run_point(out, sweep, value, name, args, episodes, seed):
@@ -112,6 +119,10 @@ def main():
     a = ap.parse_args()
     if a.episodes < 1:
         sys.exit("robustness_sweep: --episodes %d: must be >= 1" % a.episodes)
+    try:
+        bar_cases()
+    except ValueError as e:
+        sys.exit("robustness_sweep: %s" % e)
     global EVAL
     try:
         EVAL = tools.find_tool(a.build_dir, "truav-eval")
@@ -128,7 +139,7 @@ def main():
     total = sum(len(s[2]) for s in SWEEPS) * len(controllers)
     done = 0
     results = {}  # (sweep, value, controller) -> (success, angles, speed)
-    for sweep, _, values, _, _ in SWEEPS:
+    for sweep, _, values, _ in SWEEPS:
         for value in values:
             for name, args in controllers:
                 done += 1
@@ -151,7 +162,7 @@ def plot(out, controllers, results):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     (out / "plots").mkdir(exist_ok=True)
-    for sweep, label, values, _, _ in SWEEPS:
+    for sweep, label, values, _ in SWEEPS:
         fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9, 3.2))
         xs = list(range(len(values))) if isinstance(values[0], str) else values
         for name, _ in controllers:
@@ -159,8 +170,8 @@ def plot(out, controllers, results):
             worst = [max(results[(sweep, v, name)][1]) for v in values]
             ax1.plot(xs, succ, marker="o", label=name)
             ax2.plot(xs, worst, marker="o", label=name)
-        ax1.axhline(95, color="grey", ls="--", lw=0.8)
-        ax2.axhline(3, color="grey", ls="--", lw=0.8)
+        ax1.axhline(100 * CASE_MIN_SUCCESS, color="grey", ls="--", lw=0.8)
+        ax2.axhline(MAX_MEAN_ABS_ANGLE_DEG, color="grey", ls="--", lw=0.8)
         ax1.set_ylabel("success (%)")
         ax2.set_ylabel("worst mean |final angle| (deg)")
         ax2.set_yscale("log")
@@ -180,27 +191,24 @@ def report(out, controllers, results, episodes, seed):
     names = [n for n, _ in controllers]
     lines = ["## Robustness", "",
              "%d episodes per point from Table 2's random starts (truav-eval --seed %d). Bar of "
-             "each case: >= 95 %% success and every mean |final angle| < 3 deg; the nominal "
-             "task >= 99 %%. Cells: success, worst mean |final angle| (deg)." % (episodes, seed),
+             "each case: %s. Cells: success, worst mean |final angle| (deg)."
+             % (episodes, seed, bar_text()),
              "", "| case | " + " | ".join(names) + " |",
              "|---|" + "---|" * len(names)]
-    cases = [("nominal", "mass", 1.0)]
-    for sweep, _, _, _, bar in SWEEPS:
-        for value, case in bar.items():
-            cases.append((case, sweep, value))
-    for case, sweep, value in cases:
+    for case, sweep, value in bar_cases():
         cells = []
         for n in names:
             s, ang, _ = results[(sweep, value, n)]
-            ok = stats.meets_robustness_bar(case, s, ang)
+            ok = case.meets(s, ang)
             cells.append("%.1f %%, %.2f%s" % (100 * s, max(ang), "" if ok else " (not met)"))
-        lines.append("| %s | %s |" % (case, " | ".join(cells)))
-    lines += ["", "Where each sweep breaks (the swept values at which success is >= 95 %):", "",
+        lines.append("| %s | %s |" % (case.label, " | ".join(cells)))
+    lines += ["", "Where each sweep breaks (the swept values at which success is >= %g %%):"
+              % (100 * CASE_MIN_SUCCESS), "",
               "| sweep | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
-    for sweep, label, values, _, _ in SWEEPS:
+    for sweep, label, values, _ in SWEEPS:
         cells = []
         for n in names:
-            ok = [str(v) for v in values if results[(sweep, v, n)][0] >= 0.95]
+            ok = [str(v) for v in values if results[(sweep, v, n)][0] >= CASE_MIN_SUCCESS]
             cells.append(", ".join(ok) if ok else "none")
         lines.append("| %s | %s |" % (label, " | ".join(cells)))
     lines += [""] + ["![%s](plots/sweep_%s.png)" % (s[1], s[0]) for s in SWEEPS]

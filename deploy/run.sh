@@ -36,4 +36,4 @@ echo "[run] evaluating $(basename "$POLICY") over 1000 episodes (test seed 0)"
   --episodes 1000 --seed 0 --out "$RUN/eval" --plot --log-level warn
 # verdict.py lists the results that exist (no policy.bin or criterion.json when the run had no
 # criterion), then judges.
-/usr/bin/python3 "$ROOT/deploy/verdict.py" "$RUN"
+PYTHONPATH="$ROOT/deploy${PYTHONPATH:+:$PYTHONPATH}" /usr/bin/python3 -B -m verdict "$RUN"

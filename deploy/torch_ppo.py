@@ -24,7 +24,7 @@ learner does). Then it evaluates that policy with truav.evaluate on --test-episo
 per iteration), validation.csv (every check), summary.json (the test evaluation), result.json
 (iterations, env steps, wall and CPU time, time to the criterion or null).
 
-Usage: PYTHONPATH=build/python python3 deploy/torch_ppo.py --config configs/default.pbtxt \\
+Usage: PYTHONPATH=build/python:deploy python3 -B -m torch_ppo --config configs/default.pbtxt \\
            --out runs/torch-ppo [--seconds 240] [--iterations N] [--threads 2]
 """
 import argparse
@@ -41,10 +41,7 @@ from torch import nn
 from torch.distributions.normal import Normal
 
 import truav
-
-sys.dont_write_bytecode = True  # no __pycache__ in the checkout
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from truavlib import stats  # noqa: E402
+from truavlib import stats
 
 
 def layer_init(layer, std=math.sqrt(2), bias_const=0.0):

@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """The main job's verdict: does the trained controller of a run meet the success criterion on the
 test set, and how long did training take to meet it on the validation set?
 
@@ -10,15 +9,13 @@ this script does not judge again). Prints the test result, then one last line wi
 Exit 0 whether or not the criterion is met (and when the run had no criterion: no
 criterion.json); 1 when a file is malformed or eval/summary.json is missing.
 
-Usage: deploy/verdict.py RUN_DIR
+Usage (PYTHONPATH=deploy, as deploy/run.sh runs it): python3 -m verdict RUN_DIR
 """
 import json
 import os
 import sys
 
-sys.dont_write_bytecode = True  # no __pycache__ in the checkout
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from truavlib import stats  # noqa: E402
+from truavlib import stats
 
 
 # What deploy/run.sh leaves in a run directory, in the order the last message lists them.

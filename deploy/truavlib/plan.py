@@ -1,171 +1,181 @@
-"""The experiment plan (deploy/experiments/plan.json): loading, checking and expanding it.
+"""The building blocks of an experiment plan (deploy/experiments/plan.py writes the plan with them):
+the parameters of a mode, the trainings, the stages that run in order, the report's grid plots,
+and the checks and look-ups the driver and the report need.
 
-Format. "modes" maps a mode name ("full", "quick") to its parameters, "params" holds the
-parameters every mode shares; together they are the namespace P. A parameter is a number, a string,
-a list, or {"config": FILE, "field": DOTTED}: that field of FILE's resolved config, read with
-truav-config --get. "checkpoints" entries may also be {"kept": n} (the n-th kept policy:
-n x keep_every), {"share": [p, q]} (iterations x p / q, rounded down to a kept policy) or "final".
-
-"stages" run in order; each has a "kind":
-  train             "runs": trainings, each {"name", "config", "seed", "iterations",
-                    ["total_iterations"], ["dist": {field: value}], ["init_from": {"run"}]},
-                    trained to dist.max_iterations = iterations (learn.total_iterations too when
-                    given) and kept as train/<name>/snapshots/iter_<iterations>.bin; with
-                    init_from, its learner starts from that earlier training's final checkpoint
-                    (truav-launch --init-from: a warm start)
-  criterion         deploy/criterion.py on "run" with "config" (every kept policy), "log"
-  evaluate          "evals": truav-eval runs, each {"group", "out" (under eval/), "config",
-                    "policy": {"run", ["iteration"]} or "controller", ["flags"]}
-  sweep             deploy/robustness_sweep.py into "out" with "controllers" ({"name", "policy"
-                    or "controller"}), "log"
-  robustness_cases  deploy/robustness.sh into "out" with "policy", "log"
-Any entry may have "for": {var: list parameter} (nested loops in the order given; "seeds[1:]"
-slices); strings are formatted with P and the loop variables ({seed}, {seeds[0]}; a list prints
-as its items separated by spaces) and a value "$name" / "$name[0]" is that parameter itself.
-"plots" describes the grid plots of the report, "signal_sets" their panels, "report" the claims
-file and the report's sections.
-
-Every problem is a PlanError naming the file and the entry (e.g. plan.json: stages[2].evals[0]).
+A plan is plain Python: deploy/experiments/plan.py resolves a Mode into Params (reading config
+fields with truav-config), then builds a Plan from them with for loops; a training is referred to
+by its Train object, an evaluation by its group and loop variables. Every problem is a PlanError
+naming the training, evaluation or plot it is about.
 """
-import copy
-import itertools
-import json
 import os
-import re
-import string
+from dataclasses import asdict, dataclass, field, fields
+from typing import Optional, Union
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-KINDS = {
-    "train": {"kind", "runs"},
-    "criterion": {"kind", "label", "for", "run", "config", "log"},
-    "evaluate": {"kind", "label", "evals"},
-    "sweep": {"kind", "label", "out", "log", "controllers"},
-    "robustness_cases": {"kind", "label", "for", "out", "policy", "log"},
-}
-RUN_KEYS = {"name", "for", "config", "seed", "iterations", "total_iterations", "dist", "init_from"}
-EVAL_KEYS = {"group", "out", "for", "config", "policy", "controller", "flags"}
-CONTROLLER_KEYS = {"name", "policy", "controller"}
-TOP_KEYS = {"about", "modes", "params", "stages", "signal_sets", "plots", "report"}
-PLOT_KEYS = {"curves", "signals", "title", "columns"}
-NEEDED = ("seeds", "episodes", "eval_seed", "iterations", "methods", "schedules")
 
 
 class PlanError(Exception):
     pass
 
 
-class _ListFormatter(string.Formatter):
-    """str.format, with a list shown as its items separated by spaces."""
-
-    def format_field(self, value, spec):
-        if isinstance(value, (list, tuple)) and not spec:
-            return " ".join(str(v) for v in value)
-        return super().format_field(value, spec)
-
-
-_FORMAT = _ListFormatter()
-_REF = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)(?:\[(-?\d+)\]|\[(-?\d*):(-?\d*)\])?$")
+# ------------------------------------------------------------------ parameters
+@dataclass(frozen=True)
+class Field:
+    """An integer field of a config (repository-relative path), read with truav-config --get."""
+    config: str
+    field: str
 
 
-def fmt(template, ns, where):
-    """`template` formatted with the names of `ns`; a PlanError naming `where` otherwise."""
-    if not isinstance(template, str):
-        raise PlanError(f"{where}: expected a string, got {template!r}")
-    try:
-        return _FORMAT.vformat(template, (), ns)
-    except KeyError as e:
-        raise PlanError(f"{where}: {{{e.args[0]}}} in {template!r} is not a parameter or loop "
-                        f"variable (known: {', '.join(sorted(ns))})") from None
-    except (IndexError, ValueError, AttributeError, TypeError) as e:
-        raise PlanError(f"{where}: cannot format {template!r}: {e}") from None
+@dataclass(frozen=True)
+class Kept:
+    """The n-th kept policy of a run: iteration n x dist.keep_policy_every_iterations."""
+    n: int
 
 
-def ref(expr, ns, where):
-    """The value of 'name', 'name[i]' or 'name[i:j]' in ns."""
-    m = _REF.match(expr) if isinstance(expr, str) else None
-    if not m:
-        raise PlanError(f"{where}: {expr!r} is not a name, name[i] or name[i:j]")
-    name = m.group(1)
-    if name not in ns:
-        raise PlanError(f"{where}: {name!r} is not a parameter or loop variable "
-                        f"(known: {', '.join(sorted(ns))})")
-    v = ns[name]
-    try:
-        if m.group(2) is not None:
-            return v[int(m.group(2))]
-        if m.group(0).endswith("]"):
-            lo = int(m.group(3)) if m.group(3) else None
-            hi = int(m.group(4)) if m.group(4) else None
-            return v[lo:hi]
-    except (IndexError, TypeError):
-        raise PlanError(f"{where}: {expr!r}: {name} is {v!r}") from None
-    return v
+@dataclass(frozen=True)
+class Share:
+    """Iterations x p / q, rounded down to a kept policy."""
+    p: int
+    q: int
 
 
-def value(v, ns, where):
-    """A plan value: "$ref" is the referenced value, other strings are formatted, lists and
-    dicts element by element, numbers as they are."""
-    if isinstance(v, str):
-        return ref(v[1:], ns, where) if v.startswith("$") else fmt(v, ns, where)
-    if isinstance(v, list):
-        return [value(x, ns, f"{where}[{i}]") for i, x in enumerate(v)]
-    if isinstance(v, dict):
-        return {k: value(x, ns, f"{where}.{k}") for k, x in v.items()}
-    return v
+FINAL = "final"  # a checkpoint at the run's last iteration
+Count = Union[int, Field]
 
 
-def loops(entry, ns, where):
-    """Namespaces of every combination of entry["for"] (one, ns itself, without a "for")."""
-    spec = entry.get("for")
-    if spec is None:
-        return [dict(ns)]
-    if not isinstance(spec, dict) or not spec:
-        raise PlanError(f"{where}.for: expected {{variable: list parameter}}, got {spec!r}")
-    names, lists = [], []
-    for var, expr in spec.items():
-        if var in ns:
-            raise PlanError(f"{where}.for: loop variable {var!r} hides the parameter of that name")
-        lst = ref(expr, ns, f"{where}.for.{var}")
-        if not isinstance(lst, list):
-            raise PlanError(f"{where}.for.{var}: {expr!r} is {lst!r}, not a list")
-        names.append(var)
-        lists.append(lst)
-    out = []
-    for combo in itertools.product(*lists):
-        d = dict(ns)
-        d.update(zip(names, combo))
-        out.append(d)
-    return out
+@dataclass(frozen=True)
+class Mode:
+    """What a mode (full, quick) sets; Field values are read from the configs."""
+    seeds: list
+    episodes: int
+    iterations: Count
+    checkpoints: list  # of Kept, Share, FINAL or an iteration
+    paper_iterations: int
+    paper_checkpoints: list
+    default_iterations: Count
+    robust_iterations: Count
+    mass_scales: list
+    wheelbase_scales: list
 
 
-def _keys(obj, allowed, where, required=()):
-    if not isinstance(obj, dict):
-        raise PlanError(f"{where}: expected an object, got {obj!r}")
-    extra = set(obj) - set(allowed)
-    if extra:
-        raise PlanError(f"{where}: unknown key(s) {', '.join(sorted(extra))} "
-                        f"(allowed: {', '.join(sorted(allowed))})")
-    for k in required:
-        if k not in obj:
-            raise PlanError(f"{where}: {k!r} missing")
+@dataclass(frozen=True)
+class Params:
+    """A mode resolved: every count an integer, the checkpoints iterations. Written to the output
+    directory's experiments.json, from which the report builds the same plan again."""
+    mode: str
+    seeds: list
+    episodes: int
+    iterations: int
+    checkpoints: list
+    paper_iterations: int
+    paper_checkpoints: list
+    default_iterations: int
+    robust_iterations: int
+    mass_scales: list
+    wheelbase_scales: list
+    keep_every: int
+    eval_seed: int
+    methods: list
+    schedules: list
+    paper_config: str
+    first_domain: int
+    update_threads_max: int
+
+    @property
+    def method_configs(self):
+        return {m: f"configs/compare/{m}.pbtxt" for m in self.methods}
+
+    def to_json(self):
+        return asdict(self)
+
+    @classmethod
+    def from_json(cls, data, where):
+        names = [f.name for f in cls.__dataclass_fields__.values()]
+        missing = [n for n in names if n not in data]
+        if missing:
+            raise PlanError(f"{where}: field(s) {', '.join(missing)} missing (written by "
+                            "deploy/experiments.sh)")
+        return cls(**{n: data[n] for n in names})
 
 
-def _int(v, where, minimum=None):
+def check_int(v, where, minimum):
     if isinstance(v, bool) or not isinstance(v, int):
         raise PlanError(f"{where}: expected an integer, got {v!r}")
-    if minimum is not None and v < minimum:
+    if v < minimum:
         raise PlanError(f"{where}: must be >= {minimum} (got {v})")
     return v
 
 
-class Run:
-    def __init__(self, name, config, seed, iterations, total_iterations, dist, index, where,
-                 init_from=None):
-        self.name, self.config, self.seed = name, config, seed
-        self.iterations, self.total_iterations, self.dist = iterations, total_iterations, dist
-        self.index, self.where = index, where
-        self.init_from = init_from  # the name of an earlier training, or None
+def resolve(name, mode, shared, config_int):
+    """Params of `mode` (called `name`). `shared`: the fields every mode has (keep_every may be a
+    Field); config_int(config path, field) reads an integer field of a resolved config."""
+    def count(v, where):
+        if isinstance(v, Field):
+            v = config_int(config_path(v.config, where), v.field)
+        return v
+
+    values = {f.name: count(getattr(mode, f.name), f"modes[{name!r}].{f.name}")
+              for f in fields(mode) if f.name != "checkpoints"}
+    values.update({k: count(v, k) for k, v in shared.items()})
+    where = f"modes[{name!r}]"
+    check_int(values["iterations"], f"{where}.iterations", 1)
+    check_int(values["episodes"], f"{where}.episodes", 1)
+    if not isinstance(values["seeds"], list) or not values["seeds"]:
+        raise PlanError(f"{where}.seeds: expected a list of seeds")
+    for s in values["seeds"]:
+        check_int(s, f"{where}.seeds", 0)
+    keep = values["keep_every"]
+    if isinstance(keep, bool) or not isinstance(keep, int) or keep <= 0:
+        raise PlanError(f"{where}.checkpoints: needs keep_every > 0 (the runs' "
+                        f"dist.keep_policy_every_iterations; got {keep!r})")
+    values["checkpoints"] = checkpoints(mode.checkpoints, values["iterations"], keep,
+                                        f"{where}.checkpoints")
+    return Params(mode=name, **values)
+
+
+def checkpoints(spec, iterations, keep, where):
+    """The iterations of the checkpoint specs (Kept, Share, FINAL or an iteration)."""
+    out = []
+    for i, c in enumerate(spec):
+        if c == FINAL:
+            k = iterations
+        elif isinstance(c, Kept):
+            k = check_int(c.n, f"{where}[{i}].n", 1) * keep
+        elif isinstance(c, Share):
+            p, q = check_int(c.p, f"{where}[{i}].p", 1), check_int(c.q, f"{where}[{i}].q", 1)
+            k = iterations * p // q // keep * keep
+        elif isinstance(c, int) and not isinstance(c, bool):
+            k = c
+        else:
+            raise PlanError(f"{where}[{i}]: {c!r} is not an iteration, FINAL, Kept(n) or "
+                            "Share(p, q)")
+        out.append(k)
+    return out
+
+
+def config_path(config, where):
+    """The absolute path of a repository-relative config, which must exist."""
+    p = config if os.path.isabs(config) else os.path.join(ROOT, config)
+    if not os.path.isfile(p):
+        raise PlanError(f"{where}: config {config!r}: no such file")
+    return p
+
+
+# ------------------------------------------------------------------ trainings and controllers
+@dataclass(eq=False)
+class Train:
+    """A training: `config` (repository-relative) with learn.seed `seed`, trained to
+    dist.max_iterations = iterations (learn.total_iterations too when given, and the `dist`
+    fields given) and kept as train/<name>/snapshots/iter_<iterations>.bin. With init_from, its
+    learner starts from that earlier training's final checkpoint (truav-launch --init-from)."""
+    name: str
+    config: str
+    seed: int
+    iterations: int
+    total_iterations: Optional[int] = None
+    dist: dict = field(default_factory=dict)
+    init_from: Optional["Train"] = None
+    index: int = -1  # its place among the plan's trainings (set by Plan.train)
 
     def checkpoint(self, out):
         """The learner checkpoint this training ends with."""
@@ -180,319 +190,237 @@ class Run:
         return os.path.join(out, "train", self.name, "policies", f"policy-{it:07d}.bin")
 
 
-class EvalRun:
-    def __init__(self, group, vars_, out, config, controller, flags, where):
-        self.group, self.vars, self.out, self.config = group, vars_, out, config
-        self.controller, self.flags, self.where = controller, flags, where
+@dataclass(frozen=True, eq=False)
+class Policy:
+    """A trained policy as the controller: the run's final one, or the one kept at `iteration`."""
+    run: Train
+    iteration: Optional[int] = None
+
+    def flags(self, out):
+        return ["--policy", self.run.policy(out, self.iteration)]
 
 
+@dataclass(frozen=True)
+class Builtin:
+    """A controller built into truav-eval (--controller NAME), e.g. pid."""
+    name: str
+
+    def flags(self, out):
+        return ["--controller", self.name]
+
+
+PID = Builtin("pid")
+
+
+# ------------------------------------------------------------------ stages
+@dataclass(eq=False)
+class Eval:
+    """One truav-eval run: its output eval/<out>, the config, the controller and extra flags.
+    `group` and `vars` (the loop variables, as strings) are how the report and the claims find
+    it."""
+    group: str
+    vars: dict
+    out: str
+    config: str
+    controller: Union[Policy, Builtin]
+    flags: list = field(default_factory=list)
+
+
+@dataclass(eq=False)
+class TrainStage:
+    runs: list
+
+
+@dataclass(eq=False)
+class Criterion:
+    """deploy/criterion.py on a training (every policy it kept), with `config`, logged to
+    logs/<log>."""
+    label: str
+    run: Train
+    config: str
+    log: str
+
+
+@dataclass(eq=False)
+class Evaluate:
+    label: str
+    evals: list
+
+
+@dataclass(eq=False)
+class Sweep:
+    """deploy/robustness_sweep.py into <out> with the named controllers."""
+    label: str
+    out: str
+    log: str
+    controllers: list  # of (name, Policy or Builtin)
+
+
+@dataclass(eq=False)
+class RobustnessCases:
+    """deploy/robustness.sh into <out> with one controller (the robust training of `seed`)."""
+    label: str
+    out: str
+    controller: Union[Policy, Builtin]
+    log: str
+    seed: int
+
+
+@dataclass(frozen=True)
+class Curve:
+    label: str
+    group: str
+    given: dict
+
+
+@dataclass(frozen=True)
+class Plot:
+    """A grid plot of the report: per panel a signal (steps_agg.csv column prefix, panel title),
+    one curve per evaluation."""
+    name: str
+    title: str
+    signals: list
+    curves: list
+    columns: int = 3
+
+
+# ------------------------------------------------------------------ the plan
 class Plan:
-    """A loaded plan; resolve() makes the parameters of one mode."""
+    """The stages in the order they run, the report's plots and sections; built by
+    deploy/experiments/plan.py."""
 
-    def __init__(self, path):
-        self.path = os.path.abspath(path)
-        self.name = os.path.relpath(self.path, ROOT) if self.path.startswith(ROOT) else self.path
-        try:
-            with open(self.path) as f:
-                self.data = json.load(f)
-        except OSError as e:
-            raise PlanError(f"{self.path}: cannot read ({e.strerror})") from None
-        except ValueError as e:
-            raise PlanError(f"{self.path}: not valid JSON: {e}") from None
-        self._check_shape()
+    def __init__(self, params):
+        self.P = params
+        self.stages, self.plots, self.sections = [], [], []
+        self._runs = {}
+        self._evals = {}  # (group, vars as sorted (name, str) pairs) -> Eval
 
-    @classmethod
-    def from_data(cls, data, name):
-        p = cls.__new__(cls)
-        p.path = p.name = name
-        p.data = copy.deepcopy(data)
-        p._check_shape()
-        return p
+    # -------------------------------------------------------------- building
+    def train(self, *runs):
+        """A stage of trainings; returns them (a single one alone)."""
+        for r in runs:
+            where = f"training {r.name!r}"
+            if r.name in self._runs:
+                raise PlanError(f"{where} is planned twice")
+            config_path(r.config, where)
+            check_int(r.seed, f"{where}: seed", 0)
+            check_int(r.iterations, f"{where}: iterations", 1)
+            if r.total_iterations is not None:
+                check_int(r.total_iterations, f"{where}: total_iterations", 1)
+            if r.init_from is not None and self._runs.get(r.init_from.name) is not r.init_from:
+                raise PlanError(f"{where}: init_from {r.init_from.name!r} is not a training "
+                                "planned before it")
+            r.index = len(self._runs)
+            self._runs[r.name] = r
+        self.stages.append(TrainStage(list(runs)))
+        return runs[0] if len(runs) == 1 else list(runs)
 
-    def w(self, where):
-        return f"{self.name}: {where}"
+    def _controller(self, c, where):
+        if isinstance(c, Policy):
+            if self._runs.get(c.run.name) is not c.run:
+                raise PlanError(f"{where}: policy of {c.run.name!r}, which is not a training of "
+                                f"the plan (trainings: {', '.join(self._runs)})")
+            if c.iteration is not None:
+                check_int(c.iteration, f"{where}: policy iteration", 1)
+        elif not isinstance(c, Builtin):
+            raise PlanError(f"{where}: controller {c!r} is not a Policy or a Builtin")
 
-    def _check_shape(self):
-        d = self.data
-        _keys(d, TOP_KEYS, self.w("top level"), ("modes", "params", "stages", "plots", "report"))
-        if not isinstance(d["modes"], dict) or not d["modes"]:
-            raise PlanError(self.w("modes: expected an object of modes"))
-        for i, st in enumerate(d["stages"]):
-            where = self.w(f"stages[{i}]")
-            if not isinstance(st, dict) or st.get("kind") not in KINDS:
-                raise PlanError(f"{where}: 'kind' must be one of {', '.join(KINDS)}")
-            _keys(st, KINDS[st["kind"]], where, KINDS[st["kind"]] - {"for", "label"})
-            if st["kind"] == "train":
-                for j, r in enumerate(st["runs"]):
-                    _keys(r, RUN_KEYS, f"{where}.runs[{j}]", ("name", "config", "seed", "iterations"))
-            if st["kind"] == "evaluate":
-                for j, e in enumerate(st["evals"]):
-                    _keys(e, EVAL_KEYS, f"{where}.evals[{j}]", ("group", "out", "config"))
-                    if ("policy" in e) == ("controller" in e):
-                        raise PlanError(f"{where}.evals[{j}]: give exactly one of 'policy' and "
-                                        "'controller'")
-            if st["kind"] == "sweep":
-                for j, c in enumerate(st["controllers"]):
-                    _keys(c, CONTROLLER_KEYS, f"{where}.controllers[{j}]", ("name",))
-                    if ("policy" in c) == ("controller" in c):
-                        raise PlanError(f"{where}.controllers[{j}]: give exactly one of 'policy' "
-                                        "and 'controller'")
-        for name, p in d["plots"].items():
-            _keys(p, PLOT_KEYS, self.w(f"plots.{name}"), ("curves", "signals", "title"))
-        _keys(d["report"], {"claims", "sections"}, self.w("report"), ("claims", "sections"))
+    def criterion(self, label, run, config, log):
+        if self._runs.get(run.name) is not run:
+            raise PlanError(f"criterion {label!r}: {run.name!r} is not a training of the plan")
+        config_path(config, f"criterion {label!r}")
+        self.stages.append(Criterion(label, run, config, log))
 
-    # ------------------------------------------------------------------ parameters
-    def resolve(self, mode, config_int):
-        """The namespace P of `mode`. config_int(config, field) reads an integer field of a
-        resolved config (truav-config)."""
-        if mode not in self.data["modes"]:
-            raise PlanError(self.w(f"modes: no mode {mode!r} (modes: {', '.join(self.data['modes'])})"))
-        raw = dict(self.data["params"])
-        for k, v in self.data["modes"][mode].items():
-            if k in raw:
-                raise PlanError(self.w(f"modes.{mode}.{k}: also in params; give it in one place"))
-            raw[k] = v
-        P = {"mode": mode}
-        for k, v in raw.items():
-            if k == "checkpoints":
-                continue
-            if isinstance(v, dict):
-                _keys(v, {"config", "field"}, self.w(f"{k}"), ("config", "field"))
-                P[k] = config_int(self.config_path(v["config"], k), v["field"])
-            else:
-                P[k] = v
-        for k in NEEDED:
-            if k not in P:
-                raise PlanError(self.w(f"modes.{mode}: parameter {k!r} missing"))
-        _int(P["iterations"], self.w(f"modes.{mode}.iterations"), 1)
-        _int(P["episodes"], self.w(f"modes.{mode}.episodes"), 1)
-        if not isinstance(P["seeds"], list) or not P["seeds"]:
-            raise PlanError(self.w(f"modes.{mode}.seeds: expected a list of seeds"))
-        for s in P["seeds"]:
-            _int(s, self.w(f"modes.{mode}.seeds"), 0)
-        if "checkpoints" in raw:
-            P["checkpoints"] = self._checkpoints(raw["checkpoints"], P, mode)
-        P["method_configs"] = {m: f"configs/compare/{m}.pbtxt" for m in P["methods"]}
-        return P
+    def evaluate(self, label, evals):
+        for e in evals:
+            where = f"evaluation {e.out!r}"
+            config_path(e.config, where)
+            self._controller(e.controller, where)
+            e.vars = {k: str(v) for k, v in e.vars.items()}
+            key = (e.group, tuple(sorted(e.vars.items())))
+            if key in self._evals:
+                raise PlanError(f"{where}: group {e.group!r} with {e.vars} is also "
+                                f"{self._evals[key].out!r}")
+            same = [o for (g, _), o in self._evals.items() if g == e.group]
+            if same and set(same[0].vars) != set(e.vars):
+                raise PlanError(f"{where}: group {e.group!r} is indexed by "
+                                f"{sorted(same[0].vars)}, not {sorted(e.vars)}")
+            self._evals[key] = e
+        self.stages.append(Evaluate(label, list(evals)))
 
-    def _checkpoints(self, spec, P, mode):
-        where = self.w(f"modes.{mode}.checkpoints")
-        keep = P.get("keep_every")
-        if keep is None or _int(keep, self.w("params.keep_every")) <= 0:
-            raise PlanError(f"{where}: needs keep_every > 0 (the runs' "
-                            f"dist.keep_policy_every_iterations; got {keep!r})")
-        its = P["iterations"]
-        out = []
-        for i, c in enumerate(spec):
-            if c == "final":
-                k = its
-            elif isinstance(c, dict) and set(c) == {"kept"}:
-                k = _int(c["kept"], f"{where}[{i}].kept", 1) * keep
-            elif (isinstance(c, dict) and set(c) == {"share"} and isinstance(c["share"], list)
-                  and len(c["share"]) == 2):
-                p, q = (_int(x, f"{where}[{i}].share", 1) for x in c["share"])
-                k = its * p // q // keep * keep
-            elif isinstance(c, int) and not isinstance(c, bool):
-                k = c
-            else:
-                raise PlanError(f"{where}[{i}]: {c!r} is not an iteration, \"final\", "
-                                "{\"kept\": n} or {\"share\": [p, q]}")
-            out.append(k)
-        return out
+    def sweep(self, label, out, log, controllers):
+        for name, c in controllers:
+            self._controller(c, f"sweep controller {name!r}")
+        self.stages.append(Sweep(label, out, log, list(controllers)))
 
-    def config_path(self, config, where):
-        p = config if os.path.isabs(config) else os.path.join(ROOT, config)
-        if not os.path.isfile(p):
-            raise PlanError(self.w(f"{where}: config {config!r}: no such file"))
-        return p
+    def robustness_cases(self, label, out, controller, log, seed):
+        self._controller(controller, f"robustness cases {out!r}")
+        self.stages.append(RobustnessCases(label, out, controller, log, seed))
 
-    # ------------------------------------------------------------------ expansion
-    def stages(self):
-        return self.data["stages"]
+    def plot(self, name, title, signals, curves, columns=3):
+        if any(p.name == name for p in self.plots):
+            raise PlanError(f"plot {name!r} is planned twice")
+        self.plots.append(Plot(name, title, list(signals), list(curves), columns))
 
-    def runs(self, P):
+    # -------------------------------------------------------------- queries
+    @property
+    def runs(self):
         """Every training of the plan, in order, by name."""
-        runs = {}
-        for i, st in enumerate(self.data["stages"]):
-            if st["kind"] != "train":
-                continue
-            for j, r in enumerate(st["runs"]):
-                where = self.w(f"stages[{i}].runs[{j}]")
-                for ns in loops(r, P, where):
-                    name = fmt(r["name"], ns, f"{where}.name")
-                    if name in runs:
-                        raise PlanError(f"{where}: training {name!r} is planned twice")
-                    config = fmt(r["config"], ns, f"{where}.config")
-                    self.config_path(config, f"stages[{i}].runs[{j}].config")
-                    seed = _int(value(r["seed"], ns, f"{where}.seed"), f"{where}.seed", 0)
-                    its = _int(value(r["iterations"], ns, f"{where}.iterations"),
-                               f"{where}.iterations", 1)
-                    total = r.get("total_iterations")
-                    if total is not None:
-                        total = _int(value(total, ns, f"{where}.total_iterations"),
-                                     f"{where}.total_iterations", 1)
-                    dist = value(r.get("dist", {}), ns, f"{where}.dist")
-                    if not isinstance(dist, dict):
-                        raise PlanError(f"{where}.dist: expected {{field: value}}")
-                    for k, v in dist.items():
-                        if not re.fullmatch(r"[a-z_]+", k) or isinstance(v, (dict, list)):
-                            raise PlanError(f"{where}.dist.{k}: expected a dist field and a value")
-                    init_from = None
-                    if "init_from" in r:
-                        spec = r["init_from"]
-                        if not isinstance(spec, dict) or set(spec) != {"run"}:
-                            raise PlanError(f"{where}.init_from: expected {{\"run\": NAME}}")
-                        init_from = fmt(spec["run"], ns, f"{where}.init_from.run")
-                        if init_from not in runs:
-                            raise PlanError(f"{where}.init_from.run: {init_from!r} is not a "
-                                            f"training planned before {name!r}")
-                    runs[name] = Run(name, config, seed, its, total, dist, len(runs), where,
-                                     init_from)
-                    runs[name].stage = i
-        return runs
+        return dict(self._runs)
 
-    def groups(self):
-        """Evaluation group -> (out pattern, its loop variables, where)."""
-        g = {}
-        for i, st in enumerate(self.data["stages"]):
-            if st["kind"] != "evaluate":
-                continue
-            for j, e in enumerate(st["evals"]):
-                where = self.w(f"stages[{i}].evals[{j}]")
-                if e["group"] in g:
-                    raise PlanError(f"{where}: group {e['group']!r} is also {g[e['group']][2]}")
-                g[e["group"]] = (e["out"], dict(e.get("for", {})), where)
-        return g
+    def evals(self):
+        return list(self._evals.values())
 
-    def evals(self, stage, index, P, runs, out_dir):
-        """The truav-eval runs of an evaluate stage."""
-        res = []
-        for j, e in enumerate(stage["evals"]):
-            where = self.w(f"stages[{index}].evals[{j}]")
-            for ns in loops(e, P, where):
-                out = os.path.join(out_dir, "eval", fmt(e["out"], ns, f"{where}.out"))
-                config = fmt(e["config"], ns, f"{where}.config")
-                self.config_path(config, f"stages[{index}].evals[{j}].config")
-                controller = self.controller(e, ns, where, runs, out_dir)
-                flags = [str(x) for x in value(e.get("flags", []), ns, f"{where}.flags")]
-                vars_ = {k: ns[k] for k in e.get("for", {})}
-                res.append(EvalRun(e["group"], vars_, out, config, controller, flags, where))
-        return res
+    def plot_named(self, name):
+        for p in self.plots:
+            if p.name == name:
+                return p
+        raise PlanError(f"plot {name!r} is not in the plan (the report draws it)")
 
-    def controller(self, entry, ns, where, runs, out_dir):
-        """truav-eval's controller flags for an entry with "policy" or "controller"."""
-        if "controller" in entry:
-            c = fmt(entry["controller"], ns, f"{where}.controller")
-            return ["--controller", c]
-        pol = entry["policy"]
-        _keys(pol, {"run", "iteration"}, f"{where}.policy", ("run",))
-        name = fmt(pol["run"], ns, f"{where}.policy.run")
-        if name not in runs:
-            raise PlanError(f"{where}.policy.run: {name!r} is not a training of the plan "
-                            f"(trainings: {', '.join(runs)})")
-        it = pol.get("iteration")
-        if it is not None:
-            it = _int(value(it, ns, f"{where}.policy.iteration"), f"{where}.policy.iteration", 1)
-        return ["--policy", runs[name].policy(out_dir, it)]
+    def find_eval(self, group, given):
+        """The evaluation of `group` with loop variables `given` (all of them)."""
+        given = {k: str(v) for k, v in given.items()}
+        evals = [e for (g, _), e in self._evals.items() if g == group]
+        if not evals:
+            groups = sorted({g for g, _ in self._evals})
+            raise PlanError(f"no evaluation group {group!r} (groups: {', '.join(groups)})")
+        keys = sorted(evals[0].vars)
+        if sorted(given) != keys:
+            raise PlanError(f"group {group!r} is indexed by {keys or 'nothing'}, not "
+                            f"{sorted(given)}")
+        e = self._evals.get((group, tuple(sorted(given.items()))))
+        if e is None:
+            for var in keys:
+                items = list(dict.fromkeys(x.vars[var] for x in evals))
+                if given[var] not in items:
+                    raise PlanError(f"group {group!r} has no {var} = {given[var]} (the plan "
+                                    f"evaluates {var} in {', '.join(items)})")
+            raise PlanError(f"group {group!r} has no evaluation with {given}")
+        return e
 
-    def policy_iterations(self, P, runs):
-        """(run, iteration, where) of every policy the plan evaluates before the run's end."""
-        refs = []
+    def eval_dir(self, out, group, given):
+        return os.path.join(out, "eval", self.find_eval(group, given).out)
 
-        def visit(entry, ns, where):
-            pol = entry.get("policy")
-            if not isinstance(pol, dict) or "iteration" not in pol:
-                return
-            name = fmt(pol["run"], ns, f"{where}.policy.run")
-            it = _int(value(pol["iteration"], ns, f"{where}.policy.iteration"),
-                      f"{where}.policy.iteration", 1)
-            refs.append((name, it, where))
-
-        for i, st in enumerate(self.data["stages"]):
-            entries = st.get("evals", []) if st["kind"] == "evaluate" else []
-            for j, e in enumerate(entries):
-                where = self.w(f"stages[{i}].evals[{j}]")
-                for ns in loops(e, P, where):
-                    visit(e, ns, where)
-        return refs
-
-    def check_policies(self, P, runs, keep_every_of):
+    def check_policies(self, keep_every_of):
         """Every evaluated policy must be one its training keeps: its final iteration, or a
         multiple of its dist.keep_policy_every_iterations (keep_every_of(run) gives it)."""
-        for name, it, where in self.policy_iterations(P, runs):
-            if name not in runs:
-                raise PlanError(f"{where}.policy.run: {name!r} is not a training of the plan")
-            r = runs[name]
-            if it == r.iterations:
+        for e in self.evals():
+            c = e.controller
+            if not isinstance(c, Policy) or c.iteration is None or c.iteration == c.run.iterations:
                 continue
+            r, it = c.run, c.iteration
             keep = keep_every_of(r)
             if it > r.iterations or keep <= 0 or it % keep != 0:
                 raise PlanError(
-                    f"{where}: iteration {it} is not a kept policy of {name}, a "
+                    f"evaluation {e.out!r}: iteration {it} is not a kept policy of {r.name}, a "
                     f"{r.iterations}-iteration run keeping its policy every {keep} iterations "
-                    f"(dist.keep_policy_every_iterations)")
+                    "(dist.keep_policy_every_iterations)")
 
-    def group_dir(self, out_dir, group, given, P):
-        """eval/ directory of evaluation `group` with its loop variables `given` (all of them)."""
-        groups = self.groups()
-        if group not in groups:
-            raise PlanError(self.w(f"no evaluation group {group!r} (groups: {', '.join(groups)})"))
-        pattern, spec, where = groups[group]
-        if set(given) != set(spec):
-            raise PlanError(f"group {group!r} ({where}) is indexed by {sorted(spec) or 'nothing'}, "
-                            f"not {sorted(given)}")
-        for var, expr in spec.items():
-            items = [str(x) for x in ref(expr, P, f"{where}.for.{var}")]
-            if str(given[var]) not in items:
-                raise PlanError(f"group {group!r} has no {var} = {given[var]} (the plan evaluates "
-                                f"{var} in {', '.join(items)})")
-        ns = dict(P)
-        ns.update(given)
-        return os.path.join(out_dir, "eval", fmt(pattern, ns, f"group {group!r}"))
-
-    def plot_curves(self, name, P):
-        """(label, group, loop variables) of every curve of grid plot `name`."""
-        where = self.w(f"plots.{name}")
-        spec = self.data["plots"].get(name)
-        if spec is None:
-            raise PlanError(f"{where}: missing (the report draws it)")
-        c = spec["curves"]
-        out = []
-        if isinstance(c, dict):
-            _keys(c, {"for", "only", "label", "eval"}, f"{where}.curves", ("for", "label", "eval"))
-            var = next(iter(c["for"]))
-            for ns in loops(c, P, f"{where}.curves"):
-                if "only" in c and str(ns[var]) not in [str(x) for x in c["only"]]:
-                    continue
-                ref_ = {k: fmt(str(v), ns, f"{where}.curves.eval") for k, v in c["eval"].items()}
-                out.append((fmt(c["label"], ns, f"{where}.curves.label"), ref_))
-        elif isinstance(c, list):
-            for i, item in enumerate(c):
-                if not (isinstance(item, list) and len(item) == 2 and isinstance(item[1], dict)):
-                    raise PlanError(f"{where}.curves[{i}]: expected [label, {{\"group\": ...}}]")
-                label, ref_ = item
-                out.append((label, {k: fmt(str(v), P, f"{where}.curves[{i}]") for k, v in ref_.items()}))
-        else:
-            raise PlanError(f"{where}.curves: expected a list of [label, eval] or a loop")
-        res = []
-        for label, ref_ in out:
-            if "group" not in ref_:
-                raise PlanError(f"{where}.curves: {label!r} has no group")
-            group = ref_.pop("group")
-            res.append((label, group, ref_))
-        return res
-
-    def plot_signals(self, name):
-        """[(signal, panel title)] of grid plot `name`."""
-        where = self.w(f"plots.{name}")
-        signals = self.data["plots"][name]["signals"]
-        if isinstance(signals, str):
-            sets = self.data.get("signal_sets", {})
-            if signals not in sets:
-                raise PlanError(f"{where}: signal set {signals!r} is not in signal_sets")
-            signals = sets[signals]
-        if not isinstance(signals, list) or not all(
-                isinstance(x, list) and len(x) == 2 and all(isinstance(y, str) for y in x)
-                for x in signals):
-            raise PlanError(f"{where}.signals: expected [[signal, title], ...] or a signal set name")
-        return [tuple(x) for x in signals]
+    def check_plots(self):
+        """Every curve of every plot is an evaluation of the plan."""
+        for p in self.plots:
+            for c in p.curves:
+                try:
+                    self.find_eval(c.group, c.given)
+                except PlanError as e:
+                    raise PlanError(f"plot {p.name}: curve {c.label!r}: {e}") from None

@@ -1,7 +1,8 @@
 """The C++ programs of a build directory, found by one function (find_tool), and config fields
 read through truav-config (never by parsing config files here).
 
-As a script: tools.py NAME BUILD_DIR prints the path of program NAME (for shell scripts).
+As a program (python3 -m truavlib.tools NAME BUILD_DIR): prints the path of program NAME, for
+shell scripts.
 """
 import os
 import subprocess
@@ -57,8 +58,8 @@ def config_int(build_dir, config, field):
 
 if __name__ == "__main__":
     if len(sys.argv) != 3:
-        sys.exit("usage: tools.py NAME BUILD_DIR")
+        sys.exit("usage: python3 -m truavlib.tools NAME BUILD_DIR")
     try:
         print(find_tool(sys.argv[2], sys.argv[1]))
     except ToolError as e:
-        sys.exit(f"tools.py: {e}")
+        sys.exit(f"truavlib.tools: {e}")

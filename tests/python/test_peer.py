@@ -1,7 +1,6 @@
 """The PyTorch peer (deploy/torch_ppo.py): its GAE on hand-computed values (terminated and
 truncated kept apart), its criterion rule, and a smoke run of a few iterations that must count
 its steps, check and test as configured, and repeat itself exactly for the same seed."""
-import csv
 import json
 import os
 import unittest

@@ -1,0 +1,78 @@
+"""The robustness cases and their bar, the one list: deploy/robustness.sh evaluates them,
+deploy/robustness_table.py tabulates them, deploy/robustness_sweep.py marks them on its sweeps, and
+the experiment plan takes the tilt schedules from here.
+
+A case meets its bar when at least `min_success` of its episodes succeed (99 % for the nominal
+task, 95 % for the others) and every mean |final angle| (roll, pitch, yaw) is below
+MAX_MEAN_ABS_ANGLE_DEG.
+
+As a program (python3 -m truavlib.cases): prints one case a line, "name|config|flags" (config
+relative to the repository, flags separated by spaces), for shell scripts.
+"""
+from dataclasses import dataclass
+from typing import Union
+
+NOMINAL_MIN_SUCCESS = 0.99
+CASE_MIN_SUCCESS = 0.95
+MAX_MEAN_ABS_ANGLE_DEG = 3.0
+
+NOMINAL_CONFIG = "configs/cases/nominal.pbtxt"
+# The rotor tilt schedules of Eq. 12 (truav-eval --tilt-schedule).
+TILT_SCHEDULES = ["linear", "power", "sine", "quadratic"]
+
+
+@dataclass(frozen=True)
+class Case:
+    """One robustness case: `name` is robustness.sh's output directory and table row, `label` the
+    sweep table's row; evaluated with `config` (repository-relative) and the extra truav-eval
+    `flags`. The robustness sweep `sweep` passes through it at `value`."""
+    name: str
+    label: str
+    config: str
+    flags: tuple
+    sweep: str
+    value: Union[float, str]
+    min_success: float = CASE_MIN_SUCCESS
+
+    def meets(self, success_rate, angles_deg):
+        """The bar: success >= min_success and every mean |final angle| < the bound."""
+        return success_rate >= self.min_success and max(angles_deg) < MAX_MEAN_ABS_ANGLE_DEG
+
+
+def _cases():
+    cases = [Case("nominal", "nominal", NOMINAL_CONFIG, (), "mass", 1.0, NOMINAL_MIN_SUCCESS)]
+    for x in (0.7, 1.3):
+        cases.append(Case(f"mass_{x}", f"mass x{x}", NOMINAL_CONFIG, ("--mass-scale", str(x)),
+                          "mass", x))
+    for x in (0.7, 1.5):
+        cases.append(Case(f"wheelbase_{x}", f"wheelbase x{x}", NOMINAL_CONFIG,
+                          ("--wheelbase-scale", str(x)), "wheelbase", x))
+    for s in TILT_SCHEDULES:
+        cases.append(Case(f"tilt_{s}", f"tilt {s}", NOMINAL_CONFIG, ("--tilt-schedule", s),
+                          "tilt", s))
+    # Dryden W20 = 15.4 m/s is moderate turbulence; the sensor levels at x1; one motor at 0.7.
+    cases.append(Case("turbulence_moderate", "moderate turbulence",
+                      "configs/cases/turbulence_moderate.pbtxt", (), "turbulence", 15.4))
+    cases.append(Case("sensor_noise", "sensor noise", "configs/cases/sensor_noise.pbtxt", (),
+                      "sensors", 1))
+    cases.append(Case("motor_70", "one motor at 70 %", "configs/cases/motor_70.pbtxt", (),
+                      "motor", 0.7))
+    return cases
+
+
+CASES = _cases()
+
+
+def bar_text():
+    """The bar in words, as the tables state it."""
+    return (f">= {100 * CASE_MIN_SUCCESS:g} % success and every mean |final angle| < "
+            f"{MAX_MEAN_ABS_ANGLE_DEG:g} deg; the nominal task >= {100 * NOMINAL_MIN_SUCCESS:g} %")
+
+
+def main():
+    for c in CASES:
+        print(f"{c.name}|{c.config}|{' '.join(c.flags)}")
+
+
+if __name__ == "__main__":
+    main()
