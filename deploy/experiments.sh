@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # truav: the paper's experiments (Section 4, Figures 5-15) and the robustness stage, reproduced end
-# to end. What runs is data: deploy/experiments/plan.json (trainings, evaluations, sweeps, plots)
-# and deploy/experiments/claims.json (the claims the report judges); deploy/experiments.py drives
-# the C++ programs (truav-launch, truav-eval, truav-config --get) through them, then
-# deploy/report.py writes DIR/report.md, DIR/plots/*.png and DIR/data/.
+# to end. What runs is plain Python: deploy/experiments/plan.py (trainings, evaluations, sweeps,
+# plots) and deploy/experiments/claims.py (the claims the report judges); the package
+# deploy/experiments (python3 -m experiments) drives the C++ programs (truav-launch, truav-eval,
+# truav-config --get) through them, then deploy/report.py writes DIR/report.md, DIR/plots/*.png and
+# DIR/data/.
 #
-# Usage: deploy/experiments.sh [--quick] [--out DIR] [--keep-steps] [--build-dir DIR] [--plan FILE]
+# Usage: deploy/experiments.sh [--quick] [--out DIR] [--keep-steps] [--build-dir DIR]
 #   --quick       the plan's quick mode (2 seeds, 120 iterations, 200 evaluation episodes, fewer
 #                 scales): the whole pipeline in minutes, for checking
 #   --out DIR     output directory (default runs/experiments, or runs/experiments-quick with
@@ -26,9 +27,12 @@
 #   Fig. 9-12 mass, wheelbase and tilt-schedule sweeps of every seed's proposed policy
 #   robustness configs/default.pbtxt trained per seed and configs/robust.pbtxt fine-tuned from it
 #             (truav-launch --init-from), then deploy/robustness_sweep.py (robust,
-#             default, paper's and PID controllers on every robustness case, swept to where each
-#             breaks) and deploy/robustness.sh for the other robust seeds
+#             default, paper's and PID controllers on every robustness case of
+#             deploy/truavlib/cases.py, swept to where each breaks) and deploy/robustness.sh for
+#             the other robust seeds
 # Resumable: rerun the same command; finished trainings and evaluations are skipped, an
 # interrupted training resumes from its checkpoint. Timings: docs/results.md.
 set -euo pipefail
-exec /usr/bin/python3 "$(dirname "${BASH_SOURCE[0]}")/experiments.py" "$@"
+DEPLOY="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+# The pipeline runs as a package of deploy/, without writing bytecode into the checkout.
+PYTHONPATH="$DEPLOY${PYTHONPATH:+:$PYTHONPATH}" exec /usr/bin/python3 -B -m experiments "$@"

@@ -11,9 +11,9 @@ import sys
 
 import numpy as np
 import matplotlib
+from matplotlib import pyplot as plt
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
 
 PANELS = [
     ("vx_w_m_s", "forward speed vx (m/s)", 1.0),

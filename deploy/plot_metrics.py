@@ -11,9 +11,9 @@ import os
 import sys
 
 import matplotlib
+from matplotlib import pyplot as plt
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
 
 
 def main():

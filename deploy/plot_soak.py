@@ -8,9 +8,9 @@ import csv
 import sys
 
 import matplotlib
+from matplotlib import pyplot as plt
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
 
 
 def main(argv):

@@ -35,6 +35,9 @@ if(TRUAV_BUILD_TESTS)
   # The tree follows .clang-format.
   add_test(NAME FormatCheck COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh)
   set_tests_properties(FormatCheck PROPERTIES LABELS format TIMEOUT 300)
+  # Every Python file of the tree passes pyflakes.
+  add_test(NAME PyflakesCheck COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pyflakes_check.sh)
+  set_tests_properties(PyflakesCheck PROPERTIES LABELS format TIMEOUT 300)
 endif()
 
 # Without TRUAV_BUILD_TESTS only the benchmarks (and what they need) are built.

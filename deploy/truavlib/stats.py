@@ -3,8 +3,8 @@
 Over training seeds: the mean and the sample standard deviation (n - 1), and the comparison of two
 methods by the difference of their seed means against its standard error. Over the episodes of one
 evaluation: weighted window means of the per-step aggregates. And the bars the tools judge by:
-the success bar of deploy/criterion.py, the test-set criterion of deploy/verdict.py and the
-robustness bar of deploy/robustness_table.py / robustness_sweep.py.
+the success bar of deploy/criterion.py and the test-set criterion of deploy/verdict.py (the
+robustness cases' bar is with the cases, truavlib/cases.py).
 
 Verdict words: SUPPORTED, CONTRADICTED, INCONCLUSIVE (within seed spread), NOT SUPPORTED (a
 threshold claim that fails), NOT TESTED (the run cannot decide it).
@@ -186,17 +186,3 @@ def test_verdict(summary):
            f"{c['max_mean_abs_angle_deg']:g} deg, mean speed in [{c['min_mean_speed_m_s']:g}, "
            f"{c['max_mean_speed_m_s']:g}] m/s")
     return bool(c["met"]), bar
-
-
-ROBUST_NOMINAL_SUCCESS = 0.99
-ROBUST_CASE_SUCCESS = 0.95
-ROBUST_MAX_DEG = 3.0
-
-
-def robustness_need(case):
-    """The success a robustness case needs: 99 % for the nominal task, 95 % for the others."""
-    return ROBUST_NOMINAL_SUCCESS if case == "nominal" else ROBUST_CASE_SUCCESS
-
-
-def meets_robustness_bar(case, success_rate, angles_deg):
-    return success_rate >= robustness_need(case) and max(angles_deg) < ROBUST_MAX_DEG

@@ -1,41 +1,33 @@
-"""deploy/truavlib/claims.py with the shipped claims table: it loads, every claim is judged by its
-rule from the values given, and a malformed table is refused naming the claim."""
-import copy
-import json
-import os
+"""deploy/truavlib/claims.py with the shipped claims table (deploy/experiments/claims.py): it
+passes its checks, every claim is judged by its rule from the values given, and a malformed table
+is refused naming the claim."""
+import dataclasses
 import unittest
 
+from experiments import claims as experiment_claims
+from experiments.plan import SECTIONS
 from truavlib import stats
-from truavlib.claims import Claims, ClaimsError
+from truavlib.claims import Claims, ClaimsError, Cond
 from truavlib.evaldata import METRICS
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-PATH = os.path.join(ROOT, "deploy", "experiments", "claims.json")
-SECTIONS = ["config", "criterion", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "fig12",
-            "fig13", "robustness"]
 
-
-def shipped():
-    with open(PATH) as f:
-        return json.load(f)
-
-
-def claim(data, cid):
-    return next(c for c in data["claims"] if c["id"] == cid)
+def claim(table, cid):
+    return next(c for c in table.claims if c.id == cid)
 
 
 class ShippedTableTest(unittest.TestCase):
     def setUp(self):
-        self.c = Claims.load(PATH, SECTIONS, list(METRICS))
+        self.c = experiment_claims.TABLE
+        self.c.check(SECTIONS, list(METRICS))
 
     def test_sections_in_report_order(self):
-        order = [c["section"] for c in self.c.claims]
+        order = [c.section for c in self.c.claims]
         self.assertEqual(order, sorted(order, key=SECTIONS.index))
         self.assertEqual(len(self.c.of_section("fig7")), 5)
         self.assertEqual(self.c.standard_errors, 2.0)
 
     def test_threshold_claim_with_a_param_bound(self):
-        c = claim(self.c.__dict__, "fig5_no_falls")
+        c = claim(self.c, "fig5_no_falls")
         values = {"min_surviving_share": 0.975, "shares": "['0.975']", "first": "77 ± 11"}
         text, v, ev = self.c.judge_threshold(c, values)
         self.assertEqual(v, stats.SUPPORTED)  # the bound is the section's survive_bar, inclusive
@@ -45,7 +37,7 @@ class ShippedTableTest(unittest.TestCase):
         self.assertEqual(self.c.judge_threshold(c, values)[1], stats.NOT_SUPPORTED)
 
     def test_requires_makes_a_claim_not_tested(self):
-        c = claim(self.c.__dict__, "fig5_paper_1500")
+        c = claim(self.c, "fig5_paper_1500")
         values = {"last_iteration": 60, "share_at_iteration": None, "last_length": 81.44,
                   "last_share": 0.0}
         text, v, ev = self.c.judge_threshold(c, values)
@@ -59,7 +51,7 @@ class ShippedTableTest(unittest.TestCase):
         self.assertEqual(self.c.judge_threshold(c, values)[1], stats.NOT_SUPPORTED)
 
     def test_every_condition_must_hold_and_nan_fails(self):
-        c = claim(self.c.__dict__, "fig6_attitude_improves")
+        c = claim(self.c, "fig6_attitude_improves")
         base = {"last_attitude": 3.4, "last_minus_best_earlier_attitude": -0.1,
                 "attitudes": "x", "checkpoints": "[25]", "first_iteration": 25}
         self.assertEqual(self.c.judge_threshold(c, base)[1], stats.SUPPORTED)
@@ -71,7 +63,9 @@ class ShippedTableTest(unittest.TestCase):
                          stats.NOT_SUPPORTED)
 
     def test_claim_text_and_evidence_take_the_values(self):
-        c = claim(self.c.__dict__, "fig12_schedule")
+        c = claim(self.c, "fig12_schedule_sine")
+        self.assertEqual([x.item for x in self.c.of_section("fig12")],
+                         ["linear", "power", "sine", "quadratic"])
         text, v, ev = self.c.judge_threshold(c, {"x": "sine", "vx": 8.0, "attitude": 4.99,
                                                  "success": 0.9})
         self.assertEqual(text, "sine schedule: desired speed and small attitude deviation")
@@ -88,7 +82,7 @@ class ShippedTableTest(unittest.TestCase):
         self.assertIsNone(self.c.rule_text("fig7"))
 
     def test_seeds_claim_uses_the_seed_rule(self):
-        c = claim(self.c.__dict__, "fig15_proposed_vs_standard")
+        c = claim(self.c, "fig15_proposed_vs_standard")
         text, v, ev = self.c.judge_seeds(c, [1.0, 1.2], [3.0, 3.1])
         self.assertEqual(v, stats.SUPPORTED)
         self.assertEqual(ev, "attitude error 1.1 ± 0.14° vs 3.05 ± 0.071°")
@@ -96,7 +90,7 @@ class ShippedTableTest(unittest.TestCase):
         self.assertEqual(self.c.judge_seeds(c, [3.0, 3.1], [1.0, 1.2])[1], stats.CONTRADICTED)
 
     def test_a_failing_gate_decides_first(self):
-        c = claim(self.c.__dict__, "fig14_a2c_vs_proposed")
+        c = claim(self.c, "fig14_a2c_vs_proposed")
         text, v, ev = self.c.judge_seeds(c, [0.9, 0.95], [0.5, 0.51], gate_values=[0.0, 0.01])
         self.assertEqual(v, stats.NOT_TESTED)
         self.assertEqual(ev, "A2C's policies fall (survival 0.005), so their throttle over the few "
@@ -104,49 +98,51 @@ class ShippedTableTest(unittest.TestCase):
                              "0.505 ± 0.0071")
         self.assertEqual(self.c.judge_seeds(c, [0.9, 0.95], [0.5, 0.51], gate_values=[0.5, 0.5])[1],
                          stats.SUPPORTED)
-        pitch = claim(self.c.__dict__, "fig13_a2c_pitch")
+        pitch = claim(self.c, "fig13_a2c_pitch")
         # Larger than proposed's beyond the spread, but not above 5 degrees.
         self.assertEqual(self.c.judge_seeds(pitch, [4.0, 4.1], [1.0, 1.1], gate_values=[4.0, 4.1])[1],
                          stats.NOT_SUPPORTED)
 
     def test_a_value_the_section_did_not_compute_is_an_error(self):
-        c = claim(self.c.__dict__, "fig9_mass")
+        c = claim(self.c, "fig9_mass")
         with self.assertRaisesRegex(ClaimsError, "fig9_mass: value 'not_coping_in_range' was not "
                                                  "computed by section fig9"):
             self.c.judge_threshold(c, {"coping": "x"})
 
 
 class MalformedTableTest(unittest.TestCase):
-    def refused(self, mutate, message):
-        data = shipped()
-        mutate(data)
+    def refused(self, cid, message, standard_errors=2, extra=(), **change):
+        """The shipped table with claim `cid` changed by `change`, checked."""
+        table = experiment_claims.TABLE
+        claims = [dataclasses.replace(c, **change) if c.id == cid else c for c in table.claims]
+        broken = Claims(claims + list(extra), table.sections, standard_errors, "claims")
         with self.assertRaises(ClaimsError) as e:
-            Claims(data, "claims.json", SECTIONS, list(METRICS))
+            broken.check(SECTIONS, list(METRICS))
         self.assertIn(message, str(e.exception))
 
     def test_each_mistake_is_named(self):
-        self.refused(lambda d: claim(d, "fig7_jitter").update(metric="jiter"),
-                     "claims[11] (fig7_jitter): metric 'jiter': must be one of")
-        self.refused(lambda d: claim(d, "fig8_roll").update(direction="<="),
-                     "(fig8_roll): direction must be '<' or '>'")
-        self.refused(lambda d: claim(d, "fig9_mass")["conditions"][0].update(op="=<"),
-                     "(fig9_mass): condition 0: op '=<'")
-        self.refused(lambda d: claim(d, "fig5_no_falls")["conditions"][0].update(bound="surviv"),
-                     "(fig5_no_falls): condition 0: bound 'surviv' is not a numeric param")
-        self.refused(lambda d: claim(d, "fig6_less_energy").pop("untested_evidence"),
-                     "(fig6_less_energy): 'requires' needs an 'untested_evidence' text")
-        self.refused(lambda d: claim(d, "fig12_schedule").update(section="fig11"),
-                     "section 'fig11' is not a report section")
-        self.refused(lambda d: claim(d, "fig13_a2c_pitch")["gate"].update(otherwise="MAYBE"),
-                     "gate.otherwise must be one of")
-        self.refused(lambda d: claim(d, "fig8_yaw").update(conditions=[]),
-                     "do not belong to a seeds claim")
-        self.refused(lambda d: d["claims"].append(copy.deepcopy(d["claims"][0])),
-                     "id 'fig5_no_falls' is used twice")
-        self.refused(lambda d: d["seed_rule"].update(standard_errors=0),
-                     "seed_rule.standard_errors must be a number > 0")
-        self.refused(lambda d: claim(d, "fig7_jitter").pop("evidence"),
-                     "'evidence' missing or not a string")
+        self.refused("fig7_jitter", "claims[11] (fig7_jitter): metric 'jiter': must be one of",
+                     metric="jiter")
+        self.refused("fig8_roll", "(fig8_roll): direction must be '<' or '>'", direction="<=")
+        self.refused("fig9_mass", "(fig9_mass): condition 0: op '=<'",
+                     conditions=[Cond("not_coping_in_range", "=<", 0)])
+        self.refused("fig5_no_falls",
+                     "(fig5_no_falls): condition 0: bound 'surviv' is not a numeric param",
+                     conditions=[Cond("min_surviving_share", ">=", "surviv")])
+        self.refused("fig6_less_energy",
+                     "(fig6_less_energy): 'requires' needs an 'untested_evidence' text",
+                     untested_evidence=None)
+        self.refused("fig12_schedule_sine", "section 'fig11' is not a report section",
+                     section="fig11")
+        pitch = claim(experiment_claims.TABLE, "fig13_a2c_pitch")
+        self.refused("fig13_a2c_pitch", "gate.otherwise must be one of",
+                     gate=dataclasses.replace(pitch.gate, otherwise="MAYBE"))
+        self.refused("fig9_mass", "(fig9_mass): 'conditions' must be a non-empty list", conditions=[])
+        self.refused("fig5_no_falls", "id 'fig5_no_falls' is used twice",
+                     extra=[claim(experiment_claims.TABLE, "fig5_no_falls")])
+        self.refused("fig5_no_falls", "the seed rule's standard errors must be a number > 0",
+                     standard_errors=0)
+        self.refused("fig7_jitter", "'evidence' missing or not a string", evidence="")
 
 
 if __name__ == "__main__":

@@ -6,8 +6,8 @@ import tempfile
 import unittest
 
 import report  # deploy/report.py (deploy/ is on PYTHONPATH)
-from test_plan import FIELDS, PATH, FakeConfigs
-from truavlib.plan import Plan
+from experiments import plan as experiment_plan
+from test_plan import FIELDS, FakeConfigs
 
 
 def write(path, text):
@@ -23,8 +23,7 @@ def metrics(rows):
 
 class RobustnessSectionTest(unittest.TestCase):
     def test_training_times_tables_and_plot_links(self):
-        plan = Plan(PATH)
-        P = plan.resolve("quick", FakeConfigs(FIELDS))
+        plan = experiment_plan.build(experiment_plan.params("quick", FakeConfigs(FIELDS)))
         with tempfile.TemporaryDirectory() as out:
             # default_s1 stopped at iteration 120 after 200.5 s; robust_s1 was resumed once (its
             # iteration 2 appears twice: the last row counts).
@@ -37,7 +36,7 @@ class RobustnessSectionTest(unittest.TestCase):
                   "## Robustness\n\n| case | robust |\n|---|---|\n| nominal | 97 % |\n"
                   "![mass](plots/sweep_mass.png)\n")
             write(os.path.join(out, "robustness/robust_s2/table.md"), "| case | success |\n")
-            ctx = report.Context(out, P, plan, None, None)
+            ctx = report.Context(out, plan.P, plan, None, None)
             report.robustness(ctx)
             text = "\n".join(ctx.lines)
         self.assertIn("- robust_s1 (configs/robust.pbtxt, from default_s1): 100 iterations, 700 s in "
@@ -52,11 +51,10 @@ class RobustnessSectionTest(unittest.TestCase):
         self.assertLess(text.index("Warm-started trainings"), text.index("Robust controller, seed 2"))
 
     def test_a_missing_base_is_named(self):
-        plan = Plan(PATH)
-        P = plan.resolve("quick", FakeConfigs(FIELDS))
+        plan = experiment_plan.build(experiment_plan.params("quick", FakeConfigs(FIELDS)))
         with tempfile.TemporaryDirectory() as out:
             write(os.path.join(out, "train/robust_s1/metrics.csv"), metrics([(1, 2.0)]))
-            ctx = report.Context(out, P, plan, None, None)
+            ctx = report.Context(out, plan.P, plan, None, None)
             with self.assertRaisesRegex(Exception, "train/default_s1/metrics.csv: missing"):
                 report.robustness(ctx)
 

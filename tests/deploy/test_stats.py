@@ -105,12 +105,6 @@ class BarsTest(unittest.TestCase):
         with self.assertRaises(KeyError):
             stats.test_verdict({"success_rate": 1.0})
 
-    def test_robustness_bar_is_stricter_for_the_nominal_task(self):
-        self.assertTrue(stats.meets_robustness_bar("mass_1.3", 0.95, [2.9, 1, 1]))
-        self.assertFalse(stats.meets_robustness_bar("nominal", 0.95, [1, 1, 1]))
-        self.assertTrue(stats.meets_robustness_bar("nominal", 0.99, [1, 1, 1]))
-        self.assertFalse(stats.meets_robustness_bar("motor_70", 1.0, [3.0, 1, 1]))
-
 
 if __name__ == "__main__":
     unittest.main()
