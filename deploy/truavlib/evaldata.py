@@ -138,7 +138,7 @@ def _rear_oscillation(e):
 
 
 # The per-evaluation measures claims are judged on: id -> (label, function of an Eval). The
-# claims table (deploy/experiments/claims.json) names them by id.
+# claims table (deploy/experiments/claims.py) names them by id.
 METRICS = {
     "front_level_150_200": ("front level, steps 150-200", _front_level),
     "front_spread_150_200": ("front spread (std), steps 150-200", _front_spread),

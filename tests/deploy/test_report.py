@@ -1,4 +1,5 @@
-"""deploy/report.py's robustness section on a made-up output directory: the warm-started
+"""deploy/report.py on made-up data: how a section judges its claims (each kind, gates, one
+claim per item), and the robustness section on a made-up output directory: the warm-started
 trainings' training time (with their base's), the sweep's table with its plot links rewritten,
 and each further robust seed's case table."""
 import os
@@ -6,8 +7,10 @@ import tempfile
 import unittest
 
 import report  # deploy/report.py (deploy/ is on PYTHONPATH)
+from experiments import claims as experiment_claims
 from experiments import plan as experiment_plan
 from test_plan import FIELDS, FakeConfigs
+from truavlib import stats
 
 
 def write(path, text):
@@ -19,6 +22,59 @@ def write(path, text):
 def metrics(rows):
     return "iteration,training_time_s,wall_time_s\n" + "".join(
         f"{i},{t},{t}\n" for i, t in rows)
+
+
+class FakeEval:
+    """What the claims' metrics read of an evaluation."""
+
+    def __init__(self, att, energy, survival, pitch):
+        self.att, self.energy, self.survival, self._pitch = att, energy, survival, pitch
+
+    def abs_final(self, k):
+        return self._pitch if k == "pitch" else 0.0
+
+
+class JudgeTest(unittest.TestCase):
+    def context(self, evals):
+        plan = experiment_plan.build(experiment_plan.params("quick", FakeConfigs(FIELDS)))
+        ctx = report.Context("/o", plan.P, plan, experiment_claims.TABLE, None)
+        # Each evaluation the claims ask for, by its directory under eval/.
+        ctx.ev = lambda group, **given: evals[plan.find_eval(group, given).out.split("/")[1]]
+        return ctx
+
+    def test_seeds_claims_with_their_gates(self):
+        # (attitude error, energy, survival, |final pitch|) of both seeds of each method.
+        evals = {}
+        for m, (att, energy, survival, pitch) in {
+                "proposed": (1.0, 0.50, 1.0, 1.0), "standard": (2.0, 0.49, 1.0, 1.5),
+                "a2c": (9.0, 0.9, 0.0, 8.0)}.items():
+            for s in (1, 2):
+                evals[f"{m}_s{s}"] = FakeEval(att + 0.01 * s, energy + 0.001 * s, survival,
+                                              pitch + 0.1 * s)
+        ctx = self.context(evals)
+        ctx.judge("fig13")
+        verdicts = [(v[0], v[2]) for v in ctx.verdicts]
+        self.assertEqual(verdicts, [
+            ("Fig. 13", stats.SUPPORTED), ("Fig. 13", stats.SUPPORTED),
+            ("Fig. 13", stats.SUPPORTED),
+            # A2C falls in every episode: the energy gate makes its claims NOT TESTED.
+            ("Fig. 14", stats.NOT_TESTED), ("Fig. 14", stats.NOT_TESTED),
+            ("Fig. 14", stats.SUPPORTED), ("Fig. 15", stats.SUPPORTED)])
+        self.assertIn("A2C's policies fall (survival 0.000)", ctx.verdicts[3][3])
+
+    def test_one_claim_per_schedule_from_its_own_values(self):
+        ctx = self.context({})
+        good = {"vx": 9.0, "attitude": 1.0, "success": 0.95}
+        ctx.judge("fig12", per_item={"linear": good, "power": dict(good, vx=7.0), "sine": good,
+                                     "quadratic": good})
+        self.assertEqual([(v[1], v[2]) for v in ctx.verdicts], [
+            ("linear schedule: desired speed and small attitude deviation", stats.SUPPORTED),
+            ("power schedule: desired speed and small attitude deviation", stats.NOT_SUPPORTED),
+            ("sine schedule: desired speed and small attitude deviation", stats.SUPPORTED),
+            ("quadratic schedule: desired speed and small attitude deviation", stats.SUPPORTED)])
+        with self.assertRaisesRegex(report.ReportError, "fig12_schedule_sine: section fig12 "
+                                                        "computed no values for 'sine'"):
+            self.context({}).judge("fig12", per_item={"linear": good, "power": good})
 
 
 class RobustnessSectionTest(unittest.TestCase):
