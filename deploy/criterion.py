@@ -130,8 +130,8 @@ def main():
     p.add_argument("--config", help="run config (default: RUN/config.pbtxt)")
     p.add_argument("--episodes", type=int, default=1000)
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--min-success", type=float, default=0.99)
-    p.add_argument("--max-deg", type=float, default=2.0)
+    p.add_argument("--min-success", type=float, default=stats.SUCCESS_BAR_MIN_SUCCESS)
+    p.add_argument("--max-deg", type=float, default=stats.SUCCESS_BAR_MAX_DEG)
     p.add_argument("--build-dir", default=os.path.join(ROOT, "build"),
                    help="build directory to find truav-eval in (default: build/)")
     p.add_argument("--eval", help="truav-eval to run (default: the one in --build-dir)")

@@ -241,12 +241,32 @@ def config_section(ctx):
     md()
 
 
+def criterion_bar(ctx):
+    """(min success, max mean |final angle| in deg): the bar deploy/criterion.py judged every
+    proposed run by, as its criterion.json states it (one bar for all seeds)."""
+    bars = {}
+    for s in ctx.P.seeds:
+        path = os.path.join(ctx.out, "train", f"proposed_s{s}", "criterion", "criterion.json")
+        bar = read_json(path).get("bar")
+        if not isinstance(bar, dict) or "min_success_rate" not in bar or \
+                "max_mean_abs_final_angle_deg" not in bar:
+            raise ReportError(f"{path}: 'bar' with min_success_rate and "
+                              "max_mean_abs_final_angle_deg missing")
+        bars[path] = (bar["min_success_rate"], bar["max_mean_abs_final_angle_deg"])
+    if len(set(bars.values())) != 1:
+        raise ReportError("the proposed runs were judged by different bars: " +
+                          "; ".join(f"{p}: {b}" for p, b in bars.items()))
+    return next(iter(bars.values()))
+
+
 def criterion_section(ctx):
     P, md = ctx.P, ctx.md
+    min_success, max_deg = criterion_bar(ctx)
     md("## The trained controller: time to the success bar")
     md()
-    md("Bar: at least 99 % of the evaluation episodes succeed under the config's criterion, and "
-       "the mean absolute final roll, pitch and yaw are each below 2°. Every policy each proposed "
+    md(f"Bar: at least {100 * min_success:g} % of the evaluation episodes succeed under the "
+       "config's criterion, and the mean absolute final roll, pitch and yaw are each below "
+       f"{max_deg:g}°. Every policy each proposed "
        "run kept was evaluated over the same episodes (deploy/criterion.py); the training time is "
        "the learner's wall time up to that iteration over every learner process of the run "
        "(metrics.csv's training_time_s; learner plus one actor on this machine).")
@@ -279,10 +299,10 @@ def criterion_section(ctx):
         worst = np.max(np.vstack([c[k] for k in ("roll", "pitch", "yaw")]), axis=0)
         a2.plot(t, worst, label=f"seed {s}", lw=1.2)
         a3.plot(t, c["speed"], label=f"seed {s}", lw=1.2)
-    a1.axhline(99, color="k", ls="--", lw=0.8)
+    a1.axhline(100 * min_success, color="k", ls="--", lw=0.8)
     a1.set_ylim(0, 100.5)
     a1.set_ylabel("success (%)")
-    a2.axhline(2, color="k", ls="--", lw=0.8)
+    a2.axhline(max_deg, color="k", ls="--", lw=0.8)
     a2.set_ylim(0, 8)
     a2.set_ylabel("largest mean |final roll|, |pitch|, |yaw| (°)")
     a3.axhline(10, color="k", ls="--", lw=0.8)

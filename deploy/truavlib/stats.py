@@ -172,7 +172,14 @@ def coping(survival, success, min_survival, min_success_of_nominal, nominal_key=
 
 
 # ---------------------------------------------------------------- bars of the tools
-def meets_success_bar(success_rate, angles_deg, min_success=0.99, max_deg=2.0):
+# deploy/criterion.py's default bar: the share of episodes that succeed, and the bound on every
+# mean |final angle| (deg).
+SUCCESS_BAR_MIN_SUCCESS = 0.99
+SUCCESS_BAR_MAX_DEG = 2.0
+
+
+def meets_success_bar(success_rate, angles_deg, min_success=SUCCESS_BAR_MIN_SUCCESS,
+                      max_deg=SUCCESS_BAR_MAX_DEG):
     """deploy/criterion.py's bar: success >= min_success and every mean |final angle| < max_deg."""
     return success_rate >= min_success and max(angles_deg) < max_deg
 

@@ -2,6 +2,7 @@
 claim per item), and the robustness section on a made-up output directory: the warm-started
 trainings' training time (with their base's), the sweep's table with its plot links rewritten,
 and each further robust seed's case table."""
+import json
 import os
 import tempfile
 import unittest
@@ -75,6 +76,27 @@ class JudgeTest(unittest.TestCase):
         with self.assertRaisesRegex(report.ReportError, "fig12_schedule_sine: section fig12 "
                                                         "computed no values for 'sine'"):
             self.context({}).judge("fig12", per_item={"linear": good, "power": good})
+
+
+class CriterionBarTest(unittest.TestCase):
+    """The bar the report states is the one deploy/criterion.py wrote into criterion.json."""
+
+    def bars(self, *bars):
+        plan = experiment_plan.build(experiment_plan.params("quick", FakeConfigs(FIELDS)))
+        with tempfile.TemporaryDirectory() as out:
+            for s, bar in zip(plan.P.seeds, bars):
+                write(os.path.join(out, f"train/proposed_s{s}/criterion/criterion.json"),
+                      json.dumps({"bar": bar}))
+            return report.criterion_bar(report.Context(out, plan.P, plan, None, None))
+
+    def test_one_bar_for_every_seed(self):
+        bar = {"min_success_rate": 0.95, "max_mean_abs_final_angle_deg": 1.5}
+        self.assertEqual(self.bars(bar, bar), (0.95, 1.5))
+        with self.assertRaisesRegex(report.ReportError, "judged by different bars"):
+            self.bars(bar, dict(bar, max_mean_abs_final_angle_deg=2.0))
+        with self.assertRaisesRegex(report.ReportError, "proposed_s2/criterion/criterion.json: "
+                                                        "'bar' with min_success_rate"):
+            self.bars(bar, {"min_success_rate": 0.95})
 
 
 class RobustnessSectionTest(unittest.TestCase):
