@@ -90,7 +90,7 @@ class Params:
 
     @classmethod
     def from_json(cls, data, where):
-        names = [f.name for f in cls.__dataclass_fields__.values()]
+        names = [f.name for f in fields(cls)]
         missing = [n for n in names if n not in data]
         if missing:
             raise PlanError(f"{where}: field(s) {', '.join(missing)} missing (written by "
@@ -114,6 +114,10 @@ def resolve(name, mode, shared, config_int):
             v = config_int(config_path(v.config, where), v.field)
         return v
 
+    need = {f.name for f in fields(Params)} - {f.name for f in fields(Mode)} - {"mode"}
+    if set(shared) != need:
+        raise PlanError(f"the shared parameters lack {sorted(need - set(shared))} and have "
+                        f"unknown {sorted(set(shared) - need)} (expected: {sorted(need)})")
     values = {f.name: count(getattr(mode, f.name), f"modes[{name!r}].{f.name}")
               for f in fields(mode) if f.name != "checkpoints"}
     values.update({k: count(v, k) for k, v in shared.items()})

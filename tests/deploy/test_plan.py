@@ -214,6 +214,11 @@ class MistakesTest(unittest.TestCase):
         mode = dataclasses.replace(mode, checkpoints=[Kept(1), "last"])
         with self.assertRaisesRegex(PlanError, "checkpoints\\[1\\]: 'last' is not an iteration"):
             resolve("quick", mode, experiment_plan.SHARED, FakeConfigs(FIELDS))
+        shared = dict(experiment_plan.SHARED, first_domian=40)
+        del shared["first_domain"]
+        with self.assertRaisesRegex(PlanError, "lack \\['first_domain'\\] and have unknown "
+                                               "\\['first_domian'\\]"):
+            resolve("quick", mode, shared, FakeConfigs(FIELDS))
         mode = dataclasses.replace(mode, iterations=0, checkpoints=[FINAL])
         with self.assertRaisesRegex(PlanError, "iterations: must be >= 1"):
             resolve("quick", mode, experiment_plan.SHARED, FakeConfigs(FIELDS))
