@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """The PyTorch peer: PPO as people write it in Python (modelled on CleanRL's
 ppo_continuous_action.py, one file), trained on truav.VectorEnv with a config's reward (its sim
 section is the environment), networks, batch and PPO hyperparameters (its learn section). It is
