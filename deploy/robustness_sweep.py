@@ -29,10 +29,20 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 EVAL = None  # truav-eval of --build-dir, set by main()
 NOMINAL = ROOT / "configs" / "cases" / "nominal.pbtxt"
 
-# The sensor levels of configs/cases/sensor_noise.pbtxt, scaled by the sweep.
-SENSOR = {"position_noise_m": 0.1, "position_bias_m": 0.3, "velocity_noise_m_s": 0.1,
-          "velocity_bias_m_s": 0.05, "attitude_noise_rad": 0.0087, "attitude_bias_rad": 0.0087,
-          "rate_noise_rad_s": 0.015, "rate_bias_rad_s": 0.003}
+# The sensor levels the sweep scales: those of the sensor-noise case's config, read with
+# truav-config by main() (field -> value).
+SENSOR_FIELDS = ["position_noise_m", "position_bias_m", "velocity_noise_m_s", "velocity_bias_m_s",
+                 "attitude_noise_rad", "attitude_bias_rad", "rate_noise_rad_s", "rate_bias_rad_s"]
+SENSOR = {}
+
+
+def sensor_levels(build_dir):
+    """The sensor levels of the robustness case on the sensors sweep at x1."""
+    case = next(c for c in CASES if c.sweep == "sensors" and c.value == 1)
+    config = str(ROOT / case.config)
+    values = tools.config_get(build_dir, config,
+                              ["sim.disturbances.sensor_noise." + f for f in SENSOR_FIELDS])
+    return {f: float(v) for f, v in zip(SENSOR_FIELDS, values)}
 
 
 def turbulence(w20):
@@ -126,6 +136,7 @@ def main():
     global EVAL
     try:
         EVAL = tools.find_tool(a.build_dir, "truav-eval")
+        SENSOR.update(sensor_levels(a.build_dir))
     except tools.ToolError as e:
         sys.exit("robustness_sweep: %s" % e)
     controllers = []

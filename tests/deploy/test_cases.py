@@ -16,6 +16,7 @@ from truavlib import cases
 from truavlib.cases import CASES
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+BUILD = os.environ.get("TRUAV_BUILD_DIR", os.path.join(ROOT, "build"))
 
 
 def case(name):
@@ -83,6 +84,25 @@ class SweepTest(unittest.TestCase):
         self.assertEqual([c.label for c, _, _ in marked][:2], ["nominal", "mass x0.7"])
         self.assertEqual([(s, v) for _, s, v in marked][-3:],
                          [("turbulence", 15.4), ("sensors", 1), ("motor", 0.7)])
+
+    def test_the_sensor_sweep_scales_the_sensor_case_config(self):
+        # A sensor case of its own (absolute config path), read through truav-config of this build.
+        with tempfile.TemporaryDirectory() as d:
+            config = os.path.join(d, "sensors.pbtxt")
+            fields = " ".join(f"{f}: {0.001 * (i + 1):g}"
+                              for i, f in enumerate(robustness_sweep.SENSOR_FIELDS))
+            with open(config, "w") as f:
+                f.write(f'base: "{ROOT}/configs/default.pbtxt"\n'
+                        f"sim {{ disturbances {{ sensor_noise {{ {fields} delay_steps: 1 }} }} }}\n")
+            saved = robustness_sweep.CASES
+            robustness_sweep.CASES = [cases.Case("s", "s", config, (), "sensors", 1)]
+            try:
+                levels = robustness_sweep.sensor_levels(BUILD)
+            finally:
+                robustness_sweep.CASES = saved
+        self.assertEqual(list(levels), robustness_sweep.SENSOR_FIELDS)
+        for i, v in enumerate(levels.values()):
+            self.assertAlmostEqual(v, 0.001 * (i + 1), places=12)
 
     def test_a_case_off_its_sweep_is_refused(self):
         saved = robustness_sweep.CASES
