@@ -34,7 +34,7 @@ if ! /usr/bin/python3 -c "import math, sys; f = float(sys.argv[1]); sys.exit(not
   exit 2
 fi
 mkdir -p "$OUT"
-export PYTHONPATH="$BUILD/python${PYTHONPATH:+:$PYTHONPATH}"
+export PYTHONPATH="$BUILD/python:$ROOT/deploy${PYTHONPATH:+:$PYTHONPATH}"
 
 echo "[head-to-head] truav: training on $CONFIG into $OUT/truav"
 t0=$(date +%s.%N)
@@ -49,7 +49,7 @@ TRUAV_POLICY="$OUT/truav/policy.bin"
   --episodes 1000 --seed 0 --csv-episodes 0 --out "$OUT/truav/eval" --log-level warn
 
 echo "[head-to-head] PyTorch peer: training for ${SECONDS_PEER} s (${FACTOR}x truav's) into $OUT/peer"
-/usr/bin/python3 "$ROOT/deploy/torch_ppo.py" --config "$CONFIG" --out "$OUT/peer" \
+/usr/bin/python3 -B -m torch_ppo --config "$CONFIG" --out "$OUT/peer" \
   --seconds "$SECONDS_PEER" --threads "${TRUAV_PEER_THREADS:-$(nproc)}" \
   --test-episodes 1000 --test-seed 0
 
