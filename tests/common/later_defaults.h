@@ -19,7 +19,7 @@ inline void SetLaterLearnDefaults(config::LearnConfig* l) {
   l->set_imitation_epochs(10);
   l->set_imitation_minibatch_rows(1024);
   l->set_imitation_learning_rate(1e-3);
-  l->set_imitation_action_noise(0.3);
+  l->set_imitation_action_noise(0);
   l->set_imitation_rounds(3);
   l->set_desired_kl(0);
   l->set_learning_rate_min(1e-5);

@@ -168,7 +168,13 @@ std::map<std::string, Trajectory> Runs(bool zero_disturbances) {
   std::map<std::string, Trajectory> d;
   const config::SimConfig paper = Load("configs/paper.pbtxt");
   d["paper"] = Simulate(params(paper));
-  d["default"] = Simulate(params(Load("configs/default.pbtxt")));
+  // truav's reward with the hold weights of the recording: default.pbtxt's own may be retuned
+  // without the simulator changing.
+  config::SimConfig truav = Load("configs/default.pbtxt");
+  truav.mutable_reward()->set_k_position(0.1);
+  truav.mutable_reward()->set_k_speed(0.05);
+  truav.mutable_reward()->set_k_attitude(0.05);
+  d["default"] = Simulate(params(truav));
   config::SimConfig windy = paper;
   windy.mutable_episode()->set_wind_x_m_s(-3.0);
   windy.mutable_episode()->set_wind_y_m_s(1.0);
