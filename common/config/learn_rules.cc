@@ -2,6 +2,8 @@
 
 namespace truav::config {
 
+// The learn section's rules across fields; every field's own bounds are its (range) in
+// learn.proto.
 RuleSet LearnRules() {
   RuleSet r;
 #define G(expr)                       \
@@ -9,65 +11,20 @@ RuleSet LearnRules() {
     const LearnConfig& l = c.learn(); \
     return (expr);                    \
   }
-  r.InRange("learn.policy_net.hidden_width", G(l.policy_net().hidden_width()), 1, 4096);
-  r.InRange("learn.policy_net.hidden_layers", G(l.policy_net().hidden_layers()), 1, 16);
-  r.InRange("learn.value_net.hidden_width", G(l.value_net().hidden_width()), 1, 4096);
-  r.InRange("learn.value_net.hidden_layers", G(l.value_net().hidden_layers()), 1, 16);
-  r.InRange("learn.initial_log_std", G(l.initial_log_std()), -5, 2);
-  r.Positive("learn.learning_rate", G(l.learning_rate()));
-  r.InRange("learn.total_iterations", G(l.total_iterations()), 1, 1e9);
-  r.Add(
-      "learn.adam_beta1", G(l.adam_beta1()),
-      [](const RunConfig& c) { return c.learn().adam_beta1() >= 0 && c.learn().adam_beta1() < 1; },
-      "must be in [0, 1)");
-  r.Add(
-      "learn.adam_beta2", G(l.adam_beta2()),
-      [](const RunConfig& c) { return c.learn().adam_beta2() >= 0 && c.learn().adam_beta2() < 1; },
-      "must be in [0, 1)");
-  r.Positive("learn.adam_epsilon", G(l.adam_epsilon()));
-  r.Positive("learn.max_grad_norm", G(l.max_grad_norm()));
-  r.InRange("learn.gamma", G(l.gamma()), 0, 1);
-  r.InRange("learn.gae_lambda", G(l.gae_lambda()), 0, 1);
-  r.Positive("learn.clip_range", G(l.clip_range()));
-  r.NonNegative("learn.value_clip_range", G(l.value_clip_range()));
-  r.NonNegative("learn.entropy_coef", G(l.entropy_coef()));
-  r.NonNegative("learn.value_coef", G(l.value_coef()));
-  r.InRange("learn.epochs", G(l.epochs()), 1, 10000);
-  r.InRange("learn.num_minibatches", G(l.num_minibatches()), 1, 1e6);
-  r.NonNegative("learn.target_kl", G(l.target_kl()));
-  r.Positive("learn.observation_clip", G(l.observation_clip()));
-  r.InRange("learn.num_envs", G(l.num_envs()), 1, 1e6);
-  r.InRange("learn.update_threads", G(l.update_threads()), 1, 256);
-  r.InRange("learn.steps_per_rollout", G(l.steps_per_rollout()), 1, 1e6);
-  r.InRange("learn.final_learning_rate_fraction", G(l.final_learning_rate_fraction()), 0, 1);
-  r.InRange("learn.hard_start_fraction", G(l.hard_start_fraction()), 0, 0.5);
-  r.InRange("learn.hard_start_pool_size", G(l.hard_start_pool_size()), 1, 1e6);
-  r.InRange("learn.hard_start_max_replays", G(l.hard_start_max_replays()), 1, 1000);
-  r.InRange("learn.gamma_ramp_iterations", G(l.gamma_ramp_iterations()), 0, 1e9);
   r.Add(
       "learn.gamma_initial", G(l.gamma_initial()),
       [](const RunConfig& c) {
         const LearnConfig& l = c.learn();
-        return l.gamma_initial() >= 0 && l.gamma_initial() < 1 &&
-               (l.gamma_ramp_iterations() == 0 || l.gamma_initial() <= l.gamma());
+        return l.gamma_ramp_iterations() == 0 || l.gamma_initial() <= l.gamma();
       },
-      "must be in [0, 1), and at most learn.gamma when learn.gamma_ramp_iterations > 0");
-  r.InRange("learn.start_curriculum_iterations", G(l.start_curriculum_iterations()), 0, 1e9);
-  r.Add(
-      "learn.start_curriculum_initial_scale", G(l.start_curriculum_initial_scale()),
-      [](const RunConfig& c) {
-        const double v = c.learn().start_curriculum_initial_scale();
-        return v > 0 && v <= 1;
-      },
-      "must be in (0, 1]");
+      "must be at most learn.gamma when learn.gamma_ramp_iterations > 0");
   r.Add(
       "learn.desired_kl", G(l.desired_kl()),
       [](const RunConfig& c) {
         const LearnConfig& l = c.learn();
-        return l.desired_kl() == 0 || (l.desired_kl() > 0 && l.algorithm() == ALGORITHM_PPO);
+        return l.desired_kl() == 0 || l.algorithm() == ALGORITHM_PPO;
       },
-      "must be >= 0, and 0 unless learn.algorithm is ALGORITHM_PPO");
-  r.Positive("learn.learning_rate_min", G(l.learning_rate_min()));
+      "must be 0 unless learn.algorithm is ALGORITHM_PPO");
   r.Add(
       "learn.learning_rate_max", G(l.learning_rate_max()),
       [](const RunConfig& c) {

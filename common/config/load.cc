@@ -14,13 +14,13 @@
 #include <sstream>
 #include <vector>
 
+#include "common/config/ranges.h"
 #include "common/config/rules.h"
 
 namespace truav::config {
 namespace {
 
 namespace pb = google::protobuf;
-using FieldPath = std::vector<const pb::FieldDescriptor*>;
 
 // Collects the first error the text-format parser reports, with its (1-based) position.
 class FirstErrorCollector : public pb::io::ErrorCollector {
@@ -350,19 +350,6 @@ Status CheckComplete(const pb::Message& m, FieldPath& path, const Locator& where
   return Status::Ok();
 }
 
-FieldPath Resolve(const std::string& dotted) {
-  FieldPath path;
-  const pb::Descriptor* d = RunConfig::descriptor();
-  std::stringstream ss(dotted);
-  std::string part;
-  while (std::getline(ss, part, '.')) {
-    const pb::FieldDescriptor* f = d->FindFieldByName(part);
-    path.push_back(f);
-    if (f->message_type()) d = f->message_type();
-  }
-  return path;
-}
-
 std::string Num(double v) {
   std::ostringstream os;
   os.precision(10);
@@ -370,17 +357,43 @@ std::string Num(double v) {
   return os.str();
 }
 
-// The rule set of each top-level section of RunConfig.
+// The rule set of each top-level section of RunConfig, built once. Every rule's field resolves
+// against the descriptors and lies in its section, or every validation fails (before any rule
+// is applied) with an Internal error naming the rule.
 struct Section {
-  const char* name;
-  RuleSet (*rules)();
+  const pb::FieldDescriptor* field;  // of RunConfig
+  RuleSet rules;
 };
-const Section kSections[] = {
-    {"sim", SimRules},
-    {"learn", LearnRules},
-    {"dist", DistRules},
-    {"control", ControlRules},
+struct RuleTables {
+  std::vector<Section> sections;
+  Status status = Status::Ok();
 };
+const RuleTables& Tables() {
+  static const RuleTables tables = [] {
+    RuleTables t;
+    const std::pair<const char*, RuleSet (*)()> kSections[] = {
+        {"sim", SimRules},
+        {"learn", LearnRules},
+        {"dist", DistRules},
+        {"control", ControlRules},
+    };
+    for (const auto& [name, make] : kSections) {
+      Section section{RunConfig::descriptor()->FindFieldByName(name), make()};
+      if (t.status.ok()) t.status = section.rules.status();
+      for (const Rule& rule : section.rules.rules()) {
+        if (t.status.ok() && !rule.path.empty() && rule.path.front() != section.field) {
+          t.status = Status::Internal(
+              "the rule \"{}: {}\" is in the rules of the {} section but names a field of "
+              "another",
+              rule.field, rule.requirement, name);
+        }
+      }
+      t.sections.push_back(std::move(section));
+    }
+    return t;
+  }();
+  return tables;
+}
 
 Status CheckInertia(const RunConfig& c, const Locator& where) {
   const auto& a = c.sim().airframe();
@@ -389,7 +402,8 @@ Status CheckInertia(const RunConfig& c, const Locator& where) {
       a.ixz_kg_m2(), a.iyz_kg_m2(), a.izz_kg_m2();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(J);
   if (eig.eigenvalues().minCoeff() <= 0) {
-    FieldPath p = Resolve("sim.airframe.ixx_kg_m2");
+    ASSIGN_OR_RETURN(const FieldPath p,
+                     ResolveField(RunConfig::descriptor(), "sim.airframe.ixx_kg_m2"));
     return Status::InvalidArgument(
         "{}: sim.airframe.i*_kg_m2: inertia tensor must be positive definite (smallest eigenvalue "
         "{})",
@@ -423,14 +437,19 @@ Status ValidateWith(const RunConfig& config, const std::vector<std::string>& req
     Status s = CheckComplete(r->GetMessage(config, f), path, where);
     if (!s.ok()) return s;
   }
-  for (const Section& section : kSections) {
-    if (!r->HasField(config, d->FindFieldByName(section.name))) continue;
-    const RuleSet rules = section.rules();
-    for (const Rule& rule : rules.rules()) {
+  // Each value in its field's range (the schema's (range) options), then the rules across
+  // fields of every section present.
+  RETURN_IF_ERROR(
+      CheckRanges(config, [&where](const FieldPath& path) { return where.Where(path); }));
+  const RuleTables& tables = Tables();
+  RETURN_IF_ERROR(tables.status);
+  for (const Section& section : tables.sections) {
+    if (!r->HasField(config, section.field)) continue;
+    for (const Rule& rule : section.rules.rules()) {
       if (!rule.ok(config)) {
-        FieldPath p = Resolve(rule.field);
-        return Status::InvalidArgument("{}: {}: {} (got {})", where.Where(p), PathName(p),
-                                       rule.requirement, Num(rule.value(config)));
+        return Status::InvalidArgument("{}: {}: {} (got {})", where.Where(rule.path),
+                                       PathName(rule.path), rule.requirement,
+                                       Num(rule.value(config)));
       }
     }
   }
