@@ -5,6 +5,7 @@ if(TRUAV_BUILD_TESTS)
     status_test.cc
     config_test.cc
     config_rules_test.cc
+    config_ranges_test.cc
     dynamics_test.cc
     rigid_body_test.cc
     env_spec_test.cc

@@ -1,7 +1,9 @@
-// Every validation rule of the sim, learn, dist and control sections, pinned from one table: for
-// each rule a value just past its limit is refused, naming the field and the requirement, and the
-// value at the limit is accepted. A rule that no row refuses, or a field that no row accepts, fails
-// EveryRuleHasARefusingAndAnAcceptingRow, so a new rule needs its rows here.
+// Every validation of the sim, learn, dist and control sections, the ranges of the schema and the
+// rules across fields, pinned from one table: for each a value just past its limit is refused,
+// naming the field and the requirement, and the value at the limit is accepted. A range or a rule
+// that no row refuses, or a field that no row accepts, fails
+// EveryRuleHasARefusingAndAnAcceptingRow, so a new range or rule needs its rows here (a range's
+// bounds are also walked generically, tests/common/config_ranges_test.cc).
 #include <google/protobuf/text_format.h>
 #include <gtest/gtest.h>
 
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "common/config/load.h"
+#include "common/config/ranges.h"
 #include "common/config/rules.h"
 
 namespace truav::config {
@@ -369,18 +372,29 @@ Status With(const Row& row, const std::string& value) {
   return ValidateRunConfig(c, {"sim", "learn", "dist"}, "row");
 }
 
-std::vector<Rule> AllRules() {
-  std::vector<Rule> all;
+// A check the loader makes: a field's range, or a rule across fields.
+struct Check {
+  std::string field;
+  std::string requirement;
+};
+
+std::vector<Check> AllChecks() {
+  std::vector<Check> all;
+  StatusOr<std::vector<FieldRange>> ranges = RangesUnder(RunConfig::descriptor());
+  EXPECT_TRUE(ranges.ok()) << ranges.message();
+  if (ranges.ok()) {
+    for (const FieldRange& r : ranges.value()) all.push_back({r.field, r.range.Requirement()});
+  }
   for (RuleSet (*set)() : {SimRules, LearnRules, DistRules, ControlRules}) {
     const RuleSet r = set();
-    all.insert(all.end(), r.rules().begin(), r.rules().end());
+    for (const Rule& rule : r.rules()) all.push_back({rule.field, rule.requirement});
   }
   return all;
 }
 
-// The rule whose field and requirement the message names ("row: <field>: <requirement> (got x)").
+// The check whose field and requirement the message names ("row: <field>: <requirement> (got x)").
 std::string RuleNamedBy(const std::string& message) {
-  for (const Rule& r : AllRules()) {
+  for (const Check& r : AllChecks()) {
     if (message.find(": " + r.field + ": " + r.requirement + " (got ") != std::string::npos)
       return r.field + ": " + r.requirement;
   }
@@ -415,9 +429,9 @@ TEST(ConfigRules, EveryRuleHasARefusingAndAnAcceptingRow) {
     if (Status s = With(row, row.refused); !s.ok()) refused.insert(RuleNamedBy(s.message()));
     if (With(row, row.accepted).ok()) accepted.insert(row.field);
   }
-  for (const Rule& r : AllRules()) {
+  for (const Check& r : AllChecks()) {
     EXPECT_TRUE(refused.count(r.field + ": " + r.requirement))
-        << "no row is refused by the rule \"" << r.field << ": " << r.requirement << "\"";
+        << "no row is refused by the check \"" << r.field << ": " << r.requirement << "\"";
     EXPECT_TRUE(accepted.count(r.field)) << "no row accepts a limit of " << r.field;
   }
 }

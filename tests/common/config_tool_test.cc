@@ -136,7 +136,9 @@ TEST(ConfigToolTest, RefusedConfigIsAnErrorNamingTheFileAndField) {
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(r.out, "");
   EXPECT_NE(r.err.find(bad + ":2:"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("sim.airframe.mass_kg: must be > 0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sim.airframe.mass_kg: must be in [0.001, 10000] (got -1)"),
+            std::string::npos)
+      << r.err;
 
   const Result missing = RunTool("--get learn.seed '" + dir / "absent.pbtxt" + "'");
   EXPECT_EQ(missing.code, 1);
