@@ -29,12 +29,15 @@ inline constexpr uint32_t kConfigFormatVersion = 3;
 // Reads a RunConfig from a text-format file, following its `base` chain (paths relative to the
 // file that names them), and validates it. On failure the message names the file, the line and
 // column where known, and the field, e.g.
-//   "configs/x.pbtxt:12:5: sim.airframe.mass_kg: must be > 0 (got -1)".
+//   "configs/x.pbtxt:12:5: sim.airframe.mass_kg: must be in [0.001, 10000] (got -1)".
 // Refused: unreadable files, syntax errors, unknown fields, wrong types, unknown enum values,
 // base cycles, a format version newer than kConfigFormatVersion (in any file of the chain),
 // missing fields that have no default in the schema (nothing is defaulted silently) and
-// physically impossible values. The defaults are filled after the chain is merged, so a field
-// that any file of the chain gives keeps that value.
+// physically impossible values: outside the field's range in the schema ((range),
+// common/config/ranges.h) or against a rule across fields (common/config/rules.h). A broken
+// schema range or a rule naming no field of the config is an Internal error, on every load. The
+// defaults are filled after the chain is merged, so a field that any file of the chain gives
+// keeps that value.
 // `required` names the top-level sections the calling program needs ("sim", "learn", ...); a
 // section that is present is checked whole, one that is absent and not required is left out.
 StatusOr<RunConfig> LoadRunConfig(const std::string& path,
