@@ -358,8 +358,9 @@ std::string Num(double v) {
 }
 
 // The rule set of each top-level section of RunConfig, built once. Every rule's field resolves
-// against the descriptors and lies in its section, or every validation fails (before any rule
-// is applied) with an Internal error naming the rule.
+// against the descriptors and lies in its section, and every (range) of the schema parses, or
+// every validation fails, before it checks anything, with an Internal error naming the rule or
+// the field.
 struct Section {
   const pb::FieldDescriptor* field;  // of RunConfig
   RuleSet rules;
@@ -371,6 +372,7 @@ struct RuleTables {
 const RuleTables& Tables() {
   static const RuleTables tables = [] {
     RuleTables t;
+    t.status = RangesUnder(RunConfig::descriptor()).status();
     const std::pair<const char*, RuleSet (*)()> kSections[] = {
         {"sim", SimRules},
         {"learn", LearnRules},
@@ -414,6 +416,8 @@ Status CheckInertia(const RunConfig& c, const Locator& where) {
 
 Status ValidateWith(const RunConfig& config, const std::vector<std::string>& required,
                     const Locator& where) {
+  const RuleTables& tables = Tables();
+  RETURN_IF_ERROR(tables.status);
   const pb::Descriptor* d = RunConfig::descriptor();
   const pb::Reflection* r = config.GetReflection();
   if (config.has_format_version() &&
@@ -441,8 +445,6 @@ Status ValidateWith(const RunConfig& config, const std::vector<std::string>& req
   // fields of every section present.
   RETURN_IF_ERROR(
       CheckRanges(config, [&where](const FieldPath& path) { return where.Where(path); }));
-  const RuleTables& tables = Tables();
-  RETURN_IF_ERROR(tables.status);
   for (const Section& section : tables.sections) {
     if (!r->HasField(config, section.field)) continue;
     for (const Rule& rule : section.rules.rules()) {
