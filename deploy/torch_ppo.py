@@ -132,10 +132,13 @@ def gae(rewards, values, next_value, final_values, terminated, truncated, gamma,
     return adv, adv + values
 
 
-def criterion_met(summary):
-    """The verdict truav.evaluate wrote into the summary under the config's dist.stop_at_criterion
-    (truav-eval's own judgement, read as deploy/verdict.py reads it)."""
-    return stats.test_verdict(summary)[0]
+def criterion_met(summary, crit):
+    """The stop as truav's learner applies it: the verdict truav.evaluate wrote into the summary
+    under the config's dist.stop_at_criterion (truav-eval's own judgement, read as deploy/verdict.py
+    reads it), and success at least at its stop_success_rate (the stop's margin over the
+    criterion, 0 when none)."""
+    return (stats.test_verdict(summary)[0]
+            and summary["success_rate"] >= float(crit.get("stop_success_rate", 0)) - 1e-12)
 
 
 class Controller:
@@ -279,7 +282,7 @@ def train(config, out, seconds=0.0, iterations=0, threads=0, test_episodes=1000,
             c0 = time.perf_counter()
             summary = truav.evaluate(Controller(agent, norm), config, episodes=int(crit["episodes"]),
                                      seed=int(crit["seed"]), batch=250)
-            met = criterion_met(summary)
+            met = criterion_met(summary, crit)
             wall = time.perf_counter() - t0
             vw.writerow([it, f"{wall:.3f}", f"{time.perf_counter() - c0:.3f}",
                          f"{summary['success_rate']:.4f}", int(met)])

@@ -1,5 +1,6 @@
 #include "learner/criterion.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -12,7 +13,9 @@ namespace truav::learner {
 
 CriterionCheck::CriterionCheck(const sim::SimParams& params,
                                const config::StopAtCriterion& criterion)
-    : params_(params), criterion_(criterion) {}
+    : params_(params), criterion_(criterion), stop_(criterion) {
+  stop_.set_min_success_rate(std::max(criterion.min_success_rate(), criterion.stop_success_rate()));
+}
 
 CriterionResult CriterionCheck::Check(const policy::Policy& policy, int to_beat) const {
   const auto start = std::chrono::steady_clock::now();
@@ -24,8 +27,8 @@ CriterionResult CriterionCheck::Check(const policy::Policy& policy, int to_beat)
   o.batch = 256;
   // More failures than this and the success bound cannot hold any more; as many as `to_beat`
   // and the check cannot beat that one either.
-  const int allowed_failures = static_cast<int>(
-      std::floor((1.0 - criterion_.min_success_rate()) * criterion_.episodes() + 1e-9));
+  const int allowed_failures =
+      static_cast<int>(std::floor((1.0 - stop_.min_success_rate()) * stop_.episodes() + 1e-9));
   o.stop_early = [allowed_failures, to_beat](int done, int successes) {
     const int failures = done - successes;
     return failures > allowed_failures && (to_beat < 0 || failures >= to_beat);
@@ -43,7 +46,7 @@ CriterionResult CriterionCheck::Check(const policy::Policy& policy, int to_beat)
   r.mean_abs_final_angle_deg = {sum.final_roll_deg().mean_abs(), sum.final_pitch_deg().mean_abs(),
                                 sum.final_yaw_deg().mean_abs()};
   r.mean_final_speed_m_s = sum.final_speed_m_s().mean();
-  r.met = !r.gave_up_early && eval::JudgeCriterion(sum, criterion_).met();
+  r.met = !r.gave_up_early && eval::JudgeCriterion(sum, stop_).met();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

@@ -26,7 +26,8 @@ struct CriterionResult {
 class CriterionCheck {
  public:
   // `params`: the evaluation task (episodes of params.step_limit steps, Table 2's starts);
-  // `criterion` passed the dist rules.
+  // `criterion` passed the dist rules. The check applies the stop's success bar,
+  // max(min_success_rate, stop_success_rate), with the criterion's angle and speed bounds.
   CriterionCheck(const sim::SimParams& params, const config::StopAtCriterion& criterion);
 
   // The check gives up as soon as the criterion cannot hold any more and, with `to_beat` >= 0,
@@ -39,6 +40,7 @@ class CriterionCheck {
  private:
   sim::SimParams params_;
   config::StopAtCriterion criterion_;
+  config::StopAtCriterion stop_;  // criterion_ with the stop's success bar
 };
 
 }  // namespace truav::learner

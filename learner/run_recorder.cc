@@ -99,11 +99,11 @@ Status RunRecorder::Criterion(const config::StopAtCriterion& c, const CheckRecor
       "  \"validation\": {},\n"
       "  \"best\": {},\n"
       "  \"criterion\": {{\"min_success_rate\": {}, \"max_mean_abs_angle_deg\": {}, "
-      "\"min_mean_speed_m_s\": {}, \"max_mean_speed_m_s\": {}}}\n}}\n",
+      "\"min_mean_speed_m_s\": {}, \"max_mean_speed_m_s\": {}, \"stop_success_rate\": {}}}\n}}\n",
       check.r.met, check.iteration, check.env_steps, Json(check.wall_s, 3),
       Json(check.training_s, 3), resumed, Json(check_s, 3), ValidationJson(c, check.r), best_json,
       c.min_success_rate(), c.max_mean_abs_angle_deg(), c.min_mean_speed_m_s(),
-      c.max_mean_speed_m_s());
+      c.max_mean_speed_m_s(), std::max(c.min_success_rate(), c.stop_success_rate()));
   return WriteFileAtomically((fs::path(run_dir_) / "criterion.json").string(), json);
 }
 

@@ -304,6 +304,8 @@ const std::vector<Row>& Rows() {
       {"dist.run_tag", "\"\"", "\"_\""},
       {"dist.stop_at_criterion.every_iterations", "-1", "0"},
       {"dist.stop_at_criterion.every_iterations", "1000000001", "1000000000"},
+      {"dist.stop_at_criterion.stop_success_rate", "-0.01", "0"},
+      {"dist.stop_at_criterion.stop_success_rate", "1.01", "1"},
       {"dist.stop_at_criterion.episodes", "0", "1"},
       {"dist.stop_at_criterion.episodes", "1000001", "1000000"},
       {"dist.stop_at_criterion.seed", "0", "1"},

@@ -322,6 +322,7 @@ TEST_F(ConfigFiles, AKeptVersion1RunConfigLoadsWithTheDefaultsOfLaterFields) {
   RunConfig as_written;
   ASSERT_TRUE(google::protobuf::TextFormat::ParseFromString(text, &as_written));
   testing::SetLaterLearnDefaults(as_written.mutable_learn());
+  testing::SetLaterDistDefaults(as_written.mutable_dist());
   as_written.set_format_version(kConfigFormatVersion);
   EXPECT_EQ(c.value().SerializeAsString(), as_written.SerializeAsString());
   EXPECT_EQ(c.value().dist().run_tag(), "run_b82eb94426a7");
@@ -557,8 +558,9 @@ int ClearDefaulted(google::protobuf::Message* m) {
 // Every default parses and passes the rules: the config of every section and every disturbance
 // part (configs/robust_full.pbtxt), each defaulted field left out, upgrades to a valid config whose
 // fields hold the schema's defaults. robust_full bases default.pbtxt, which sets
-// learn.hard_start_fraction and hard_start_max_replays (schema defaults 0 and 3): they are reset
-// first, so that every defaulted field holds its default.
+// learn.hard_start_fraction and hard_start_max_replays and dist.stop_at_criterion.stop_success_rate
+// (schema defaults 0, 3 and 0): they are reset first, so that every defaulted field holds its
+// default.
 TEST(ConfigSchema, EveryDefaultParsesAndPassesTheRules) {
   auto loaded = LoadRunConfig("configs/robust_full.pbtxt", {"sim", "learn", "dist"});
   ASSERT_TRUE(loaded.ok()) << loaded.message();
@@ -566,6 +568,7 @@ TEST(ConfigSchema, EveryDefaultParsesAndPassesTheRules) {
   ASSERT_TRUE(full.sim().disturbances().has_randomisation());
   full.mutable_learn()->set_hard_start_fraction(0);
   full.mutable_learn()->set_hard_start_max_replays(3);
+  full.mutable_dist()->mutable_stop_at_criterion()->set_stop_success_rate(0);
   RunConfig cleared = full;
   ASSERT_GE(ClearDefaulted(&cleared), 1);
   EXPECT_FALSE(ValidateRunConfig(cleared, {"sim", "learn", "dist"}, "cleared").ok());

@@ -1,7 +1,8 @@
-// The schema defaults of the learn fields added since config format version 1, written out by
-// hand: what a kept version 1 file must read as (tests of the format upgrades).
+// The schema defaults of the learn and dist fields added since config format version 1, written out
+// by hand: what a kept version 1 file must read as (tests of the format upgrades).
 #pragma once
 
+#include "truav/dist.pb.h"
 #include "truav/learn.pb.h"
 
 namespace truav::testing {
@@ -24,6 +25,11 @@ inline void SetLaterLearnDefaults(config::LearnConfig* l) {
   l->set_desired_kl(0);
   l->set_learning_rate_min(1e-5);
   l->set_learning_rate_max(1e-2);
+}
+
+// The same for the dist fields added since version 1 (in a file that has their message).
+inline void SetLaterDistDefaults(config::DistConfig* d) {
+  if (d->has_stop_at_criterion()) d->mutable_stop_at_criterion()->set_stop_success_rate(0);
 }
 
 }  // namespace truav::testing

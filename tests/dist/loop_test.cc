@@ -1079,6 +1079,7 @@ TEST(CriterionCheckTest, GivesUpOnlyWhenItCanNeitherMeetTheCriterionNorBeatTheBe
   k.set_episodes(40);
   k.set_seed(5);
   k.set_min_success_rate(0.9);  // at most 4 failures
+  k.set_stop_success_rate(0);   // no margin of the stop's own
   learner::CriterionCheck check(sim::MakeParams(c.sim()), k);
   learner::Learner l(c.learn());  // untrained: fails every start
   const learner::CriterionResult plain = check.Check(l.policy());
@@ -1093,6 +1094,17 @@ TEST(CriterionCheckTest, GivesUpOnlyWhenItCanNeitherMeetTheCriterionNorBeatTheBe
   EXPECT_EQ(full.episodes, 40);
   EXPECT_EQ(full.failures, 40);
   EXPECT_EQ(full.success_rate, 0);
+  // The stop's own bar, above the criterion's: at most 2 failures, so the check gives up at the
+  // third; a stop bar below the criterion's changes nothing.
+  k.set_stop_success_rate(0.95);
+  const learner::CriterionResult stricter =
+      learner::CriterionCheck(sim::MakeParams(c.sim()), k).Check(l.policy());
+  EXPECT_TRUE(stricter.gave_up_early);
+  EXPECT_EQ(stricter.episodes, 3);
+  EXPECT_EQ(learner::CriterionCheck(sim::MakeParams(c.sim()), k).criterion().min_success_rate(),
+            0.9);
+  k.set_stop_success_rate(0.5);
+  EXPECT_EQ(learner::CriterionCheck(sim::MakeParams(c.sim()), k).Check(l.policy()).episodes, 5);
 }
 
 }  // namespace

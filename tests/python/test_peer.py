@@ -35,18 +35,24 @@ class GaeTest(unittest.TestCase):
 
 class CriterionTest(unittest.TestCase):
     """The peer stops on the verdict truav-eval's judgement wrote into the summary, not on a rule
-    of its own."""
+    of its own, with the stop's margin (stop_success_rate) as truav's learner applies it."""
 
-    def summary(self, met):
-        return {"success_rate": 0.995, "criterion": {
+    def summary(self, met, success=0.995):
+        return {"success_rate": success, "criterion": {
             "met": met, "min_success_rate": 0.99, "max_mean_abs_angle_deg": 1.5,
             "min_mean_speed_m_s": 9, "max_mean_speed_m_s": 11}}
 
     def test_reads_the_verdict(self):
-        self.assertTrue(torch_ppo.criterion_met(self.summary(True)))
-        self.assertFalse(torch_ppo.criterion_met(self.summary(False)))
+        self.assertTrue(torch_ppo.criterion_met(self.summary(True), {}))
+        self.assertFalse(torch_ppo.criterion_met(self.summary(False), {}))
         with self.assertRaises(KeyError):  # a summary of a config without a dist section
-            torch_ppo.criterion_met({"success_rate": 1.0})
+            torch_ppo.criterion_met({"success_rate": 1.0}, {})
+
+    def test_applies_the_stops_margin(self):
+        crit = {"stop_success_rate": 0.996}
+        self.assertFalse(torch_ppo.criterion_met(self.summary(True, 0.995), crit))
+        self.assertTrue(torch_ppo.criterion_met(self.summary(True, 0.996), crit))
+        self.assertFalse(torch_ppo.criterion_met(self.summary(False, 0.999), crit))
 
 
 class SmokeTest(unittest.TestCase):
