@@ -105,8 +105,6 @@ StatusOr<ImitationStats> WarmStartByImitation(const config::RunConfig& run, Lear
     all.actions.insert(all.actions.end(), d.actions.begin(), d.actions.end());
     all.returns.insert(all.returns.end(), d.returns.begin(), d.returns.end());
     all.lengths.insert(all.lengths.end(), d.lengths.begin(), d.lengths.end());
-    all.episodes += d.episodes;
-    all.survived += d.survived;
     s = learner->Imitate(all, d.rows(), l.imitation_epochs(), l.imitation_minibatch_rows(),
                          l.imitation_learning_rate());
     if (!s.ok()) return s.status().WithPrefix("warm start by imitation");

@@ -156,6 +156,7 @@ TEST(Imitate, FitsTheMeanAndTheValueAndLeavesPpoStateAlone) {
 TEST(Imitate, RefusesWhatItCannotFit) {
   Learner l(SmallPaperLearn());
   const Demonstrations d = FlyPid(Params(), 2, 3, 0.99);
+  const std::vector<float> before = l.policy().params();
   auto refused = [&](const Demonstrations& x, int new_rows, const std::string& what) {
     StatusOr<ImitationStats> s = l.Imitate(x, new_rows, 1, 64, 1e-3);
     ASSERT_FALSE(s.ok()) << what;
@@ -169,7 +170,6 @@ TEST(Imitate, RefusesWhatItCannotFit) {
   bad = d;
   bad.actions.pop_back();
   refused(bad, d.rows(), "action values");
-  const std::vector<float> before = l.policy().params();
   EXPECT_EQ(l.policy().params(), before);  // nothing refused changed the learner
 
   // A learner past iteration 0 is not a new one.
