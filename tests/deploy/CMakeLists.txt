@@ -4,7 +4,7 @@
 # first (cmake --build build --target truav-config truav-eval truav-launch).
 set(TRUAV_PYTHON /usr/bin/python3)
 foreach(module test_stats test_claims test_plan test_evaldata test_tools test_driver test_report
-       test_configure test_verdict test_cases)
+       test_configure test_verdict test_cases test_ceilings)
   add_test(NAME DeployPython.${module}
            COMMAND ${TRUAV_PYTHON} -m unittest -v ${module}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

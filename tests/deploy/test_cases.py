@@ -36,9 +36,32 @@ class BarTest(unittest.TestCase):
     def test_names_are_unique_and_configs_exist(self):
         names = [c.name for c in CASES]
         self.assertEqual(len(names), len(set(names)))
-        self.assertEqual(names[:3], ["nominal", "mass_0.7", "mass_1.3"])
+        self.assertEqual(names[:4], ["nominal", "mass_0.7", "mass_1.1", "mass_1.3"])
         for c in CASES:
             self.assertTrue(os.path.isfile(os.path.join(ROOT, c.config)), c.config)
+
+
+class CeilingBarTest(unittest.TestCase):
+    def test_how_each_case_is_measured(self):
+        by = {c.name: c.ceiling_by for c in CASES}
+        for name in ("turbulence_light", "turbulence_moderate", "sensor_noise", "motor_70"):
+            self.assertEqual(by.pop(name), cases.MPC, name)
+        self.assertEqual(set(by.values()), {cases.SEARCH})
+
+    def test_a_full_ceiling_keeps_the_bar_and_a_lower_one_asks_for_its_margin(self):
+        mass = case("mass_1.3")
+        self.assertTrue(mass.meets_ceiling_bar(0.95, [2.9, 1, 1], 0.99))
+        self.assertFalse(mass.meets_ceiling_bar(0.949, [1, 1, 1], 0.99))
+        self.assertFalse(mass.meets_ceiling_bar(0.99, [3.0, 1, 1], 1.0))
+        # Below 99 %: within 5 points of the ceiling, whatever the angles.
+        self.assertTrue(mass.meets_ceiling_bar(0.764, [4, 4, 4], 0.814))
+        self.assertFalse(mass.meets_ceiling_bar(0.763, [1, 1, 1], 0.814))
+        self.assertEqual(mass.ceiling_bar_text(0.814), ">= 76.4 % (ceiling - 5)")
+        self.assertEqual(mass.ceiling_bar_text(0.995), ">= 95 %, < 3 deg")
+        # The nominal task needs its 99 % whatever its ceiling.
+        nominal = case("nominal")
+        self.assertFalse(nominal.meets_ceiling_bar(0.96, [1, 1, 1], 0.97))
+        self.assertTrue(nominal.meets_ceiling_bar(0.99, [1, 1, 1], 0.97))
 
 
 class ShellLinesTest(unittest.TestCase):
@@ -52,10 +75,11 @@ class ShellLinesTest(unittest.TestCase):
         self.assertEqual(lines[-1], "motor_70|configs/cases/motor_70.pbtxt|")
 
 
-def summary(success, angle):
+def summary(success, angle, seed=0, episodes=1000):
     stat = {"mean": angle, "mean_abs": angle}
     return {"success_rate": success, "final_roll_deg": stat, "final_pitch_deg": stat,
-            "final_yaw_deg": stat, "final_speed_m_s": {"mean": 10.0}}
+            "final_yaw_deg": stat, "final_speed_m_s": {"mean": 10.0}, "seed": str(seed),
+            "episodes": episodes}
 
 
 class TableTest(unittest.TestCase):
@@ -73,9 +97,59 @@ class TableTest(unittest.TestCase):
                                    "(>= 99 %, < 3 deg) |")
         self.assertEqual(lines[3], "| mass_0.7 | 98.0 % | 1.00 / 1.00 / 1.00 | 10.00 | met "
                                    "(>= 95 %, < 3 deg) |")
-        self.assertEqual(lines[4], "| mass_1.3 | missing | | | |")
+        self.assertEqual(lines[4], "| mass_1.1 | missing | | | |")
         self.assertEqual(len(lines), 2 + len(CASES) + 2)
         self.assertEqual(lines[-1], "2 of 3 cases meet their bar.")
+
+
+class CeilingTableTest(unittest.TestCase):
+    def write(self, out, rows, seed=0):
+        for c, s in rows:
+            os.makedirs(os.path.join(out, c))
+            with open(os.path.join(out, c, "summary.json"), "w") as f:
+                json.dump(summary(s, 1.0), f)
+        path = os.path.join(out, "ceilings.json")
+        with open(path, "w") as f:
+            json.dump({"seed": seed, "episodes": 1000, "cases": {
+                "nominal": {"ceiling": 1.0}, "mass_1.3": {"ceiling": 0.814},
+                "motor_70": {"ceiling": 0.97}}}, f)
+        return path
+
+    def test_each_case_is_judged_against_its_ceiling(self):
+        with tempfile.TemporaryDirectory() as out:
+            path = self.write(out, (("nominal", 0.99), ("mass_1.3", 0.77), ("motor_70", 0.91),
+                                    ("mass_0.7", 1.0)))
+            text = io.StringIO()
+            with contextlib.redirect_stdout(text):
+                robustness_table.main(out, path)
+        lines = text.getvalue().splitlines()
+        self.assertEqual(lines[0], "| case | ceiling | success | mean abs final roll / pitch / yaw "
+                                   "(deg) | final speed (m/s) | bar |")
+        self.assertEqual(lines[2], "| nominal | 100.0 % | 99.0 % | 1.00 / 1.00 / 1.00 | 10.00 | "
+                                   "met (>= 99 %, < 3 deg) |")
+        self.assertIn("| mass_0.7 | missing | 100.0 % | 1.00 / 1.00 / 1.00 | 10.00 | not met "
+                      "(no ceiling) |", lines)
+        self.assertIn("| mass_1.3 | 81.4 % | 77.0 % | 1.00 / 1.00 / 1.00 | 10.00 | met "
+                      "(>= 76.4 % (ceiling - 5)) |", lines)
+        self.assertIn("| motor_70 | 97.0 % | 91.0 % | 1.00 / 1.00 / 1.00 | 10.00 | not met "
+                      "(>= 92.0 % (ceiling - 5)) |", lines)
+        self.assertEqual(lines[-1], "2 of 4 cases meet their bar.")
+
+    def test_ceilings_of_another_seed_are_refused(self):
+        with tempfile.TemporaryDirectory() as out:
+            path = self.write(out, (("nominal", 0.99),), seed=5)
+            with self.assertRaisesRegex(ValueError, "seed 0 and 1000 episodes, but the ceilings "
+                                                    ".* are of seed 5"):
+                with contextlib.redirect_stdout(io.StringIO()):
+                    robustness_table.main(out, path)
+
+    def test_a_file_that_is_not_ceilings_is_refused(self):
+        with tempfile.TemporaryDirectory() as out:
+            path = os.path.join(out, "ceilings.json")
+            with open(path, "w") as f:
+                f.write("{\"cases\": 3}")
+            with self.assertRaisesRegex(ValueError, "not a ceilings.json"):
+                robustness_table.main(out, path)
 
 
 class SweepTest(unittest.TestCase):
