@@ -13,8 +13,8 @@ Usage (PYTHONPATH=deploy, as deploy/ceilings.sh runs it):
   python3 -m robustness_ceilings OUT_DIR --policy FILE [--seed N] [--episodes N] [--jobs N]
       [--case NAME]... [--build-dir DIR]
 Writes OUT_DIR/<case>/search/ (feasibility.csv, sequences.csv) or OUT_DIR/<case>/mpc/ (truav-eval's
-files), and OUT_DIR/ceilings.json with every finished case; resumable: a finished case is read
-back, not measured again.
+files), and OUT_DIR/ceilings.json, rewritten as each case finishes; resumable: a case in
+ceilings.json is read back, not measured again.
 """
 import argparse
 import concurrent.futures
@@ -27,7 +27,7 @@ import sys
 import time
 
 from truavlib import tools
-from truavlib.cases import CASES, MPC, SEARCH
+from truavlib.cases import CASES, MPC, SEARCH, bar_values
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
@@ -38,7 +38,8 @@ class CeilingError(Exception):
 
 def search_result(out, episodes):
     """The ceiling of a finished feasibility search in `out` over `episodes` starts."""
-    rows = list(csv.DictReader(open(out / "feasibility.csv", newline="")))
+    with open(out / "feasibility.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
     try:
         failed = [int(r["episode"]) for r in rows]
         saved = [int(r["episode"]) for r in rows if r["saved"] == "1"]
@@ -54,10 +55,8 @@ def search_result(out, episodes):
 
 
 def mpc_result(out):
-    s = json.loads((out / "summary.json").read_text())
-    angles = [s[k]["mean_abs"] for k in ("final_roll_deg", "final_pitch_deg", "final_yaw_deg")]
-    return {"ceiling": s["success_rate"], "by": MPC, "angles_deg": angles,
-            "episodes": s.get("episodes")}
+    success, angles = bar_values(json.loads((out / "summary.json").read_text()))
+    return {"ceiling": success, "by": MPC, "angles_deg": angles}
 
 
 def command(case, a, out):
@@ -76,17 +75,6 @@ def command(case, a, out):
     raise CeilingError(f"case {case.name}: no way to measure a ceiling by {case.ceiling_by!r}")
 
 
-def finished(case, d, episodes):
-    """The case's result if `d` holds a finished measurement of it, else None."""
-    done = d / ".finished"
-    if not done.exists():
-        return None
-    if done.read_text().strip() != str(episodes):
-        raise CeilingError(f"{d}: measured on {done.read_text().strip()} episodes, not "
-                           f"{episodes}: give another OUT_DIR")
-    return search_result(d, episodes) if case.ceiling_by == SEARCH else mpc_result(d)
-
-
 def measure(case, a, out):
     cmd, d = command(case, a, out)
     start = time.monotonic()
@@ -94,8 +82,7 @@ def measure(case, a, out):
     if r.returncode != 0:
         raise CeilingError(f"case {case.name}: {' '.join(cmd)} failed ({r.returncode}): "
                            f"{r.stderr.strip()}")
-    (d / ".finished").write_text(f"{a.episodes}\n")
-    result = finished(case, d, a.episodes)
+    result = search_result(d, a.episodes) if case.ceiling_by == SEARCH else mpc_result(d)
     result["seconds"] = time.monotonic() - start
     return result
 
@@ -142,13 +129,7 @@ def main(argv=None):
                                    f"{old.get('episodes')} episodes, not {a.seed} and "
                                    f"{a.episodes}: give another OUT_DIR")
             results.update(old.get("cases", {}))
-        todo = []
-        for c in chosen:
-            r = finished(c, command(c, a, out)[1], a.episodes)
-            if r is not None:
-                results.setdefault(c.name, r)
-            else:
-                todo.append(c)
+        todo = [c for c in chosen if c.name not in results]
         print(f"[ceilings] {len(chosen) - len(todo)} of {len(chosen)} cases measured before; "
               f"{len(todo)} to measure, {a.jobs} at a time", file=sys.stderr, flush=True)
         with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:

@@ -23,7 +23,8 @@ import subprocess
 import sys
 
 from truavlib import tools
-from truavlib.cases import CASE_MIN_SUCCESS, CASES, MAX_MEAN_ABS_ANGLE_DEG, TILT_SCHEDULES, bar_text
+from truavlib.cases import (CASE_MIN_SUCCESS, CASES, MAX_MEAN_ABS_ANGLE_DEG, TILT_SCHEDULES,
+                            bar_text, bar_values)
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 EVAL = None  # truav-eval of --build-dir, set by main()
@@ -113,9 +114,7 @@ def run_point(out, sweep, value, name, args, episodes, seed):
 
 
 def row(summary):
-    angles = [summary[k]["mean_abs"] for k in ("final_roll_deg", "final_pitch_deg",
-                                               "final_yaw_deg")]
-    return summary["success_rate"], angles, summary["final_speed_m_s"]["mean"]
+    return (*bar_values(summary), summary["final_speed_m_s"]["mean"])
 
 
 def main():

@@ -9,7 +9,7 @@ import json
 import pathlib
 import sys
 
-from truavlib.cases import CASES, MAX_MEAN_ABS_ANGLE_DEG
+from truavlib.cases import CASES, MAX_MEAN_ABS_ANGLE_DEG, bar_values
 
 
 def read_ceilings(path):
@@ -52,9 +52,7 @@ def main(out_dir, ceilings_path=None):
             raise ValueError(f"{path}: seed {s['seed']} and {s['episodes']} episodes, but the "
                              f"ceilings {ceilings_path} are of seed {ceiling_seed} and "
                              f"{ceiling_episodes} episodes")
-        success = s["success_rate"]
-        angles = [s[k]["mean_abs"]
-                  for k in ("final_roll_deg", "final_pitch_deg", "final_yaw_deg")]
+        success, angles = bar_values(s)
         speed = s["final_speed_m_s"]["mean"]
         if ceilings is None:
             ok = case.meets(success, angles)

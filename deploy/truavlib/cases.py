@@ -52,19 +52,30 @@ class Case:
         """The bar: success >= min_success and every mean |final angle| < the bound."""
         return success_rate >= self.min_success and max(angles_deg) < MAX_MEAN_ABS_ANGLE_DEG
 
+    def _full_bar(self, ceiling):
+        """Whether the case is held to meets() against `ceiling`: a ceiling of at least
+        CEILING_FULL, and always for the nominal task."""
+        return ceiling >= CEILING_FULL or self.min_success > CASE_MIN_SUCCESS
+
     def meets_ceiling_bar(self, success_rate, angles_deg, ceiling):
-        """The bar held to the case's ceiling: the bar of meets() where the ceiling is at least
-        CEILING_FULL (and always for the nominal task), otherwise a success at least the ceiling
-        less CEILING_MARGIN."""
-        if ceiling >= CEILING_FULL or self.min_success > CASE_MIN_SUCCESS:
+        """The bar held to the case's ceiling: the bar of meets() where _full_bar, otherwise a
+        success at least the ceiling less CEILING_MARGIN."""
+        if self._full_bar(ceiling):
             return self.meets(success_rate, angles_deg)
         return success_rate >= ceiling - CEILING_MARGIN - 1e-12
 
     def ceiling_bar_text(self, ceiling):
         """What meets_ceiling_bar asks of this case, in words."""
-        if ceiling >= CEILING_FULL or self.min_success > CASE_MIN_SUCCESS:
+        if self._full_bar(ceiling):
             return f">= {100 * self.min_success:g} %, < {MAX_MEAN_ABS_ANGLE_DEG:g} deg"
         return f">= {100 * (ceiling - CEILING_MARGIN):.1f} % (ceiling - {100 * CEILING_MARGIN:g})"
+
+
+def bar_values(summary):
+    """What the bar judges in a truav-eval summary.json (parsed): the success rate and the three
+    mean |final angle| (roll, pitch, yaw) in deg."""
+    return summary["success_rate"], [summary[k]["mean_abs"] for k in
+                                     ("final_roll_deg", "final_pitch_deg", "final_yaw_deg")]
 
 
 def _cases():
