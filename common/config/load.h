@@ -24,7 +24,7 @@ namespace truav::config {
 // section (control.proto), the hard starts and the start curriculum (learn.hard_start_*,
 // learn.start_curriculum_*) and the KL-adaptive learning rate (learn.desired_kl,
 // learning_rate_min, learning_rate_max).
-inline constexpr uint32_t kConfigFormatVersion = 3;
+inline constexpr uint32_t kConfigFormatVersion = 4;
 
 // Reads a RunConfig from a text-format file, following its `base` chain (paths relative to the
 // file that names them), and validates it. On failure the message names the file, the line and

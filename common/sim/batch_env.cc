@@ -37,12 +37,11 @@ BatchEnv::BatchEnv(const SimParams& params, const Options& options)
   const size_t len = static_cast<size_t>(p_.step_limit) * halves + 1;
   tilt_len_ = len;
   tilt_offset_.assign(cap_, 0);
-  // With random schedules, the tables of Eq. 12's four in the order of EpisodeDraw's index.
+  // With random schedules, the tables of Eq. 12's four in the order of their index.
   const std::vector<config::TiltSchedule> schedules =
-      dist_.random_tilt()
-          ? std::vector<config::TiltSchedule>{config::TILT_LINEAR, config::TILT_POWER,
-                                              config::TILT_SINE, config::TILT_QUADRATIC}
-          : std::vector<config::TiltSchedule>{p_.tilt_schedule};
+      dist_.random_tilt() ? std::vector<config::TiltSchedule>(kRandomTiltSchedules.begin(),
+                                                              kRandomTiltSchedules.end())
+                          : std::vector<config::TiltSchedule>{p_.tilt_schedule};
   tilt_.resize(len * schedules.size());
   tilt_sin_.resize(tilt_.size());
   tilt_cos_.resize(tilt_.size());

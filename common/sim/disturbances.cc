@@ -191,6 +191,11 @@ Disturbances::Disturbances(const SimParams& p, int lanes)
   failure_step_.assign(n, 0);
   failure_eff_.assign(n, 1.0);
   gust_.assign(n, 0);
+  nominal_episode_.assign(n, 0);
+  nominal_fraction_ = d_.nominal_episode_fraction();
+  for (size_t k = 0; k < kRandomTiltSchedules.size(); ++k) {
+    if (kRandomTiltSchedules[k] == p_.tilt_schedule) nominal_tilt_index_ = static_cast<int>(k);
+  }
   gust_start_.assign(n, 0);
   gust_duration_.assign(n, 1);
   gust_amp_.assign(n, 0);
@@ -206,26 +211,41 @@ Disturbances::Disturbances(const SimParams& p, int lanes)
   delay_line_.assign(static_cast<size_t>(delay_ + 1) * kObsDim * n, 0);
   delay_head_.assign(n, 0);
   // Nominal per-lane fields: what a lane keeps where no part draws it, and for padding lanes.
+  for (int i = 0; i < lanes; ++i) SetNominalLane(i);
+}
+
+void Disturbances::SetNominalLane(int i) {
   const std::array<double, 12> aero = NominalAero(p_.aero);
-  for (int i = 0; i < lanes; ++i) {
-    at(kInvMass, i) = nominal_.inv_mass[0];
-    at(kMg, i) = nominal_.mg[0];
-    for (int k = 0; k < 9; ++k) {
-      at(kJ + k, i) = nominal_.J[k / 3][k % 3][0];
-      at(kJi + k, i) = nominal_.Ji[k / 3][k % 3][0];
-    }
-    at(kLx, i) = p_.lx_m;
-    at(kLy, i) = p_.ly_m;
-    for (int k = 0; k < 12; ++k) at(kAero + k, i) = aero[k];
-    for (int m = 0; m < 4; ++m) {
-      at(kInvTau + m, i) = nominal_.inv_tau[m][0];
-      at(kGain + m, i) = 1.0;
-      at(kTau + m, i) = p_.motor_tau_s;
-    }
+  at(kInvMass, i) = nominal_.inv_mass[0];
+  at(kMg, i) = nominal_.mg[0];
+  for (int k = 0; k < 9; ++k) {
+    at(kJ + k, i) = nominal_.J[k / 3][k % 3][0];
+    at(kJi + k, i) = nominal_.Ji[k / 3][k % 3][0];
   }
+  at(kLx, i) = p_.lx_m;
+  at(kLy, i) = p_.ly_m;
+  for (int k = 0; k < 3; ++k) at(kCg + k, i) = 0.0;
+  for (int k = 0; k < 12; ++k) at(kAero + k, i) = aero[k];
+  for (int m = 0; m < 4; ++m) {
+    at(kInvTau + m, i) = nominal_.inv_tau[m][0];
+    at(kGain + m, i) = 1.0;
+    at(kTau + m, i) = p_.motor_tau_s;
+  }
+  mass_[i] = p_.mass_kg;
 }
 
 void Disturbances::Reset(int i, uint64_t seed, uint64_t episode_id) {
+  nominal_episode_[i] =
+      nominal_fraction_ > 0 &&
+      random::EpisodeRng(seed, episode_id, kStreamNominal).Uniform01() < nominal_fraction_;
+  if (nominal_episode_[i]) {
+    SetNominalLane(i);
+    tilt_index_[i] = nominal_tilt_index_;
+    failed_motor_[i] = -1;
+    gust_[i] = 0;
+    std::fill_n(&bias_[static_cast<size_t>(i) * kObsDim], kObsDim, 0.0);
+    return;
+  }
   const double episode_s = p_.step_limit * p_.dt_s;
   const std::array<double, 12> aero = NominalAero(p_.aero);
   // Randomisation: always every draw, in this order, so that ranges do not shift the streams.
@@ -359,7 +379,7 @@ const Model<Packet>& Disturbances::PacketModel(int base, const int* step, const 
     const int i = base + l;
     if (!active[l]) continue;
     double w[3] = {p_.wind_W_m_s.x(), p_.wind_W_m_s.y(), p_.wind_W_m_s.z()};
-    if (turbulence_) {
+    if (turbulence_ && !nominal_episode_[i]) {
       // The air of this step is the filter's current output; then the filter moves on.
       double* x = &turb_[5 * static_cast<size_t>(i)];
       const DrydenAxis* a = dryden_.axis;
@@ -397,7 +417,10 @@ void Disturbances::Commands(int base, const int* step, const std::array<Packet, 
   if (act.throttle_levels() > 0) {
     const double levels = act.throttle_levels() - 1;
     for (int m = 0; m < kActDim; ++m) {
-      (*cmd)[m] = ((a[m] + 1.0) * (0.5 * levels)).round() * (p_.max_thrust_n / levels);
+      const Packet q = ((a[m] + 1.0) * (0.5 * levels)).round() * (p_.max_thrust_n / levels);
+      for (int l = 0; l < kLanes; ++l) {
+        if (!nominal_episode_[base + l]) (*cmd)[m][l] = q[l];
+      }
     }
   }
   if (act.thrust_scatter() > 0) {
@@ -416,7 +439,7 @@ void Disturbances::Commands(int base, const int* step, const std::array<Packet, 
 }
 
 void Disturbances::Observe(int i, double* obs, bool first) {
-  if (!observations_) return;
+  if (!observations_ || nominal_episode_[i]) return;
   double* line = &delay_line_[static_cast<size_t>(i) * (delay_ + 1) * kObsDim];
   int& head = delay_head_[i];
   if (first) {
@@ -462,9 +485,8 @@ EpisodeDraw Disturbances::draw(int i) const {
   e.gust_amplitude_m_s = e.gust ? gust_amp_[i] : 0.0;
   for (int k = 0; k < 3; ++k) e.gust_direction[k] = gust_dir_[k * n + i];
   for (int k = 0; k < kObsDim; ++k) e.obs_bias[k] = bias_[i * kObsDim + k];
-  static const config::TiltSchedule kSchedules[4] = {config::TILT_LINEAR, config::TILT_POWER,
-                                                     config::TILT_SINE, config::TILT_QUADRATIC};
-  e.tilt_schedule = random_tilt_ ? kSchedules[tilt_index_[i]] : p_.tilt_schedule;
+  e.tilt_schedule = random_tilt_ ? kRandomTiltSchedules[tilt_index_[i]] : p_.tilt_schedule;
+  e.nominal = nominal_episode_[i] != 0;
   return e;
 }
 

@@ -26,7 +26,13 @@ enum Stream : uint64_t {
   kStreamSensorBias = 4,
   kStreamTurbulence = 5,   // per step
   kStreamSensorNoise = 6,  // per step
+  kStreamNominal = 7,      // whether the episode is a nominal one (nominal_episode_fraction)
 };
+
+// The tilt schedules of Eq. 12 in the order of a random schedule's index
+// (Randomisation.random_tilt_schedule): Disturbances::tilt_index(i) indexes this table.
+inline constexpr std::array<config::TiltSchedule, 4> kRandomTiltSchedules = {
+    config::TILT_LINEAR, config::TILT_POWER, config::TILT_SINE, config::TILT_QUADRATIC};
 
 // One Dryden component sampled at the control step: x' = Phi x + L n (n ~ N(0, I)), y = c . x,
 // the exact discretisation of the shaping filter, scaled so that var(y) = sigma^2. `p0` is the
@@ -73,6 +79,7 @@ struct EpisodeDraw {
   std::array<double, 3> gust_direction{};
   std::array<double, kObsDim> obs_bias{};
   config::TiltSchedule tilt_schedule = config::TILT_SCHEDULE_UNSPECIFIED;
+  bool nominal = false;  // drew nothing (Disturbances.nominal_episode_fraction)
 };
 
 class Disturbances {
@@ -91,7 +98,8 @@ class Disturbances {
   // The hover thrust of lane i (N per motor) and its throttle action, for the episode's start.
   double hover_thrust_n(int i) const;
   double hover_action(int i) const;
-  // Which tilt table lane i follows (0..3 when random_tilt(), else 0).
+  // Which tilt table lane i follows (its index in kRandomTiltSchedules when random_tilt(), else
+  // 0).
   int tilt_index(int i) const { return random_tilt_ ? tilt_index_[i] : 0; }
 
   // The model of the packet at `base`, with the air's velocity for control step step[l] of each
@@ -126,6 +134,8 @@ class Disturbances {
     kFields = kTau + 4
   };
   double& at(int field, int i) { return lane_[static_cast<size_t>(field) * lanes_ + i]; }
+  // Lane i's per-lane fields as the nominal model has them.
+  void SetNominalLane(int i);
   double at(int field, int i) const { return lane_[static_cast<size_t>(field) * lanes_ + i]; }
 
   SimParams p_;
@@ -137,6 +147,10 @@ class Disturbances {
   Dryden dryden_;
   std::vector<double> lane_;  // kFields x lanes
   std::vector<int> tilt_index_;
+  int nominal_tilt_index_ = 0;  // sim.episode.tilt_schedule's index when random_tilt_
+  // Nominal episodes: their share, and which lanes run one.
+  double nominal_fraction_ = 0;
+  std::vector<uint8_t> nominal_episode_;
   std::vector<double> mass_;  // drawn take-off mass, for hover
   // Failure and gusts.
   std::vector<int> failed_motor_, failure_step_;

@@ -155,6 +155,8 @@ const std::vector<Row>& Rows() {
       {"sim.disturbances.turbulence.wind_speed_at_6m_m_s", "50.1", "50", kTurbulence},
       {"sim.disturbances.turbulence.wind_speed_at_6m_m_s", "-0.1", "0", kTurbulence},
       {"sim.disturbances.turbulence.wind_speed_at_6m_m_s", "1", "0", kTurbulenceModerate},
+      {"sim.disturbances.nominal_episode_fraction", "-0.01", "0", ""},
+      {"sim.disturbances.nominal_episode_fraction", "1.01", "1", ""},
       {"sim.disturbances.gusts.probability", "-0.01", "0", kGusts},
       {"sim.disturbances.gusts.probability", "1.01", "1", kGusts},
       {"sim.disturbances.gusts.amplitude_m_s", "50.1", "50", kGusts},
@@ -371,6 +373,8 @@ const RunConfig& Base() {
     EXPECT_TRUE(control.ok()) << control.message();
     RunConfig base = c.value();
     if (control.ok()) *base.mutable_control() = control.value();
+    // With a disturbances section as the loader fills one (its rows set a part each).
+    base.mutable_sim()->mutable_disturbances()->set_nominal_episode_fraction(0);
     return base;
   }();
   return base;

@@ -387,6 +387,70 @@ TEST(DisturbedEnv, SwitchingOnePartOnChangesNoOtherPartsDraws) {
   }
 }
 
+// A nominal episode (nominal_episode_fraction) flies as the simulation without disturbances flies
+// the same episode, and the other episodes draw what they draw without the share.
+TEST(DisturbedEnv, ANominalEpisodeFliesAsWithoutDisturbances) {
+  const std::string share = " nominal_episode_fraction: 0.4";
+  BatchEnv mixed(WithDisturbances(kAllOn + share), {.num_envs = 64, .seed = 11, .auto_reset = false});
+  BatchEnv all(WithDisturbances(kAllOn), {.num_envs = 64, .seed = 11, .auto_reset = false});
+  BatchEnv none(MakeParams(PaperConfig().sim()), {.num_envs = 64, .seed = 11, .auto_reset = false});
+  int nominal = 0;
+  for (int i = 0; i < 64; ++i) {
+    const EpisodeDraw m = mixed.draw(i), a = all.draw(i);
+    if (m.nominal) {
+      ++nominal;
+      EXPECT_EQ(m.mass_kg, none.draw(i).mass_kg) << i;
+      EXPECT_EQ(m.failed_motor, -1) << i;
+      EXPECT_FALSE(m.gust) << i;
+      EXPECT_EQ(m.tilt_schedule, config::TILT_LINEAR) << i;
+      for (double b : m.obs_bias) EXPECT_EQ(b, 0.0) << i;
+      EXPECT_EQ(mixed.state(i), none.state(i)) << i;  // the motors at the nominal hover thrust
+    } else {
+      EXPECT_EQ(m.mass_kg, a.mass_kg) << i;
+      EXPECT_EQ(m.failed_motor, a.failed_motor) << i;
+      EXPECT_EQ(m.failure_step, a.failure_step) << i;
+      EXPECT_EQ(m.gust, a.gust) << i;
+      EXPECT_EQ(m.obs_bias, a.obs_bias) << i;
+      EXPECT_EQ(m.tilt_schedule, a.tilt_schedule) << i;
+      EXPECT_EQ(mixed.state(i), all.state(i)) << i;
+    }
+  }
+  // A share of 0.4 of 64 episodes: 25.6 expected, 3.9 standard deviations either side.
+  EXPECT_GE(nominal, 10);
+  EXPECT_LE(nominal, 41);
+  std::vector<double> am = Hover(mixed), an = Hover(none), aa = Hover(all);
+  StepResult rm, rn, ra;
+  int compared = 0, differed = 0;
+  for (int t = 0; t < 200; ++t) {
+    for (int i = 0; i < 64; ++i) {
+      for (int m = 0; m < kActDim; ++m) {
+        const double v = 0.05 * std::sin(0.1 * t + m + i);
+        am[i * kActDim + m] = an[i * kActDim + m] = aa[i * kActDim + m] =
+            mixed.params().hover_action() + v;
+      }
+    }
+    mixed.Step(am.data(), &rm);
+    none.Step(an.data(), &rn);
+    all.Step(aa.data(), &ra);
+    for (int i = 0; i < 64; ++i) {
+      if (!mixed.draw(i).nominal) continue;
+      ASSERT_EQ(mixed.active(i), none.active(i)) << "step " << t << " instance " << i;
+      if (!mixed.active(i)) continue;
+      for (int k = 0; k < kObsDim; ++k) {
+        ASSERT_EQ(mixed.observations()[i * kObsDim + k], none.observations()[i * kObsDim + k])
+            << "step " << t << " instance " << i << " component " << k;
+      }
+      ASSERT_EQ(rm.reward[i], rn.reward[i]) << "step " << t << " instance " << i;
+      differed += all.active(i) &&
+                  all.observations()[i * kObsDim + 4] != mixed.observations()[i * kObsDim + 4];
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 20 * nominal);
+  // The same episodes without the share are disturbed: the comparison can tell.
+  EXPECT_GE(differed, compared / 4);
+}
+
 // Sensor noise: the observation minus the true one has the bias as its mean over an episode and
 // the noise's standard deviation; with a delay it is the true observation of k steps ago.
 TEST(DisturbedEnv, SensorNoiseHasItsBiasSpreadAndDelay) {
