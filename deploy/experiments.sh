@@ -19,10 +19,10 @@
 #   training  configs/compare/{proposed,standard,a2c,no_jitter,truav}.pbtxt x the seeds, each for
 #             default.pbtxt's dist.max_iterations (read with truav-config), as deploy/run.sh trains
 #             (the proposed runs keep their policy every dist.keep_policy_every_iterations); and
-#             configs/paper.pbtxt itself once, capped (of the paper's 8000 iterations)
+#             configs/paper.pbtxt itself once, to the paper's 8000 iterations (quick mode: 60)
 #   Fig. 5    training curves of every run; criterion: every kept policy of every proposed seed
 #             (deploy/criterion.py), the training time to the success bar
-#   Fig. 6    kept policies of proposed seed 1 and of the capped paper run
+#   Fig. 6    kept policies of proposed seed 1 and of the paper run
 #   Fig. 7-8, 13-15  every method and seed and the PID baseline, from the same initial states
 #   Fig. 9-12 mass, wheelbase and tilt-schedule sweeps of every seed's proposed policy
 #   robustness configs/default.pbtxt trained per seed and configs/robust.pbtxt fine-tuned from it

@@ -204,8 +204,10 @@ def config_section(ctx):
        "Table 3's: its learning rate of 1e-5 needs thousands of iterations (too slow for this machine). "
        "Every method gets the same hyperparameters; only the reward (standard, no_jitter) or the "
        "update rule (a2c) differs.")
-    md(f"- configs/paper.pbtxt itself (Table 3 exactly) is run once, seed 1, **capped at "
-       f"{P.paper_iterations} of the paper's 8000 iterations** (dist.max_iterations override; "
+    length = ("to the paper's 8000 iterations" if P.paper_iterations >= 8000 else
+              f"**capped at {P.paper_iterations} of the paper's 8000 iterations**")
+    md(f"- configs/paper.pbtxt itself (Table 3 exactly) is run once, seed 1, {length} "
+       "(dist.max_iterations; "
        "dist.envs_per_actor 80 so one actor fills a batch).")
     md("- Fig. 6 checkpoints and the time to the success bar: the proposed runs keep their policy "
        "every dist.keep_policy_every_iterations (train/<run>/policies/), in one uninterrupted run "
@@ -356,7 +358,7 @@ def fig5(ctx):
     axs[1, 1].plot(paper["iteration"], paper["episode_length_mean"], color="k", lw=1)
     for ax, t in zip(axs.flat, ["(a) mean return, compare/* (band: seed min-max)",
                                 "(b) mean episode length, compare/*",
-                                f"(a) mean return, paper.pbtxt (capped {P.paper_iterations})",
+                                f"(a) mean return, paper.pbtxt ({P.paper_iterations} iterations)",
                                 "(b) mean episode length, paper.pbtxt"]):
         ax.set_title(t, fontsize=9)
         ax.set_xlabel("iteration")
@@ -386,11 +388,15 @@ def fig5(ctx):
     if last >= at:
         i = int(np.searchsorted(paper["iteration"], at))
         share_at = float(paper["survival_rate"][max(0, i - 10):i + 1].mean())
+    at_max, held = stats.plateau(paper["iteration"], paper["return_mean"],
+                                 ctx.claims.param("fig5_paper_max_reward", "window"),
+                                 ctx.claims.param("fig5_paper_max_reward", "within"), share)
     ctx.judge("fig5", {
         "min_surviving_share": min(shares), "shares": str(['%.3f' % x for x in shares]),
         "first": ms(surv_it["proposed"]), "last_iteration": last, "share_at_iteration": share_at,
         "last_length": float(paper["episode_length_mean"][-1]),
-        "last_share": float(paper["survival_rate"][-1])})
+        "last_share": float(paper["survival_rate"][-1]),
+        "max_reward_iteration": at_max, "max_reward_held": held})
 
 
 def ckpt_table(ctx, group, run_label, ckpts, title, fname):

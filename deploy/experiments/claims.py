@@ -3,7 +3,7 @@ the params and rule texts of the sections (the kinds of claim and how each is ju
 truavlib/claims.py).
 """
 from truavlib.cases import TILT_SCHEDULES
-from truavlib.claims import Claims, Cond, Gate, NotTested, Section, Seeds, Threshold, group
+from truavlib.claims import Claims, Cond, Gate, Section, Seeds, Threshold, group
 from truavlib.stats import NOT_SUPPORTED, NOT_TESTED
 
 # The seed rule: a difference of seed means beyond this many standard errors decides.
@@ -54,13 +54,24 @@ CLAIMS = [
               "surviving share around iteration {iteration}: {share_at_iteration:.3f}",
               conditions=[Cond("share_at_iteration", ">=", "survive_bar")],
               requires=[Cond("last_iteration", ">=", "iteration")],
-              untested_evidence="the capped run stops at iteration {last_iteration}; mean episode "
+              untested_evidence="the run stops at iteration {last_iteration}; mean episode "
                                 "length there {last_length:.1f} of 200, surviving share "
                                 "{last_share:.3f}",
               params={"iteration": 1500}),
-    NotTested("fig5_paper_max_reward", "fig5", "Fig. 5",
-              "maximum reward reached after 5000 iterations (paper.pbtxt)",
-              "paper.pbtxt capped at {last_iteration} iterations"),
+    Threshold("fig5_paper_max_reward", "fig5", "Fig. 5",
+              "paper.pbtxt: the maximum reward is reached after 5000 iterations",
+              "the return's {window}-iteration running mean comes within {within_pct} % of its "
+              "range of its maximum at iteration {max_reward_iteration:.0f} and keeps "
+              "{max_reward_held:.2f} of its range over the last 10 % of iterations",
+              conditions=[Cond("max_reward_iteration", ">=", "earliest"),
+                          Cond("max_reward_iteration", "<=", "latest"),
+                          Cond("max_reward_held", ">=", "held")],
+              requires=[Cond("last_iteration", ">=", "length")],
+              untested_evidence="the run stops at iteration {last_iteration} of the paper's "
+                                "{length}",
+              # "after 5000 iterations": 5000 +- 20 %, within a run of the paper's length.
+              params={"window": 100, "within": 0.02, "earliest": 4000, "latest": 6000,
+                      "held": 0.9, "length": 8000}),
 
     Threshold("fig6_early_falls", "fig6", "Fig. 6",
               "early checkpoint (iteration {first_iteration}) cannot complete the transition",

@@ -80,7 +80,7 @@ def build(P):
     plan = Plan(P)
     s0 = P.seeds[0]
 
-    # Every method and seed for P.iterations, and configs/paper.pbtxt itself once, capped.
+    # Every method and seed for P.iterations, and configs/paper.pbtxt itself once.
     method = {}
     for m in P.methods:
         for seed in P.seeds:

@@ -140,6 +140,28 @@ def first_reaching(iterations, values, bar):
     return float("nan")
 
 
+def plateau(iterations, values, window, within, share=0.1):
+    """Where a noisy curve reaches its maximum: its running mean over `window` values, the first
+    iteration at which that mean comes within `within` of its range (max - min) of its maximum,
+    and how much of the range the mean of its last `share` of values keeps (1: at the maximum,
+    0: back at the minimum). (NaN, NaN) when there are fewer than `window` values or the range is
+    0."""
+    v = _floats(values)
+    if len(v) < window or window < 1:
+        return float("nan"), float("nan")
+    run, acc = [], sum(v[:window])
+    run.append(acc / window)
+    for k in range(window, len(v)):
+        acc += v[k] - v[k - window]
+        run.append(acc / window)
+    top, bottom = max(run), min(run)
+    if top == bottom:
+        return float("nan"), float("nan")
+    its = [float(x) for x in iterations][window - 1:]
+    reached = next(it for it, m in zip(its, run) if m >= top - within * (top - bottom))
+    return reached, (last_share(run, share) - bottom) / (top - bottom)
+
+
 def keep_last_per_iteration(iterations):
     """Row indices that keep the last row of every iteration, in iteration order (a resumed
     learner may have repeated iterations after its last checkpoint)."""

@@ -42,13 +42,30 @@ class ShippedTableTest(unittest.TestCase):
                   "last_share": 0.0}
         text, v, ev = self.c.judge_threshold(c, values)
         self.assertEqual(v, stats.NOT_TESTED)
-        self.assertEqual(ev, "the capped run stops at iteration 60; mean episode length there 81.4 "
-                             "of 200, surviving share 0.000")
+        self.assertEqual(ev, "the run stops at iteration 60; mean episode length there 81.4 of "
+                             "200, surviving share 0.000")
         values.update(last_iteration=2000, share_at_iteration=0.99)
         self.assertEqual(self.c.judge_threshold(c, values),
                          (text, stats.SUPPORTED, "surviving share around iteration 1500: 0.990"))
         values["share_at_iteration"] = 0.5
         self.assertEqual(self.c.judge_threshold(c, values)[1], stats.NOT_SUPPORTED)
+
+    def test_the_maximum_reward_after_5000_iterations_of_8000(self):
+        c = claim(self.c, "fig5_paper_max_reward")
+        values = {"last_iteration": 1000, "max_reward_iteration": 900.0, "max_reward_held": 1.0}
+        text, v, ev = self.c.judge_threshold(c, values)
+        self.assertEqual(v, stats.NOT_TESTED)
+        self.assertEqual(ev, "the run stops at iteration 1000 of the paper's 8000")
+        values.update(last_iteration=8000, max_reward_iteration=5200.0, max_reward_held=0.93)
+        self.assertEqual(self.c.judge_threshold(c, values), (
+            text, stats.SUPPORTED, "the return's 100-iteration running mean comes within 2 % of "
+            "its range of its maximum at iteration 5200 and keeps 0.93 of its range over the last "
+            "10 % of iterations"))
+        # Reached far earlier or later than 5000 +- 20 %, or not held: not supported.
+        for k, x in (("max_reward_iteration", 3999.0), ("max_reward_iteration", 6001.0),
+                     ("max_reward_held", 0.89)):
+            self.assertEqual(self.c.judge_threshold(c, dict(values, **{k: x}))[1],
+                             stats.NOT_SUPPORTED, (k, x))
 
     def test_every_condition_must_hold_and_nan_fails(self):
         c = claim(self.c, "fig6_attitude_improves")

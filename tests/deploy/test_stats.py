@@ -71,6 +71,21 @@ class PerStepTest(unittest.TestCase):
         # Iterations 3-4 were redone after a resume from the checkpoint of iteration 2.
         self.assertEqual(stats.keep_last_per_iteration([1, 2, 3, 4, 3, 4, 5]), [0, 1, 4, 5, 6])
 
+    def test_plateau_of_a_running_mean(self):
+        # Running means over 2, ending at iterations 2..9: 0, 1, 2, 3, 4.5, 4.5, 4.5, 4 (range
+        # 0..4.5). Within 0.1 of the range (>= 4.05): first at iteration 6 (of the values 4, 5),
+        # where the mean ending at 5 (of 2, 4) is 3.
+        its = [1, 2, 3, 4, 5, 6, 7, 8, 9]
+        vals = [0, 0, 2, 2, 4, 5, 4, 5, 3]
+        at, held = stats.plateau(its, vals, 2, 0.1, share=0.25)
+        self.assertEqual(at, 6.0)
+        # The last 25 % of the 8 means: 4.5 and 4 -> 4.25 of 4.5.
+        self.assertAlmostEqual(held, 4.25 / 4.5)
+        # Without the window's smoothing the first 5 would count.
+        self.assertEqual(stats.plateau(its, [0, 0, 2, 2, 5, 3, 4, 4, 4], 1, 0.1)[0], 5.0)
+        self.assertTrue(math.isnan(stats.plateau([1], [1.0], 2, 0.1)[0]))
+        self.assertTrue(math.isnan(stats.plateau([1, 2, 3], [1.0, 1.0, 1.0], 2, 0.1)[1]))
+
     def test_coping_range_around_the_nominal_scale(self):
         survival = {"0.6": [0.5, 0.6], "0.8": [1.0, 0.96], "1.0": [1.0, 1.0], "1.2": [0.97, 0.95],
                     "1.4": [0.2, 0.1]}
