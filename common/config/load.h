@@ -23,7 +23,8 @@ namespace truav::config {
 // RunConfig.format_version itself and learn.final_learning_rate_fraction; version 3 the control
 // section (control.proto), the hard starts and the start curriculum (learn.hard_start_*,
 // learn.start_curriculum_*) and the KL-adaptive learning rate (learn.desired_kl,
-// learning_rate_min, learning_rate_max).
+// learning_rate_min, learning_rate_max); version 4 the share of nominal episodes
+// (sim.disturbances.nominal_episode_fraction).
 inline constexpr uint32_t kConfigFormatVersion = 4;
 
 // Reads a RunConfig from a text-format file, following its `base` chain (paths relative to the
