@@ -34,7 +34,7 @@ MODES = {
         paper_iterations=60,
         paper_checkpoints=[20, 60],
         default_iterations=120,
-        robust_iterations=120,
+        robust_iterations=50,
         mass_scales=["0.6", "0.8", "1.0", "1.1", "1.2", "1.4"],
         wheelbase_scales=["0.3", "0.5", "1.0", "1.5", "2.0"]),
 }

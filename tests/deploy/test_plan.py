@@ -53,7 +53,7 @@ class ResolveTest(unittest.TestCase):
         P = quick()
         self.assertEqual((P.iterations, P.episodes, P.seeds), (120, 200, [1, 2]))
         self.assertEqual(P.checkpoints, [25, 50, 100, 120])
-        self.assertEqual(P.robust_iterations, 120)
+        self.assertEqual(P.robust_iterations, 50)
         self.assertEqual(P.schedules, ["linear", "power", "sine", "quadratic"])
 
     def test_unknown_mode_and_missing_keep_every(self):
