@@ -391,7 +391,8 @@ TEST(DisturbedEnv, SwitchingOnePartOnChangesNoOtherPartsDraws) {
 // the same episode, and the other episodes draw what they draw without the share.
 TEST(DisturbedEnv, ANominalEpisodeFliesAsWithoutDisturbances) {
   const std::string share = " nominal_episode_fraction: 0.4";
-  BatchEnv mixed(WithDisturbances(kAllOn + share), {.num_envs = 64, .seed = 11, .auto_reset = false});
+  BatchEnv mixed(WithDisturbances(kAllOn + share),
+                 {.num_envs = 64, .seed = 11, .auto_reset = false});
   BatchEnv all(WithDisturbances(kAllOn), {.num_envs = 64, .seed = 11, .auto_reset = false});
   BatchEnv none(MakeParams(PaperConfig().sim()), {.num_envs = 64, .seed = 11, .auto_reset = false});
   int nominal = 0;
