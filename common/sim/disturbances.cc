@@ -418,6 +418,10 @@ void Disturbances::Commands(int base, const int* step, const std::array<Packet, 
     const double levels = act.throttle_levels() - 1;
     for (int m = 0; m < kActDim; ++m) {
       const Packet q = ((a[m] + 1.0) * (0.5 * levels)).round() * (p_.max_thrust_n / levels);
+      if (nominal_fraction_ == 0) {
+        (*cmd)[m] = q;
+        continue;
+      }
       for (int l = 0; l < kLanes; ++l) {
         if (!nominal_episode_[base + l]) (*cmd)[m][l] = q[l];
       }

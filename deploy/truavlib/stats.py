@@ -157,8 +157,7 @@ def plateau(iterations, values, window, within, share=0.1):
     top, bottom = max(run), min(run)
     if top == bottom:
         return float("nan"), float("nan")
-    its = [float(x) for x in iterations][window - 1:]
-    reached = next(it for it, m in zip(its, run) if m >= top - within * (top - bottom))
+    reached = first_reaching(list(iterations)[window - 1:], run, top - within * (top - bottom))
     return reached, (last_share(run, share) - bottom) / (top - bottom)
 
 
